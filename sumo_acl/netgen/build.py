@@ -1,0 +1,259 @@
+"""Junction spec -> SUMO plain XML (lxml) -> netconvert -> net, routes and sumocfg files.
+
+Everything is built in a temporary folder beside the output folder and moved into place only
+when netconvert succeeded and every movement is connected, so a failure leaves no partial files.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+from lxml import etree
+
+from sumo_acl.netgen.spec import (
+    JunctionSpec,
+    Movement,
+    arm_direction,
+    in_edge,
+    movements,
+    out_edge,
+)
+from sumo_acl.sumo_home import binary, subprocess_env
+from sumo_acl.typedconfig import ConfigError, dumps
+
+CENTRE_NODE = "C"
+SPEC_FILE = "spec.toml"
+NETCONVERT_TIMEOUT_S = 120.0
+
+
+@dataclass(frozen=True)
+class NetworkFiles:
+    """Paths of a generated network's files."""
+
+    folder: Path
+
+    @property
+    def spec(self) -> Path:
+        """The junction spec the network was made from."""
+        return self.folder / SPEC_FILE
+
+    @property
+    def nodes(self) -> Path:
+        """SUMO plain XML nodes."""
+        return self.folder / "junction.nod.xml"
+
+    @property
+    def edges(self) -> Path:
+        """SUMO plain XML edges."""
+        return self.folder / "junction.edg.xml"
+
+    @property
+    def net(self) -> Path:
+        """The netconvert output."""
+        return self.folder / "junction.net.xml"
+
+    @property
+    def routes(self) -> Path:
+        """One route per legal movement."""
+        return self.folder / "junction.rou.xml"
+
+    @property
+    def sumocfg(self) -> Path:
+        """SUMO configuration tying the net and routes together."""
+        return self.folder / "junction.sumocfg"
+
+    def all(self) -> list[Path]:
+        """Every file of the network."""
+        return [self.spec, self.nodes, self.edges, self.net, self.routes, self.sumocfg]
+
+
+NETWORK_FILES = [p.name for p in NetworkFiles(Path()).all()]
+
+
+def network_files(folder: str | Path) -> NetworkFiles:
+    """The files of the network in ``folder``; a clear error if any is missing."""
+    files = NetworkFiles(Path(folder))
+    missing = [p.name for p in files.all() if not p.is_file()]
+    if missing:
+        raise FileNotFoundError(
+            f"{folder}: not a generated network (missing {', '.join(missing)}); "
+            "make one with: sumo-acl network generate --out DIR"
+        )
+    return files
+
+
+class NetworkBuildError(RuntimeError):
+    """netconvert failed or built a network that lacks a movement."""
+
+
+def _write_xml(root: etree._Element, path: Path) -> None:
+    etree.ElementTree(root).write(
+        str(path), pretty_print=True, xml_declaration=True, encoding="UTF-8"
+    )
+
+
+def _fmt(x: float) -> str:
+    # Fixed precision so that regenerating gives the same bytes on every platform.
+    text = f"{x:.2f}"
+    return "0.00" if text == "-0.00" else text
+
+
+def _plain_nodes(spec: JunctionSpec) -> etree._Element:
+    root = etree.Element("nodes")
+    etree.SubElement(root, "node", id=CENTRE_NODE, x="0.00", y="0.00", type=spec.junction_type)
+    for arm in spec.arms:
+        dx, dy = arm_direction(arm)
+        etree.SubElement(
+            root,
+            "node",
+            id=arm.name,
+            x=_fmt(dx * spec.arm_length),
+            y=_fmt(dy * spec.arm_length),
+            type="dead_end",
+        )
+    return root
+
+
+def _plain_edges(spec: JunctionSpec) -> etree._Element:
+    root = etree.Element("edges")
+    common = {
+        "numLanes": str(spec.lanes),
+        "speed": f"{spec.speed_limit:.2f}",
+        "width": f"{spec.lane_width:.2f}",
+        "priority": "1",
+    }
+    for arm in spec.arms:
+        etree.SubElement(
+            root, "edge", id=in_edge(arm.name), **{"from": arm.name}, to=CENTRE_NODE, **common
+        )
+        etree.SubElement(
+            root, "edge", id=out_edge(arm.name), **{"from": CENTRE_NODE}, to=arm.name, **common
+        )
+    return root
+
+
+def _routes(moves: list[Movement]) -> etree._Element:
+    root = etree.Element("routes")
+    for m in moves:
+        route = etree.SubElement(root, "route", id=m.route_id, edges=" ".join(m.edges))
+        for key, value in (
+            ("origin", m.origin),
+            ("destination", m.destination),
+            ("movement", m.kind),
+        ):
+            etree.SubElement(route, "param", key=key, value=value)
+    return root
+
+
+def _sumocfg(files: NetworkFiles) -> etree._Element:
+    root = etree.Element("configuration")
+    inputs = etree.SubElement(root, "input")
+    etree.SubElement(inputs, "net-file", value=files.net.name)
+    etree.SubElement(inputs, "route-files", value=files.routes.name)
+    return root
+
+
+_GENERATED_ON = re.compile(rb"<!-- generated on \S+ by ")
+
+
+def _run_netconvert(files: NetworkFiles) -> None:
+    cmd = [
+        str(binary("netconvert")),
+        "--node-files", files.nodes.name,
+        "--edge-files", files.edges.name,
+        "--output-file", files.net.name,
+        # Keep the junction centre at (0, 0): our world frame's origin.
+        "--offset.disable-normalization",
+        # U-turns are not legal movements here.
+        "--no-turnarounds",
+    ]  # fmt: skip
+    try:
+        proc = subprocess.run(
+            cmd,
+            cwd=files.folder,  # relative names keep absolute paths out of the net header
+            env=subprocess_env(),
+            capture_output=True,
+            text=True,
+            timeout=NETCONVERT_TIMEOUT_S,
+            check=False,
+        )
+    except subprocess.TimeoutExpired:
+        raise NetworkBuildError(f"netconvert took over {NETCONVERT_TIMEOUT_S} s") from None
+    if proc.returncode != 0 or not files.net.is_file():
+        detail = (proc.stderr or proc.stdout).strip().splitlines()[-3:]
+        raise NetworkBuildError(f"netconvert failed: {' | '.join(detail)}")
+    # The header carries the wall-clock time; drop it so regeneration is byte for byte.
+    data = files.net.read_bytes()
+    files.net.write_bytes(_GENERATED_ON.sub(b"<!-- generated by ", data, count=1))
+
+
+def connected_movements(net_file: Path) -> set[tuple[str, str]]:
+    """(from edge, to edge) pairs that the net connects through the junction."""
+    tree = etree.parse(str(net_file))
+    return {
+        (c.get("from"), c.get("to"))
+        for c in tree.iterfind("connection")
+        if not c.get("from", "").startswith(":")
+    }
+
+
+def _check_movements(files: NetworkFiles, moves: list[Movement]) -> None:
+    connected = connected_movements(files.net)
+    missing = [m.route_id for m in moves if m.edges not in connected]
+    if missing:
+        raise NetworkBuildError(
+            f"netconvert connected no lane for movements {', '.join(missing)}; "
+            "change the arm angles"
+        )
+
+
+def _prepare_output(out: Path) -> Path:
+    """Check that ``out`` can be written and return a fresh temporary folder beside it."""
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f"--out {out}: exists and is not a folder")
+    parent = out.parent
+    if parent.exists() and not parent.is_dir():
+        raise ConfigError(f"--out {out}: {parent} is not a folder")
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+        return Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=parent))
+    except OSError as err:
+        raise ConfigError(f"--out {out}: cannot write there ({err.strerror})") from None
+
+
+def generate(spec: JunctionSpec, out: str | Path) -> NetworkFiles:
+    """Generate the network for ``spec`` into the folder ``out`` and return its files.
+
+    Existing network files in ``out`` are replaced, each by an atomic rename; other files
+    there are left alone.
+    """
+    out = Path(out)
+    tmp = _prepare_output(out)
+    try:
+        files = NetworkFiles(tmp)
+        moves = movements(spec)
+        header = (
+            "# Junction spec (sumo-acl). Regenerate the network beside it with:\n"
+            "#   sumo-acl network generate --spec <this file> --out <this folder>\n"
+        )
+        files.spec.write_text(header + dumps(spec), encoding="utf-8")
+        _write_xml(_plain_nodes(spec), files.nodes)
+        _write_xml(_plain_edges(spec), files.edges)
+        _write_xml(_routes(moves), files.routes)
+        _write_xml(_sumocfg(files), files.sumocfg)
+        _run_netconvert(files)
+        _check_movements(files, moves)
+        if not out.exists():
+            os.rename(tmp, out)  # the whole folder appears at once
+            return NetworkFiles(out)
+        for path in files.all():
+            os.replace(path, out / path.name)
+        return NetworkFiles(out)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)

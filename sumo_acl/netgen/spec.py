@@ -1,0 +1,162 @@
+"""The junction spec: the data a junction network is generated from, and its movements."""
+
+from __future__ import annotations
+
+import itertools
+import math
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
+
+from sumo_acl.typedconfig import ConfigError, load_file, setting
+
+#: Unsignalized SUMO node types in which vehicles yield by rule and SUMO still checks junction
+#: collisions. ``unregulated`` (nobody yields, no junction collisions) and ``traffic_light``
+#: are deliberately not offered.
+JunctionType = Literal[
+    "right_before_left", "left_before_right", "priority", "priority_stop", "allway_stop"
+]
+
+MovementKind = Literal["left", "straight", "right"]
+
+#: A turn whose heading change is within this many degrees of zero counts as straight.
+STRAIGHT_TOLERANCE_DEG = 45.0
+#: Arms closer than this (degrees) would overlap at the junction.
+MIN_ARM_SEPARATION_DEG = 30.0
+
+_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9]*$")
+
+
+@dataclass(frozen=True)
+class ArmSpec:
+    """One arm of the junction."""
+
+    name: str
+    """Arm id, used in edge and route ids (letters and digits, starting with a letter)."""
+    angle: float = setting(ge=0.0, lt=360.0)
+    """Direction from the junction centre to the arm's end, degrees counter-clockwise from east."""
+
+    def __post_init__(self) -> None:
+        if not _NAME.match(self.name):
+            raise ConfigError(
+                f"arm name {self.name!r}: must be letters and digits, starting with a letter"
+            )
+
+
+DEFAULT_ARMS = (
+    ArmSpec("E", 0.0),
+    ArmSpec("N", 90.0),
+    ArmSpec("W", 180.0),
+    ArmSpec("S", 270.0),
+)
+
+
+@dataclass(frozen=True)
+class JunctionSpec:
+    """An unsignalized junction of straight arms meeting at the origin (SUMO metres)."""
+
+    name: str = "cross4"
+    """Network name (letters, digits, ``-`` and ``_``)."""
+    lanes: int = setting(2, ge=1, le=4)
+    """Lanes per direction on every arm."""
+    lane_width: float = setting(3.5, ge=2.5, le=5.0)
+    """Lane width, m."""
+    arm_length: float = setting(100.0, ge=30.0, le=1000.0)
+    """Distance from the junction centre to the arm's outer end, m."""
+    speed_limit: float = setting(13.89, gt=0.0, le=40.0)
+    """Speed limit on every lane, m/s."""
+    junction_type: JunctionType = "right_before_left"
+    """SUMO node type of the centre junction (an unsignalized one)."""
+    arms: tuple[ArmSpec, ...] = DEFAULT_ARMS
+    """The arms; four at right angles by default."""
+
+    def __post_init__(self) -> None:
+        if not re.match(r"^[A-Za-z0-9][A-Za-z0-9_-]*$", self.name):
+            raise ConfigError(
+                f"name = {self.name!r}: must be letters, digits, '-' or '_', starting with a "
+                "letter or digit"
+            )
+        if len(self.arms) < 3:
+            raise ConfigError(f"arms: {len(self.arms)} given; a junction needs at least 3 arms")
+        names = [a.name for a in self.arms]
+        if len(set(names)) != len(names) or "C" in names:
+            raise ConfigError(f"arms: names {names} must be unique and not 'C' (the centre)")
+        angles = sorted(a.angle for a in self.arms)
+        gaps = [b - a for a, b in itertools.pairwise(angles)]
+        gaps.append(angles[0] + 360.0 - angles[-1])
+        if min(gaps) < MIN_ARM_SEPARATION_DEG:
+            raise ConfigError(
+                f"arms: angles {angles} are closer than {MIN_ARM_SEPARATION_DEG} degrees"
+            )
+
+    def arm(self, name: str) -> ArmSpec:
+        """The arm called ``name``."""
+        for a in self.arms:
+            if a.name == name:
+                return a
+        raise KeyError(name)
+
+
+@dataclass(frozen=True)
+class Movement:
+    """A legal way through the junction: in on one arm, out on another (no U-turns)."""
+
+    origin: str
+    destination: str
+    kind: MovementKind
+
+    @property
+    def route_id(self) -> str:
+        """Id of this movement's route in the routes file."""
+        return f"{self.origin}_{self.destination}"
+
+    @property
+    def edges(self) -> tuple[str, str]:
+        """The incoming and outgoing edge ids."""
+        return in_edge(self.origin), out_edge(self.destination)
+
+
+def in_edge(arm: str) -> str:
+    """Id of the edge driving from the arm's end towards the junction."""
+    return f"{arm}_in"
+
+
+def out_edge(arm: str) -> str:
+    """Id of the edge driving from the junction out to the arm's end."""
+    return f"{arm}_out"
+
+
+def turn_angle(origin: ArmSpec, destination: ArmSpec) -> float:
+    """Heading change of a movement in degrees, counter-clockwise positive, in (-180, 180]."""
+    heading_in = origin.angle + 180.0  # driving from the arm's end towards the centre
+    turn = (destination.angle - heading_in) % 360.0
+    return turn - 360.0 if turn > 180.0 else turn
+
+
+def movements(spec: JunctionSpec) -> list[Movement]:
+    """Every legal movement, in arm order: from each arm to each other arm."""
+    result = []
+    for origin in spec.arms:
+        for destination in spec.arms:
+            if destination.name == origin.name:
+                continue
+            turn = turn_angle(origin, destination)
+            kind: MovementKind
+            if abs(turn) <= STRAIGHT_TOLERANCE_DEG:
+                kind = "straight"
+            else:
+                kind = "left" if turn > 0 else "right"
+            result.append(Movement(origin.name, destination.name, kind))
+    return result
+
+
+def arm_direction(arm: ArmSpec) -> tuple[float, float]:
+    """Unit vector from the junction centre towards the arm's end."""
+    rad = math.radians(arm.angle)
+    return math.cos(rad), math.sin(rad)
+
+
+def load_spec(path: str | Path) -> JunctionSpec:
+    """Read and validate a junction spec TOML file."""
+    return load_file(JunctionSpec, path)

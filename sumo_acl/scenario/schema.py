@@ -1,0 +1,279 @@
+"""The scenario: every setting of a run, as nested frozen dataclasses.
+
+Defaults here are the paper's settings where it gives them and our documented choices where it
+does not; ``scenarios/paper.toml`` spells every one out with the reason. Ranges are checked when
+a scenario file is loaded (:func:`sumo_acl.scenario.load_scenario`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal
+
+from sumo_acl.typedconfig import ConfigError, setting
+
+#: Rows of the observation after the EV's: the paper's maximum number of SVs.
+MAX_SV = 6
+
+Efficiency = Literal["remaining", "elapsed"]
+Activation = Literal["tanh", "relu"]
+InitialWeights = Literal["exp", "equal"]
+
+
+def _ordered(name: str, pair: tuple[float, float]) -> None:
+    if pair[0] > pair[1]:
+        raise ConfigError(f"{name} = {list(pair)}: the first value must not exceed the second")
+
+
+@dataclass(frozen=True)
+class NetworkSettings:
+    """Which generated junction network to drive on."""
+
+    dir: str = "../networks/cross4"
+    """Network folder (made by ``sumo-acl network generate``), relative to the scenario file."""
+    ego_arm: str = "S"
+    """Arm the EV starts on."""
+
+
+@dataclass(frozen=True)
+class IdmSettings:
+    """SUMO IDM car-following parameters of the surrounding vehicles."""
+
+    accel: float = setting(2.6, gt=0.0, le=10.0)
+    """Maximum acceleration, m/s^2."""
+    decel: float = setting(4.5, gt=0.0, le=10.0)
+    """Comfortable deceleration, m/s^2."""
+    emergency_decel: float = setting(9.0, gt=0.0, le=15.0)
+    """Physical maximum deceleration, m/s^2."""
+    tau: float = setting(1.0, gt=0.0, le=5.0)
+    """Desired time headway, s."""
+    min_gap: float = setting(2.0, ge=0.0, le=10.0)
+    """Standstill gap to the leader, m."""
+    delta: float = setting(4.0, gt=0.0, le=10.0)
+    """IDM acceleration exponent."""
+
+    def __post_init__(self) -> None:
+        if self.emergency_decel < self.decel:
+            raise ConfigError(
+                f"emergency_decel = {self.emergency_decel}: must be >= decel ({self.decel})"
+            )
+
+
+@dataclass(frozen=True)
+class TrafficSettings:
+    """The surrounding vehicles (SVs)."""
+
+    n_sv_min: int = setting(0, ge=0, le=MAX_SV)
+    """Fewest SVs drawn when a reset does not name ``n_sv``."""
+    n_sv_max: int = setting(MAX_SV, ge=0, le=MAX_SV)
+    """Most SVs drawn when a reset does not name ``n_sv``."""
+    spawn_distance: tuple[float, float] = setting((5.0, 60.0), ge=0.0)
+    """Range of an SV's start, m of its front bumper before the stop line."""
+    spawn_speed: tuple[float, float] = setting((4.0, 10.0), ge=0.0, le=40.0)
+    """Range of an SV's start speed, m/s."""
+    min_spacing: float = setting(12.0, ge=0.0, le=100.0)
+    """Least distance between two vehicles started on the same lane, m."""
+    length: float = setting(5.0, gt=0.0, le=20.0)
+    """SV length, m."""
+    width: float = setting(2.0, gt=0.0, le=4.0)
+    """SV width, m."""
+    idm: IdmSettings = IdmSettings()
+    """Car-following model."""
+
+    def __post_init__(self) -> None:
+        if self.n_sv_min > self.n_sv_max:
+            raise ConfigError(
+                f"n_sv_min = {self.n_sv_min}: must not exceed n_sv_max ({self.n_sv_max})"
+            )
+        _ordered("spawn_distance", self.spawn_distance)
+        _ordered("spawn_speed", self.spawn_speed)
+
+
+@dataclass(frozen=True)
+class EgoSettings:
+    """The ego vehicle (EV) and how the five actions drive it."""
+
+    start_distance: tuple[float, float] = setting((30.0, 60.0), ge=0.0)
+    """Range of the EV's start, m of its front bumper before the stop line."""
+    target_speeds: tuple[float, ...] = setting((0.0, 4.5, 9.0, 13.5), ge=0.0, le=40.0)
+    """Speed ladder, m/s: accelerate/decelerate move the target one rung up/down."""
+    start_speed_index: int = setting(2, ge=0)
+    """Rung of ``target_speeds`` the EV starts at (and at which speed)."""
+    accel: float = setting(3.0, gt=0.0, le=10.0)
+    """Acceleration towards a higher target speed, m/s^2."""
+    decel: float = setting(8.0, gt=0.0, le=15.0)
+    """Deceleration towards a lower target speed, m/s^2."""
+    length: float = setting(5.0, gt=0.0, le=20.0)
+    """EV length, m."""
+    width: float = setting(2.0, gt=0.0, le=4.0)
+    """EV width, m."""
+    goal_margin: float = setting(5.0, ge=0.0, le=50.0)
+    """The EV has arrived this many m before the end of its exit arm."""
+
+    def __post_init__(self) -> None:
+        _ordered("start_distance", self.start_distance)
+        if len(self.target_speeds) < 2:
+            raise ConfigError("target_speeds: give at least two speeds")
+        if list(self.target_speeds) != sorted(set(self.target_speeds)):
+            raise ConfigError(f"target_speeds = {list(self.target_speeds)}: must increase")
+        if self.start_speed_index >= len(self.target_speeds):
+            raise ConfigError(
+                f"start_speed_index = {self.start_speed_index}: must be < "
+                f"{len(self.target_speeds)} (the number of target speeds)"
+            )
+
+
+@dataclass(frozen=True)
+class EpisodeSettings:
+    """Timing of an episode."""
+
+    step_length: float = setting(0.1, gt=0.0, le=1.0)
+    """Simulation step, s."""
+    action_period: float = setting(1.0, gt=0.0, le=10.0)
+    """Time one action is held, s (a whole number of simulation steps)."""
+    t_max: float = setting(30.0, gt=0.0, le=600.0)
+    """Time-out, s."""
+
+    def __post_init__(self) -> None:
+        ratio = self.action_period / self.step_length
+        if abs(ratio - round(ratio)) > 1e-6 or round(ratio) < 1:
+            raise ConfigError(
+                f"action_period = {self.action_period}: must be a whole multiple of "
+                f"step_length ({self.step_length})"
+            )
+
+    @property
+    def steps_per_action(self) -> int:
+        """Simulation steps per action."""
+        return round(self.action_period / self.step_length)
+
+    @property
+    def max_actions(self) -> int:
+        """Actions until the time-out."""
+        return math.ceil(self.t_max / self.action_period - 1e-9)
+
+
+@dataclass(frozen=True)
+class ObservationSettings:
+    """Scales of the 7 x 6 observation."""
+
+    position_scale: float = setting(100.0, gt=0.0)
+    """x and y are divided by this, m."""
+    velocity_scale: float = setting(20.0, gt=0.0)
+    """vx and vy are divided by this, m/s."""
+
+
+@dataclass(frozen=True)
+class RewardSettings:
+    """Reward terms of the paper's Eq. (8)-(9)."""
+
+    alpha1: float = 0.5
+    """Success: weight of f(t_c) * N_sv^2."""
+    alpha2: float = 10.0
+    """Success: constant part."""
+    alpha3: float = -0.05
+    """Collision: weight of v_EV * N_sv^2 (per m/s)."""
+    alpha4: float = -10.0
+    """Collision: constant part."""
+    timeout: float = -5.0
+    """r_TO, on a time-out."""
+    offroad: float = -10.0
+    """r_OfR, on leaving the road."""
+    lane_change: float = -0.2
+    """r_LC, on each lane change made."""
+    living: float = 0.1
+    """r_l, each step the EV survives."""
+    efficiency: Efficiency = "remaining"
+    """f(t_c): 'remaining' = 1 - t_c/t_max (finishing sooner pays), 'elapsed' = t_c/t_max."""
+
+
+@dataclass(frozen=True)
+class PpoSettings:
+    """The learner (paper section IV-A) and the settings the paper leaves open."""
+
+    actor_hidden: int = setting(128, ge=1, le=4096)
+    """Units of the actor's one hidden layer."""
+    critic_hidden: int = setting(64, ge=1, le=4096)
+    """Units of the critic's one hidden layer."""
+    actor_lr: float = setting(5e-4, gt=0.0, le=1.0)
+    """Actor Adam learning rate."""
+    critic_lr: float = setting(1e-3, gt=0.0, le=1.0)
+    """Critic Adam learning rate."""
+    gamma: float = setting(0.9, ge=0.0, le=1.0)
+    """Discount factor."""
+    gae_lambda: float = setting(0.95, ge=0.0, le=1.0)
+    """GAE lambda."""
+    epochs: int = setting(20, ge=1, le=1000)
+    """Passes over each rollout."""
+    clip: float = setting(0.2, gt=0.0, lt=1.0)
+    """PPO clip epsilon."""
+    rollout_steps: int = setting(2048, ge=1)
+    """Env steps (over all envs) per update."""
+    minibatch_size: int = setting(256, ge=1)
+    """Samples per gradient step."""
+    entropy_coef: float = setting(0.01, ge=0.0)
+    """Entropy bonus weight."""
+    max_grad_norm: float = setting(0.5, gt=0.0)
+    """Gradient clipping norm (each network)."""
+    activation: Activation = "tanh"
+    """Hidden-layer activation."""
+    bootstrap_timeouts: bool = True
+    """Bootstrap the value at a time-out (it is a truncation, not a terminal state)."""
+    normalize_advantages: bool = True
+    """Normalise advantages per minibatch."""
+    torch_threads: int = setting(1, ge=1, le=256)
+    """torch threads per process."""
+
+
+@dataclass(frozen=True)
+class CurriculumSettings:
+    """The bandit curriculum (paper section III-B) and the baselines' schedules."""
+
+    eta: float = setting(0.2, ge=0.0, le=1.0)
+    """Uniform-exploration mix of the sampling distribution."""
+    n_mab: int = setting(1000, ge=1)
+    """Episodes between copies of the target bandit's weights into the sampling bandit."""
+    alpha: float = setting(0.002, gt=0.0, lt=1.0)
+    """Growth rate of the importance weights."""
+    k0: float = setting(1.0, gt=0.0)
+    """Rescaling constant applied to R_min."""
+    k1: float = setting(1.0, gt=0.0)
+    """Rescaling constant applied to R_max."""
+    manual_schedule: tuple[tuple[int, int], ...] = (
+        (0, 0),
+        (1000, 1),
+        (2000, 2),
+        (3000, 3),
+        (4000, 4),
+        (5000, 5),
+        (6000, 6),
+    )
+    """Manual CPPO: (first episode, N_sv) stages, episodes increasing from 0."""
+    fixed_n_sv: int = setting(MAX_SV, ge=0, le=MAX_SV)
+    """Fixed PPO: the N_sv of every episode."""
+
+    def __post_init__(self) -> None:
+        starts = [s for s, _ in self.manual_schedule]
+        if not starts or starts[0] != 0 or starts != sorted(set(starts)):
+            raise ConfigError(
+                f"manual_schedule = {[list(s) for s in self.manual_schedule]}: first episodes "
+                "must start at 0 and increase"
+            )
+        for _, n in self.manual_schedule:
+            if not 0 <= n <= MAX_SV:
+                raise ConfigError(f"manual_schedule: N_sv {n} must be in 0..{MAX_SV}")
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A whole scenario: network, traffic, EV, episode, observation, reward, learner, curriculum."""
+
+    network: NetworkSettings = NetworkSettings()
+    traffic: TrafficSettings = TrafficSettings()
+    ego: EgoSettings = EgoSettings()
+    episode: EpisodeSettings = EpisodeSettings()
+    observation: ObservationSettings = ObservationSettings()
+    reward: RewardSettings = RewardSettings()
+    ppo: PpoSettings = PpoSettings()
+    curriculum: CurriculumSettings = CurriculumSettings()
