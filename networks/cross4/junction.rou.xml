@@ -1,5 +1,7 @@
 <?xml version='1.0' encoding='UTF-8'?>
 <routes>
+  <vType id="sv" vClass="passenger" carFollowModel="IDM" sigma="0" speedDev="0" color="0,0,1"/>
+  <vType id="ego" vClass="passenger" carFollowModel="IDM" sigma="0" speedDev="0" color="1,0,0"/>
   <route id="E_N" edges="E_in N_out">
     <param key="origin" value="E"/>
     <param key="destination" value="N"/>

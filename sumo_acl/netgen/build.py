@@ -138,8 +138,31 @@ def _plain_edges(spec: JunctionSpec) -> etree._Element:
     return root
 
 
+#: Vehicle types the envs use. Their sizes and limits are set at run time from the scenario;
+#: only what SUMO cannot change at run time is fixed here: the SVs' IDM car-following model,
+#: and no driver imperfection or speed deviation, so that SUMO draws nothing at random.
+VEHICLE_TYPES = {
+    "sv": {
+        "vClass": "passenger",
+        "carFollowModel": "IDM",
+        "sigma": "0",
+        "speedDev": "0",
+        "color": "0,0,1",
+    },
+    "ego": {
+        "vClass": "passenger",
+        "carFollowModel": "IDM",
+        "sigma": "0",
+        "speedDev": "0",
+        "color": "1,0,0",
+    },
+}
+
+
 def _routes(moves: list[Movement]) -> etree._Element:
     root = etree.Element("routes")
+    for type_id, attrs in VEHICLE_TYPES.items():
+        etree.SubElement(root, "vType", id=type_id, **attrs)
     for m in moves:
         route = etree.SubElement(root, "route", id=m.route_id, edges=" ".join(m.edges))
         for key, value in (

@@ -38,7 +38,11 @@ class NetworkSettings:
 
 @dataclass(frozen=True)
 class IdmSettings:
-    """SUMO IDM car-following parameters of the surrounding vehicles."""
+    """SUMO IDM car-following parameters of the surrounding vehicles.
+
+    The IDM exponent stays at SUMO's (and the IDM's standard) 4: SUMO offers no way to set it
+    at run time, only in the network's vType definition.
+    """
 
     accel: float = setting(2.6, gt=0.0, le=10.0)
     """Maximum acceleration, m/s^2."""
@@ -50,8 +54,6 @@ class IdmSettings:
     """Desired time headway, s."""
     min_gap: float = setting(2.0, ge=0.0, le=10.0)
     """Standstill gap to the leader, m."""
-    delta: float = setting(4.0, gt=0.0, le=10.0)
-    """IDM acceleration exponent."""
 
     def __post_init__(self) -> None:
         if self.emergency_decel < self.decel:

@@ -1,0 +1,12 @@
+"""sumo-acl: reward-driven automated curriculum RL (RD-ACPPO) at unsignalized intersections.
+
+Importing the package registers its Gymnasium env ids (and imports no simulator).
+"""
+
+from sumo_acl.envs import SUMO_ENV_ID, register_envs
+
+__version__ = "0.1.0"
+
+register_envs()
+
+__all__ = ["SUMO_ENV_ID", "__version__", "register_envs"]

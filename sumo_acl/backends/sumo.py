@@ -1,0 +1,490 @@
+"""The SUMO backend: the only module that imports libsumo.
+
+One :class:`SumoBackend` owns the process's one libsumo simulation. It places the vehicles of
+an episode, turns the five actions into SUMO lane and speed commands, advances the simulation
+one action period at a time and reports what happened to the EV.
+
+SUMO control modes of the EV (see SUMO's TraCI docs, "speed mode" and "lane change mode"):
+
+* speed mode :data:`EGO_SPEED_MODE` = 6: the acceleration and deceleration limits are kept
+  (so a new target speed is reached by a ramp, not a jump), while the safe-speed and
+  right-of-way checks are off, so the EV does what the policy says and can really collide.
+* lane change mode :data:`EGO_LANE_CHANGE_MODE` = 0: SUMO makes no lane change of its own
+  (strategic, cooperative, speed-gain, keep-right all off) and carries out the policy's
+  requested changes without regard for other drivers, so a bad lane change can collide. The
+  EV stays able to follow its route because a lane change on an approach is only accepted onto
+  a lane that connects to the EV's exit (otherwise it is a no-op), and inside the junction
+  lane changes are no-ops.
+
+SUMO draws nothing at random here: the vehicle types have no driver imperfection (sigma 0) and
+no speed deviation, and every vehicle is inserted at an explicit lane, position and speed drawn
+from the env's seeded generator. SUMO's own seed therefore does not matter, and a reset can
+remove and re-add vehicles instead of reloading the simulation (measured in
+``scripts/bench_env.py``: well under a millisecond against about 11 ms for a reload).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import math
+import os
+import sys
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+import libsumo
+import numpy as np
+
+from sumo_acl.envs.reward import StepEvents
+from sumo_acl.netgen import JunctionSpec, Movement, load_spec, movements, network_files
+from sumo_acl.netgen.spec import in_edge, out_edge
+from sumo_acl.scenario.schema import Scenario
+from sumo_acl.sumo_home import binary
+
+EGO_ID = "ego"
+SV_TYPE = "sv"
+EGO_TYPE = "ego"
+EGO_SPEED_MODE = 6
+EGO_LANE_CHANGE_MODE = 0
+#: Insertion rounds before a reset gives up on a scene that SUMO will not accept.
+MAX_INSERTION_ROUNDS = 50
+#: Placement draws per vehicle before the spacing is declared impossible.
+MAX_PLACEMENT_DRAWS = 1000
+#: SUMO's insertion checks minus "junction": that one refuses a vehicle that could not stop
+#: at a junction it may have to yield at; our draws are capped to a stoppable speed instead.
+INSERTION_CHECKS = "leaderGap followerGap stop arrivalSpeed speedLimit"
+#: Distance, m, an SV placed near a junction keeps for stopping before the stop line.
+STOP_MARGIN = 1.0
+#: Emergency deceleration of the EV, m/s^2: high, so that SUMO never clips a commanded stop.
+EGO_EMERGENCY_DECEL = 20.0
+
+_owner: SumoBackend | None = None
+
+
+@contextlib.contextmanager
+def _quiet_stderr() -> Iterator[None]:
+    """Silence SUMO's C++ stderr: a refused insertion prints an "Error" line, yet is expected
+    (the placement is drawn again) and real failures still raise TraCIException.
+    """
+    sys.stderr.flush()
+    saved = os.dup(2)
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, 2)
+        yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+        os.close(devnull)
+
+
+class SimulationError(RuntimeError):
+    """libsumo failed; the message says in which call and why."""
+
+
+@dataclass(frozen=True)
+class Placement:
+    """Where a vehicle starts."""
+
+    vehicle: str
+    movement: Movement
+    lane: int
+    pos: float
+    """Lane position of the front bumper, m from the start of the edge."""
+    speed: float
+
+
+@dataclass(frozen=True)
+class LaneShape:
+    """A lane's centre line and width, for drawing."""
+
+    points: np.ndarray
+    width: float
+
+
+def _sumo_command(scenario: Scenario, sumocfg: Path, gui: bool) -> list[str]:
+    return [
+        str(binary("sumo-gui" if gui else "sumo")),
+        "-c", str(sumocfg),
+        "--step-length", repr(scenario.episode.step_length),
+        # Contact only (not a violated minGap) counts, also inside the junction; the env ends the
+        # episode at the EV's collision, SV-only contacts are left to carry on ("warn").
+        "--collision.check-junctions", "true",
+        "--collision.mingap-factor", "0",
+        "--collision.action", "warn",
+        # No teleports: a vehicle must never vanish from a scene.
+        "--time-to-teleport", "-1",
+        "--seed", "0",
+        "--insertion-checks", INSERTION_CHECKS,
+        "--no-step-log", "true",
+        "--no-warnings", "true",
+        "--duration-log.disable", "true",
+    ]  # fmt: skip
+
+
+class SumoBackend:
+    """One libsumo simulation of a junction network, driven one action period at a time."""
+
+    def __init__(self, scenario: Scenario, gui: bool = False) -> None:
+        global _owner
+        if _owner is not None:
+            raise RuntimeError(
+                "libsumo runs one simulation per process and this process already has one "
+                "open; close that env first, or run parallel envs in subprocesses "
+                "(e.g. gymnasium.vector.AsyncVectorEnv)"
+            )
+        self.scenario = scenario
+        files = network_files(scenario.network.dir)
+        self.spec: JunctionSpec = load_spec(files.spec)
+        arm_names = [a.name for a in self.spec.arms]
+        if scenario.network.ego_arm not in arm_names:
+            raise ValueError(
+                f"network.ego_arm = {scenario.network.ego_arm!r}: not an arm of "
+                f"{files.folder}; arms: {', '.join(arm_names)}"
+            )
+        if gui and not os.environ.get("DISPLAY"):
+            raise RuntimeError(
+                "render_mode='human' opens sumo-gui, which needs a display, and DISPLAY is not "
+                "set; use render_mode='rgb_array' for headless frames"
+            )
+        try:
+            libsumo.start(_sumo_command(scenario, files.sumocfg, gui))
+        except libsumo.TraCIException as err:
+            raise SimulationError(f"SUMO could not start on {files.sumocfg}: {err}") from None
+        _owner = self
+        self._closed = False
+        self._configure_types()
+        self._moves = movements(self.spec)
+        self._lane_count = {e: libsumo.edge.getLaneNumber(e) for e in self._edge_ids()}
+        self._edge_length = {e: libsumo.lane.getLength(f"{e}_0") for e in self._edge_ids()}
+        self._lanes_to = self._connected_lanes()
+        self._step_length = scenario.episode.step_length
+        self._svs: list[str] = []
+        self._placements: list[Placement] = []
+        self._t0 = 0.0
+        self._ego_move: Movement | None = None
+        self._speed_index = 0
+        self._goal_pos = 0.0
+        self._lane_shapes: list[LaneShape] | None = None
+        self._ego_gone = False
+        self._last_ego = np.zeros(4)
+        #: SV placements SUMO refused and that were drawn again, over the backend's life.
+        self.insertion_retries = 0
+
+    # -- set-up ---------------------------------------------------------------------------
+
+    def _edge_ids(self) -> list[str]:
+        return [f(a.name) for a in self.spec.arms for f in (in_edge, out_edge)]
+
+    def _configure_types(self) -> None:
+        traffic, ego = self.scenario.traffic, self.scenario.ego
+        vt = libsumo.vehicletype
+        vt.setAccel(SV_TYPE, traffic.idm.accel)
+        vt.setDecel(SV_TYPE, traffic.idm.decel)
+        vt.setEmergencyDecel(SV_TYPE, traffic.idm.emergency_decel)
+        vt.setTau(SV_TYPE, traffic.idm.tau)
+        vt.setMinGap(SV_TYPE, traffic.idm.min_gap)
+        vt.setLength(SV_TYPE, traffic.length)
+        vt.setWidth(SV_TYPE, traffic.width)
+        vt.setMaxSpeed(SV_TYPE, max(self.spec.speed_limit, traffic.spawn_speed[1]))
+        vt.setAccel(EGO_TYPE, ego.accel)
+        vt.setDecel(EGO_TYPE, ego.decel)
+        vt.setEmergencyDecel(EGO_TYPE, max(EGO_EMERGENCY_DECEL, ego.decel))
+        vt.setLength(EGO_TYPE, ego.length)
+        vt.setWidth(EGO_TYPE, ego.width)
+        vt.setMaxSpeed(EGO_TYPE, max(ego.target_speeds))
+        # The EV's speed factor must be 1, or SUMO would scale the commanded target speeds.
+        vt.setSpeedFactor(EGO_TYPE, 1.0)
+
+    def _connected_lanes(self) -> dict[tuple[str, str], tuple[int, ...]]:
+        """Lanes of each approach edge that connect to each exit edge."""
+        result: dict[tuple[str, str], list[int]] = {}
+        for arm in self.spec.arms:
+            edge = in_edge(arm.name)
+            for index in range(self._lane_count[edge]):
+                for link in libsumo.lane.getLinks(f"{edge}_{index}"):
+                    to_edge = link[0].rsplit("_", 1)[0]
+                    result.setdefault((edge, to_edge), []).append(index)
+        return {k: tuple(sorted(set(v))) for k, v in result.items()}
+
+    # -- reset ----------------------------------------------------------------------------
+
+    def _draw_placement(
+        self,
+        rng: np.random.Generator,
+        vehicle: str,
+        moves: list[Movement],
+        distance: tuple[float, float],
+        speed: tuple[float, float] | float,
+        length: float,
+        taken: list[Placement],
+    ) -> Placement:
+        spacing = self.scenario.traffic.min_spacing
+        for _ in range(MAX_PLACEMENT_DRAWS):
+            move = moves[int(rng.integers(len(moves)))]
+            lanes = self._lanes_to[move.edges]
+            lane = lanes[int(rng.integers(len(lanes)))]
+            edge_length = self._edge_length[move.edges[0]]
+            d = float(rng.uniform(*distance))
+            pos = min(max(edge_length - d, length), edge_length)
+            v = float(rng.uniform(*speed)) if isinstance(speed, tuple) else speed
+            if all(
+                p.movement.edges[0] != move.edges[0]
+                or p.lane != lane
+                or abs(p.pos - pos) >= spacing
+                for p in taken
+            ):
+                return Placement(vehicle, move, lane, pos, v)
+        raise RuntimeError(
+            f"could not place {vehicle} {spacing} m from the others after {MAX_PLACEMENT_DRAWS} "
+            "draws; lower traffic.min_spacing or widen traffic.spawn_distance"
+        )
+
+    def _cap_speeds(self, placed: list[Placement]) -> list[Placement]:
+        """Lower drawn SV speeds that SUMO's insertion checks would refuse.
+
+        Front to back on each lane, a speed is capped so that the SV can stop before the stop
+        line, and follow its leader, within one IDM headway of reaction plus braking at the
+        comfortable deceleration (the bounds SUMO checks at insertion, with a margin).
+        """
+        idm = self.scenario.traffic.idm
+        b, tau = idm.decel, idm.tau
+        capped: dict[str, Placement] = {}
+        by_lane: dict[tuple[str, int], list[Placement]] = {}
+        for p in placed:
+            by_lane.setdefault((p.movement.edges[0], p.lane), []).append(p)
+        for (edge, _), group in by_lane.items():
+            leader: Placement | None = None
+            for p in sorted(group, key=lambda q: -q.pos):
+                v = p.speed
+                if p.vehicle != EGO_ID:
+                    room = max(self._edge_length[edge] - p.pos - STOP_MARGIN, 0.0)
+                    v = min(v, b * (-tau + math.sqrt(tau * tau + 2.0 * room / b)))
+                    if leader is not None:
+                        gap = max(leader.pos - self._length(leader) - p.pos - idm.min_gap, 0.0)
+                        v_safe = -b * tau + math.sqrt(
+                            (b * tau) ** 2 + leader.speed**2 + 2 * b * gap
+                        )
+                        v = min(v, max(v_safe, 0.0))
+                capped[p.vehicle] = dataclasses.replace(p, speed=v)
+                leader = capped[p.vehicle]
+        return [capped[p.vehicle] for p in placed]
+
+    def _length(self, p: Placement) -> float:
+        return self.scenario.ego.length if p.vehicle == EGO_ID else self.scenario.traffic.length
+
+    def _add(self, p: Placement, type_id: str) -> None:
+        libsumo.vehicle.add(
+            p.vehicle,
+            p.movement.route_id,
+            typeID=type_id,
+            depart="now",
+            departLane=str(p.lane),
+            departPos=f"{p.pos:.6f}",
+            departSpeed=f"{p.speed:.6f}",
+        )
+
+    def reset(self, rng: np.random.Generator, n_sv: int, task: str) -> None:
+        """Start an episode: the EV on its arm with ``task``, and exactly ``n_sv`` SVs."""
+        try:
+            self._reset(rng, n_sv, task)
+        except libsumo.TraCIException as err:
+            raise SimulationError(f"SUMO failed during reset: {err}") from None
+
+    def _reset(self, rng: np.random.Generator, n_sv: int, task: str) -> None:
+        for vehicle in libsumo.vehicle.getIDList():
+            libsumo.vehicle.remove(vehicle)
+        for vehicle in libsumo.simulation.getPendingVehicles():
+            libsumo.vehicle.remove(vehicle)
+        ego_arm = self.scenario.network.ego_arm
+        ego_moves = [m for m in self._moves if m.origin == ego_arm and m.kind == task]
+        if not ego_moves:
+            raise ValueError(f"task {task!r}: no such movement from arm {ego_arm} on this network")
+        ego_cfg = self.scenario.ego
+        traffic = self.scenario.traffic
+        ego = self._draw_placement(
+            rng,
+            EGO_ID,
+            ego_moves,
+            ego_cfg.start_distance,
+            ego_cfg.target_speeds[ego_cfg.start_speed_index],
+            ego_cfg.length,
+            [],
+        )
+        sv_moves = [m for m in self._moves if m.origin != ego_arm]
+        placed = [ego]
+        pending: list[str] = [f"sv{i}" for i in range(n_sv)]
+        self._add(ego, EGO_TYPE)
+        for _ in range(MAX_INSERTION_ROUNDS):
+            for vehicle in pending:
+                p = self._draw_placement(
+                    rng,
+                    vehicle,
+                    sv_moves,
+                    traffic.spawn_distance,
+                    traffic.spawn_speed,
+                    traffic.length,
+                    placed,
+                )
+                placed.append(p)
+            placed = self._cap_speeds(placed)
+            for p in placed:
+                if p.vehicle in pending:
+                    self._add(p, SV_TYPE)
+            with _quiet_stderr():
+                libsumo.simulationStep()
+            failed = set(libsumo.simulation.getPendingVehicles())
+            self.insertion_retries += len(failed)
+            if EGO_ID in failed:
+                raise SimulationError("SUMO did not insert the EV at its drawn start")
+            if not failed:
+                break
+            # Drawn again, never dropped: SUMO found no safe insertion for these placements.
+            for vehicle in sorted(failed):
+                libsumo.vehicle.remove(vehicle)
+            placed = [p for p in placed if p.vehicle not in failed]
+            pending = sorted(failed)
+        else:
+            raise SimulationError(
+                f"SUMO would not insert {len(pending)} SVs after {MAX_INSERTION_ROUNDS} rounds"
+            )
+        self._svs = [f"sv{i}" for i in range(n_sv)]
+        self._placements = placed
+        self._ego_move = ego.movement
+        self._goal_pos = self._edge_length[ego.movement.edges[1]] - ego_cfg.goal_margin
+        libsumo.vehicle.setSpeedMode(EGO_ID, EGO_SPEED_MODE)
+        libsumo.vehicle.setLaneChangeMode(EGO_ID, EGO_LANE_CHANGE_MODE)
+        self._speed_index = ego_cfg.start_speed_index
+        libsumo.vehicle.setSpeed(EGO_ID, ego_cfg.target_speeds[self._speed_index])
+        self._t0 = libsumo.simulation.getTime()
+        self._ego_gone = False
+
+    # -- step -----------------------------------------------------------------------------
+
+    def step(self, action: int) -> StepEvents:
+        """Apply ``action`` (0 left, 1 keep, 2 right, 3 slower, 4 faster) for one period."""
+        try:
+            return self._step(action)
+        except libsumo.TraCIException as err:
+            raise SimulationError(f"SUMO failed during a step: {err}") from None
+
+    def _lane_change(self, direction: int) -> bool:
+        road = libsumo.vehicle.getRoadID(EGO_ID)
+        if road.startswith(":"):
+            return False  # inside the junction: no lane change
+        target = libsumo.vehicle.getLaneIndex(EGO_ID) + direction
+        assert self._ego_move is not None
+        if road == self._ego_move.edges[0]:
+            allowed = self._lanes_to[self._ego_move.edges]
+        else:
+            allowed = tuple(range(self._lane_count[road]))
+        if target not in allowed:
+            return False
+        libsumo.vehicle.changeLane(EGO_ID, target, self.scenario.episode.action_period)
+        return True
+
+    def _step(self, action: int) -> StepEvents:
+        ego_cfg = self.scenario.ego
+        lane_changed = False
+        if action == 0:
+            lane_changed = self._lane_change(+1)  # SUMO lane indices grow to the left
+        elif action == 2:
+            lane_changed = self._lane_change(-1)
+        elif action in (3, 4):
+            index = self._speed_index + (1 if action == 4 else -1)
+            index = min(max(index, 0), len(ego_cfg.target_speeds) - 1)
+            if index != self._speed_index:
+                self._speed_index = index
+                libsumo.vehicle.setSpeed(EGO_ID, ego_cfg.target_speeds[index])
+        assert self._ego_move is not None
+        exit_edge = self._ego_move.edges[1]
+        vehicle, simulation = libsumo.vehicle, libsumo.simulation
+        outcome = None
+        speed = 0.0  # stays 0 only if the EV has left the network
+        for _ in range(self.scenario.episode.steps_per_action):
+            libsumo.simulationStep()
+            if simulation.getCollidingVehiclesNumber() and EGO_ID in (
+                simulation.getCollidingVehiclesIDList()
+            ):
+                outcome = "collision"
+                break
+            if simulation.getArrivedNumber() and EGO_ID in simulation.getArrivedIDList():
+                outcome = "success"
+                self._ego_gone = True
+                break
+            if vehicle.getRoadID(EGO_ID) == exit_edge and (
+                vehicle.getLanePosition(EGO_ID) >= self._goal_pos
+            ):
+                outcome = "success"
+                break
+        if not self._ego_gone:
+            speed = vehicle.getSpeed(EGO_ID)
+        return StepEvents(
+            outcome=outcome,  # type: ignore[arg-type]
+            lane_changed=lane_changed,
+            ego_speed=speed,
+            elapsed=simulation.getTime() - self._t0,
+        )
+
+    # -- state ----------------------------------------------------------------------------
+
+    def _centre_states(self, ids: list[str], length: float) -> np.ndarray:
+        out = np.empty((len(ids), 4))
+        vehicle = libsumo.vehicle
+        for row, vid in enumerate(ids):
+            x, y = vehicle.getPosition(vid)
+            # SUMO: front bumper, degrees clockwise from north -> centre, radians from east.
+            psi = math.radians(90.0 - vehicle.getAngle(vid))
+            half = 0.5 * length
+            out[row] = (x - half * math.cos(psi), y - half * math.sin(psi),
+                        vehicle.getSpeed(vid), psi)  # fmt: skip
+        return out
+
+    def ego_state(self) -> np.ndarray:
+        """The EV's centre x, y [m], speed [m/s], heading psi [rad] in the world frame."""
+        if EGO_ID not in libsumo.vehicle.getIDList():
+            return self._last_ego
+        self._last_ego: np.ndarray = self._centre_states([EGO_ID], self.scenario.ego.length)[0]
+        return self._last_ego
+
+    def sv_states(self) -> np.ndarray:
+        """(n, 4) states of the SVs still in the simulation, in SV id order."""
+        present = set(libsumo.vehicle.getIDList())
+        self._svs = [v for v in self._svs if v in present]
+        return self._centre_states(self._svs, self.scenario.traffic.length)
+
+    @property
+    def placements(self) -> list[Placement]:
+        """Where this episode's vehicles started."""
+        return list(self._placements)
+
+    def lane_shapes(self) -> list[LaneShape]:
+        """Every lane's centre line (normal and junction-internal), for drawing."""
+        if self._lane_shapes is None:
+            self._lane_shapes = [
+                LaneShape(np.asarray(libsumo.lane.getShape(lane)), libsumo.lane.getWidth(lane))
+                for lane in libsumo.lane.getIDList()
+            ]
+        return self._lane_shapes
+
+    def vehicle_boxes(self) -> list[tuple[np.ndarray, float, float, bool]]:
+        """(centre x, y, speed, psi), length, width, is_ego of every vehicle, for drawing."""
+        boxes = []
+        if not self._ego_gone:
+            boxes.append((self.ego_state(), self.scenario.ego.length, self.scenario.ego.width,
+                          True))  # fmt: skip
+        t = self.scenario.traffic
+        boxes.extend((s, t.length, t.width, False) for s in self.sv_states())
+        return boxes
+
+    def close(self) -> None:
+        """End the simulation; safe to call more than once."""
+        global _owner
+        if self._closed:
+            return
+        self._closed = True
+        if _owner is self:
+            _owner = None
+        libsumo.close()

@@ -1,0 +1,166 @@
+"""The backend-neutral Gymnasium env: spaces, options, observation, reward, episode end.
+
+A backend owns the simulator; this class holds the MDP that is the same on every backend.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+from typing import Any, Protocol, SupportsFloat
+
+import gymnasium as gym
+import numpy as np
+
+from sumo_acl.envs.observation import N_COLS, N_ROWS, build_observation
+from sumo_acl.envs.reward import StepEvents, reward_terms
+from sumo_acl.scenario import MAX_SV, Scenario, load_scenario
+
+TASKS = ("left", "straight", "right")
+ACTIONS = ("lane_left", "keep", "lane_right", "slower", "faster")
+OPTION_KEYS = ("n_sv", "task")
+
+
+class Backend(Protocol):
+    """What the env needs of a simulator."""
+
+    def reset(self, rng: np.random.Generator, n_sv: int, task: str) -> None:
+        """Place the EV with ``task`` and exactly ``n_sv`` SVs."""
+
+    def step(self, action: int) -> StepEvents:
+        """Apply an action for one action period."""
+
+    def ego_state(self) -> np.ndarray:
+        """EV centre x, y, speed, psi."""
+
+    def sv_states(self) -> np.ndarray:
+        """(n, 4) SV centre x, y, speed, psi."""
+
+    def close(self) -> None:
+        """Release the simulator."""
+
+
+def resolve_scenario(scenario: Scenario | str | Path | None) -> Scenario:
+    """A Scenario from an object, a TOML path, or None for ``scenarios/paper.toml``."""
+    if isinstance(scenario, Scenario):
+        return scenario
+    return load_scenario(scenario)
+
+
+class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
+    """Shared part of the intersection envs; subclasses create the backend."""
+
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array", "human"], "render_fps": 1}
+
+    def __init__(
+        self, scenario: Scenario | str | Path | None = None, render_mode: str | None = None
+    ) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(
+                f"render_mode {render_mode!r}: allowed: None, "
+                + ", ".join(repr(m) for m in self.metadata["render_modes"])
+            )
+        self.scenario = resolve_scenario(scenario)
+        self.render_mode = render_mode
+        self.action_space = gym.spaces.Discrete(len(ACTIONS))
+        self.observation_space = gym.spaces.Box(
+            low=-np.inf, high=np.inf, shape=(N_ROWS, N_COLS), dtype=np.float32
+        )
+        self._backend: Backend | None = None
+        self._backend = self._make_backend()
+        self._n_sv = 0
+        self._task = TASKS[0]
+        self._done = True
+        self._return = 0.0
+
+    def _make_backend(self) -> Backend:
+        raise NotImplementedError
+
+    @property
+    def backend(self) -> Backend:
+        """The simulator backend (raises once the env is closed)."""
+        if self._backend is None:
+            raise RuntimeError("the env is closed")
+        return self._backend
+
+    def _parse_options(self, options: dict[str, Any] | None) -> tuple[int, str]:
+        options = dict(options or {})
+        unknown = sorted(set(options) - set(OPTION_KEYS))
+        if unknown:
+            raise ValueError(f"reset options {unknown}: unknown; allowed: {', '.join(OPTION_KEYS)}")
+        traffic = self.scenario.traffic
+        n_sv = options.get("n_sv")
+        if n_sv is None:
+            n_sv = int(self.np_random.integers(traffic.n_sv_min, traffic.n_sv_max + 1))
+        elif isinstance(n_sv, (bool, np.bool_)) or not isinstance(n_sv, (int, np.integer)):
+            raise ValueError(f"reset option n_sv = {n_sv!r}: must be an integer in 0..{MAX_SV}")
+        elif not 0 <= n_sv <= MAX_SV:
+            raise ValueError(f"reset option n_sv = {n_sv}: must be in 0..{MAX_SV}")
+        task = options.get("task")
+        if task is None:
+            task = TASKS[int(self.np_random.integers(len(TASKS)))]
+        elif task not in TASKS:
+            raise ValueError(f"reset option task = {task!r}: allowed: {', '.join(TASKS)}")
+        return int(n_sv), str(task)
+
+    def _observe(self) -> np.ndarray:
+        backend = self.backend
+        return build_observation(
+            backend.ego_state(), backend.sv_states(), self.scenario.observation
+        )
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Start an episode; ``options`` may set ``n_sv`` (0..6) and ``task``."""
+        super().reset(seed=seed)
+        self._n_sv, self._task = self._parse_options(options)
+        self.backend.reset(self.np_random, self._n_sv, self._task)
+        self._done = False
+        self._return = 0.0
+        obs = self._observe()
+        if self.render_mode == "human":
+            self.render()
+        return obs, {"n_sv": self._n_sv, "task": self._task}
+
+    def step(self, action: Any) -> tuple[np.ndarray, SupportsFloat, bool, bool, dict[str, Any]]:
+        """Apply one action for the action period."""
+        if self._done:
+            raise RuntimeError("step() called on a finished episode; call reset() first")
+        if isinstance(action, (bool, np.bool_)) or not self.action_space.contains(
+            np.int64(action) if isinstance(action, (int, np.integer)) else action
+        ):
+            raise ValueError(
+                f"action {action!r}: not in Discrete({len(ACTIONS)}); allowed: "
+                + ", ".join(f"{i} {name}" for i, name in enumerate(ACTIONS))
+            )
+        episode = self.scenario.episode
+        events = self.backend.step(int(action))
+        if events.outcome is None and events.elapsed >= episode.t_max - 1e-9:
+            events = dataclasses.replace(events, outcome="timeout")
+        terms = reward_terms(events, self._n_sv, episode.t_max, self.scenario.reward)
+        reward = float(sum(terms.values()))
+        self._return += reward
+        terminated = events.outcome in ("success", "collision", "offroad")
+        truncated = events.outcome == "timeout"
+        info: dict[str, Any] = {
+            "reward_terms": terms,
+            "time": events.elapsed,
+            "n_sv": self._n_sv,
+            "task": self._task,
+            "lane_changed": events.lane_changed,
+        }
+        if terminated or truncated:
+            self._done = True
+            info["outcome"] = events.outcome
+            info["episode_return"] = self._return
+        obs = self._observe()
+        if self.render_mode == "human":
+            self.render()
+        return obs, reward, terminated, truncated, info
+
+    def close(self) -> None:
+        """Release the simulator; safe to call more than once."""
+        if self._backend is not None:
+            self._backend.close()
+            self._backend = None

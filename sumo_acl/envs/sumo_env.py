@@ -1,0 +1,111 @@
+"""``sumo_acl/SumoIntersection-v0``: the intersection MDP on SUMO through libsumo."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from sumo_acl.envs.intersection import Backend, IntersectionEnv
+from sumo_acl.envs.render import TopDownRenderer
+from sumo_acl.scenario import Scenario
+
+
+class SumoIntersectionEnv(IntersectionEnv):
+    """An ego vehicle crossing a four-way unsignalized junction among 0-6 SUMO vehicles.
+
+    The paper's MDP (RD-ACPPO, section II-B) on SUMO. The junction network, traffic, reward
+    and timing come from a scenario file (default ``scenarios/paper.toml``). One libsumo
+    simulation per process: for parallel envs use subprocess vector envs.
+
+    ## Action Space
+    ``Discrete(5)``, the paper's order, each held for ``episode.action_period`` (1 s of
+    0.1 s SUMO steps by default):
+
+    | Num | Action      | SUMO command                                                        |
+    |-----|-------------|---------------------------------------------------------------------|
+    | 0   | lane left   | ``changeLane`` one lane left; a no-op inside the junction, with no  |
+    |     |             | lane there, or onto an approach lane that does not lead to the task |
+    | 1   | keep        | nothing: lane and target speed are kept                             |
+    | 2   | lane right  | as 0, to the right                                                  |
+    | 3   | decelerate  | target speed one rung down ``ego.target_speeds`` (0/4.5/9/13.5 m/s) |
+    | 4   | accelerate  | target speed one rung up                                            |
+
+    The EV ramps to its target speed at ``ego.accel`` / ``ego.decel`` (SUMO speed mode 6:
+    acceleration limits kept, safe-speed and right-of-way checks off, so it can collide).
+    SUMO lane change mode 0: no lane change of SUMO's own; requested ones are made
+    regardless of other vehicles.
+
+    ## Observation Space
+    ``Box(-inf, inf, (7, 6), float32)``. Row 0 the EV, rows 1-6 the SVs nearest the EV first,
+    zero rows for absent vehicles. World frame: origin at the junction centre, x east, y north,
+    psi counter-clockwise from east; positions of vehicle centres (SUMO's front-bumper positions
+    and clockwise-from-north angles are converted).
+
+    | Col | Observation | Unit / scale                          |
+    |-----|-------------|---------------------------------------|
+    | 0   | x           | m / ``observation.position_scale``    |
+    | 1   | y           | m / ``observation.position_scale``    |
+    | 2   | vx          | m/s / ``observation.velocity_scale``  |
+    | 3   | vy          | m/s / ``observation.velocity_scale``  |
+    | 4   | sin psi     | -                                     |
+    | 5   | cos psi     | -                                     |
+
+    ## Rewards
+    r = r_S + r_C + r_TO + r_OfR + r_LC + r_l (paper Eq. 8-9), each term in
+    ``info["reward_terms"]`` every step: success ``alpha1 f(t_c) N_sv^2 + alpha2`` with
+    f(t_c) = 1 - t_c/t_max by default (``reward.efficiency``); collision
+    ``alpha3 v_EV N_sv^2 + alpha4``; constants for time-out, off-road and each accepted lane
+    change; ``living`` for every step that does not end in a collision.
+
+    ## Starting State
+    The EV on the ``network.ego_arm`` approach (south), heading north, its front bumper
+    ``ego.start_distance`` m before the stop line, on a lane that serves its task (left,
+    straight or right: ``options["task"]`` or drawn), at the start rung of the speed ladder.
+    Exactly ``n_sv`` SVs (``options["n_sv"]`` in 0..6, or drawn from
+    ``traffic.n_sv_min..n_sv_max``) on the other arms' approaches at drawn lanes, positions,
+    speeds and legal movements, at least ``traffic.min_spacing`` apart on a lane; a placement
+    SUMO refuses to insert is drawn again, never dropped. SVs use SUMO's IDM and SUMO's
+    junction right-of-way model, so they react to the EV. All draws come from the reset seed;
+    SUMO itself draws nothing (no driver imperfection, no speed deviation).
+
+    ## Episode End
+    Terminated on ``"success"`` (the EV within ``ego.goal_margin`` m of the end of its exit
+    arm) or ``"collision"`` (any contact involving the EV, inside the junction included,
+    detected in the SUMO step it happens). Truncated on ``"timeout"`` at ``episode.t_max``.
+    ``info["outcome"]`` names it on the final step. ``"offroad"`` cannot happen on SUMO:
+    vehicles are always on a lane.
+
+    ## Arguments
+    ``gymnasium.make("sumo_acl/SumoIntersection-v0", scenario=None, render_mode=None)``:
+    ``scenario`` a :class:`~sumo_acl.scenario.Scenario` or a TOML path (default
+    ``scenarios/paper.toml``); ``render_mode`` ``"rgb_array"`` (headless top-down frames) or
+    ``"human"`` (sumo-gui; needs a display).
+
+    ## Version History
+    * v0: initial version.
+    """
+
+    def __init__(
+        self, scenario: Scenario | str | Path | None = None, render_mode: str | None = None
+    ) -> None:
+        self._renderer: TopDownRenderer | None = None
+        super().__init__(scenario, render_mode)
+
+    def _make_backend(self) -> Backend:
+        from sumo_acl.backends.sumo import SumoBackend  # libsumo is imported only here
+
+        return SumoBackend(self.scenario, gui=self.render_mode == "human")
+
+    def render(self) -> np.ndarray | None:
+        """An RGB top-down frame in ``rgb_array`` mode; sumo-gui draws itself in ``human``."""
+        if self.render_mode != "rgb_array":
+            return None
+        from sumo_acl.backends.sumo import SumoBackend
+
+        backend = self.backend
+        assert isinstance(backend, SumoBackend)
+        if self._renderer is None:
+            self._renderer = TopDownRenderer(backend.spec.arm_length)
+            self._renderer.set_lanes([(s.points, s.width) for s in backend.lane_shapes()])
+        return self._renderer.draw(backend.vehicle_boxes())
