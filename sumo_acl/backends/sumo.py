@@ -65,8 +65,10 @@ _owner: SumoBackend | None = None
 
 @contextlib.contextmanager
 def _quiet_stderr() -> Iterator[None]:
-    """Silence SUMO's C++ stderr: a refused insertion prints an "Error" line, yet is expected
-    (the placement is drawn again) and real failures still raise TraCIException.
+    """Silence SUMO's C++ stderr for the insertion step.
+
+    A refused insertion prints an "Error" line, yet is expected (the placement is drawn
+    again); real failures still raise TraCIException.
     """
     sys.stderr.flush()
     saved = os.dup(2)
@@ -335,14 +337,16 @@ class SumoBackend:
                     self._add(p, SV_TYPE)
             with _quiet_stderr():
                 libsumo.simulationStep()
-            failed = set(libsumo.simulation.getPendingVehicles())
+            # A refused vehicle is either still pending or, when its depart speed cannot be
+            # met, discarded by SUMO: both count as not inserted.
+            failed = {p.vehicle for p in placed} - set(libsumo.vehicle.getIDList())
             self.insertion_retries += len(failed)
             if EGO_ID in failed:
                 raise SimulationError("SUMO did not insert the EV at its drawn start")
             if not failed:
                 break
-            # Drawn again, never dropped: SUMO found no safe insertion for these placements.
-            for vehicle in sorted(failed):
+            # Drawn again, never dropped.
+            for vehicle in libsumo.simulation.getPendingVehicles():
                 libsumo.vehicle.remove(vehicle)
             placed = [p for p in placed if p.vehicle not in failed]
             pending = sorted(failed)

@@ -7,13 +7,14 @@ from __future__ import annotations
 
 import dataclasses
 from pathlib import Path
-from typing import Any, Protocol, SupportsFloat
+from typing import Any, ClassVar, Protocol, SupportsFloat
 
 import gymnasium as gym
 import numpy as np
 
 from sumo_acl.envs.observation import N_COLS, N_ROWS, build_observation
 from sumo_acl.envs.reward import StepEvents, reward_terms
+from sumo_acl.netgen import JunctionSpec, load_spec, network_files
 from sumo_acl.scenario import MAX_SV, Scenario, load_scenario
 
 TASKS = ("left", "straight", "right")
@@ -40,6 +41,22 @@ class Backend(Protocol):
         """Release the simulator."""
 
 
+def observation_space(scenario: Scenario, junction: JunctionSpec) -> gym.spaces.Box:
+    """Bounds of the observation: the network's extent and the fastest vehicle, scaled."""
+    extent = junction.arm_length + junction.lanes * junction.lane_width
+    fastest = max(
+        junction.speed_limit, scenario.traffic.spawn_speed[1], max(scenario.ego.target_speeds)
+    )
+    row = np.array(
+        [extent / scenario.observation.position_scale] * 2
+        + [fastest / scenario.observation.velocity_scale] * 2
+        + [1.0, 1.0],
+        dtype=np.float32,
+    )
+    high = np.tile(row, (N_ROWS, 1))
+    return gym.spaces.Box(low=-high, high=high, dtype=np.float32)
+
+
 def resolve_scenario(scenario: Scenario | str | Path | None) -> Scenario:
     """A Scenario from an object, a TOML path, or None for ``scenarios/paper.toml``."""
     if isinstance(scenario, Scenario):
@@ -50,7 +67,7 @@ def resolve_scenario(scenario: Scenario | str | Path | None) -> Scenario:
 class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
     """Shared part of the intersection envs; subclasses create the backend."""
 
-    metadata: dict[str, Any] = {"render_modes": ["rgb_array", "human"], "render_fps": 1}
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array", "human"], "render_fps": 1}
 
     def __init__(
         self, scenario: Scenario | str | Path | None = None, render_mode: str | None = None
@@ -63,9 +80,8 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         self.scenario = resolve_scenario(scenario)
         self.render_mode = render_mode
         self.action_space = gym.spaces.Discrete(len(ACTIONS))
-        self.observation_space = gym.spaces.Box(
-            low=-np.inf, high=np.inf, shape=(N_ROWS, N_COLS), dtype=np.float32
-        )
+        self.junction = load_spec(network_files(self.scenario.network.dir).spec)
+        self.observation_space = observation_space(self.scenario, self.junction)
         self._backend: Backend | None = None
         self._backend = self._make_backend()
         self._n_sv = 0
