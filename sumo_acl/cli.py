@@ -11,6 +11,8 @@ from pathlib import Path
 from sumo_acl.typedconfig import ConfigError, load
 
 EXIT_USAGE = 2
+#: The demo's scripted EV slows down when an SV is closer than this, m.
+DEMO_SAFETY_GAP_M = 12.0
 
 
 class UsageError(Exception):
@@ -39,6 +41,52 @@ def _network_generate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _demo(args: argparse.Namespace) -> int:
+    import gymnasium as gym
+    import numpy as np
+
+    from sumo_acl.envs import SUMO_ENV_ID
+    from sumo_acl.envs.intersection import ACTIONS
+    from sumo_acl.netgen import JunctionSpec, generate
+    from sumo_acl.scenario import load_scenario
+
+    files = generate(JunctionSpec(), args.out / "network")
+    print(f"generated the default junction network in {files.folder}")
+    scenario = load_scenario(args.scenario)
+    scenario = dataclasses.replace(
+        scenario, network=dataclasses.replace(scenario.network, dir=str(files.folder.resolve()))
+    )
+    env = gym.make(SUMO_ENV_ID, scenario=scenario)
+    try:
+        options: dict[str, object] = {"n_sv": args.n_sv}
+        if args.task:
+            options["task"] = args.task
+        obs, info = env.reset(seed=args.seed, options=options)
+        pos, vel = scenario.observation.position_scale, scenario.observation.velocity_scale
+        print(f"episode: seed {args.seed}, task {info['task']}, {info['n_sv']} SVs; "
+              "policy: keep the lane and speed, slow down when an SV is within 12 m")  # fmt: skip
+        print(f"{'t/s':>5} {'action':>10} {'x/m':>7} {'y/m':>7} {'v/(m/s)':>8} "
+              f"{'nearest SV/m':>12} {'reward':>7}")  # fmt: skip
+        total = 0.0
+        while True:
+            gaps = np.hypot(*(obs[1:, :2] - obs[0, :2]).T) * pos
+            present = np.abs(obs[1:]).sum(axis=1) > 0
+            nearest = float(gaps[present].min()) if present.any() else float("inf")
+            action = 3 if nearest < DEMO_SAFETY_GAP_M else 1
+            obs, reward, terminated, truncated, info = env.step(action)
+            total += float(reward)
+            speed = float(np.hypot(obs[0, 2], obs[0, 3]) * vel)
+            x, y = obs[0, 0] * pos, obs[0, 1] * pos
+            print(f"{info['time']:5.1f} {ACTIONS[action]:>10} {x:7.1f} {y:7.1f} {speed:8.1f} "
+                  f"{nearest:12.1f} {float(reward):7.2f}")  # fmt: skip
+            if terminated or truncated:
+                break
+        print(f"outcome: {info['outcome']} after {info['time']:.1f} s, return {total:.2f}")
+    finally:
+        env.close()
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``sumo-acl``."""
     parser = argparse.ArgumentParser(
@@ -59,6 +107,17 @@ def build_parser() -> argparse.ArgumentParser:
     gen.add_argument("--junction-type", help="SUMO node type, e.g. right_before_left, priority")
     gen.add_argument("--out", type=Path, required=True, help="output folder")
     gen.set_defaults(func=_network_generate)
+
+    demo = sub.add_parser(
+        "demo", help="generate the default network and drive one SUMO episode headless"
+    )
+    demo.add_argument("--scenario", type=Path, help="scenario TOML (default scenarios/paper.toml)")
+    demo.add_argument("--seed", type=int, default=0, help="episode seed")
+    demo.add_argument("--n-sv", type=int, default=3, choices=range(7), metavar="{0..6}",
+                      help="surrounding vehicles")  # fmt: skip
+    demo.add_argument("--task", choices=["left", "straight", "right"], help="EV task (drawn)")
+    demo.add_argument("--out", type=Path, default=Path("runs/demo"), help="output folder")
+    demo.set_defaults(func=_demo)
     return parser
 
 
@@ -69,7 +128,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     func: Callable[[argparse.Namespace], int] = args.func
     try:
         return func(args)
-    except (ConfigError, FileNotFoundError, UsageError, RuntimeError) as err:
+    except (ConfigError, FileNotFoundError, UsageError, ValueError, RuntimeError) as err:
         # RuntimeError covers SumoNotFoundError and NetworkBuildError: input or install problems
         # with a message that says what to do.
         print(f"sumo-acl: error: {err}", file=sys.stderr)

@@ -126,7 +126,7 @@ def test_nearest_sv_first(env: gym.Env) -> None:
 @pytest.mark.parametrize("task", ["left", "straight", "right"])
 def test_alone_the_ev_completes_each_task(env: gym.Env, task: str) -> None:
     steps = run_episode(env, lambda obs: KEEP, seed=11, options={"n_sv": 0, "task": task})
-    obs, reward, terminated, truncated, info = steps[-1]
+    obs, _reward, terminated, truncated, info = steps[-1]
     assert info["outcome"] == "success" and terminated and not truncated
     exit_xy = {"left": (-1, 0), "straight": (0, 1), "right": (1, 0)}[task]
     # It ends on the matching exit arm, heading out along it.
@@ -184,7 +184,7 @@ def test_reset_frame(env: gym.Env) -> None:
 
 def test_timeout_at_t_max(env: gym.Env) -> None:
     steps = run_episode(env, lambda obs: SLOWER, seed=2, options={"n_sv": 0, "task": "left"})
-    obs, reward, terminated, truncated, info = steps[-1]
+    obs, _reward, terminated, truncated, info = steps[-1]
     s = env.unwrapped.scenario
     assert info["outcome"] == "timeout" and truncated and not terminated
     assert len(steps) == s.episode.max_actions
@@ -206,7 +206,7 @@ def test_lane_changes_follow_the_route(env: gym.Env) -> None:
 
     env.reset(seed=0, options={"n_sv": 0, "task": "left"})
     assert libsumo.vehicle.getLaneIndex("ego") == 1  # only the left lane turns left
-    _, r, _, _, info = env.step(RIGHT)
+    _, _r, _, _, info = env.step(RIGHT)
     assert not info["lane_changed"] and info["reward_terms"]["lane_change"] == 0.0
     assert libsumo.vehicle.getLaneIndex("ego") == 1
     for seed in range(20):

@@ -277,7 +277,7 @@ class SumoBackend:
     def _length(self, p: Placement) -> float:
         return self.scenario.ego.length if p.vehicle == EGO_ID else self.scenario.traffic.length
 
-    def _add(self, p: Placement, type_id: str) -> None:
+    def _add(self, p: Placement, type_id: str, arrival_pos: str = "max") -> None:
         libsumo.vehicle.add(
             p.vehicle,
             p.movement.route_id,
@@ -286,6 +286,7 @@ class SumoBackend:
             departLane=str(p.lane),
             departPos=f"{p.pos:.6f}",
             departSpeed=f"{p.speed:.6f}",
+            arrivalPos=arrival_pos,
         )
 
     def reset(self, rng: np.random.Generator, n_sv: int, task: str) -> None:
@@ -318,7 +319,9 @@ class SumoBackend:
         sv_moves = [m for m in self._moves if m.origin != ego_arm]
         placed = [ego]
         pending: list[str] = [f"sv{i}" for i in range(n_sv)]
-        self._add(ego, EGO_TYPE)
+        # SUMO itself ends the EV's trip at the goal: arrival is then one cheap check a step.
+        self._goal_pos = self._edge_length[ego.movement.edges[1]] - ego_cfg.goal_margin
+        self._add(ego, EGO_TYPE, arrival_pos=f"{self._goal_pos:.6f}")
         for _ in range(MAX_INSERTION_ROUNDS):
             for vehicle in pending:
                 p = self._draw_placement(
@@ -357,7 +360,6 @@ class SumoBackend:
         self._svs = [f"sv{i}" for i in range(n_sv)]
         self._placements = placed
         self._ego_move = ego.movement
-        self._goal_pos = self._edge_length[ego.movement.edges[1]] - ego_cfg.goal_margin
         libsumo.vehicle.setSpeedMode(EGO_ID, EGO_SPEED_MODE)
         libsumo.vehicle.setLaneChangeMode(EGO_ID, EGO_LANE_CHANGE_MODE)
         self._speed_index = ego_cfg.start_speed_index
@@ -402,8 +404,6 @@ class SumoBackend:
             if index != self._speed_index:
                 self._speed_index = index
                 libsumo.vehicle.setSpeed(EGO_ID, ego_cfg.target_speeds[index])
-        assert self._ego_move is not None
-        exit_edge = self._ego_move.edges[1]
         vehicle, simulation = libsumo.vehicle, libsumo.simulation
         outcome = None
         speed = 0.0  # stays 0 only if the EV has left the network
@@ -417,11 +417,6 @@ class SumoBackend:
             if simulation.getArrivedNumber() and EGO_ID in simulation.getArrivedIDList():
                 outcome = "success"
                 self._ego_gone = True
-                break
-            if vehicle.getRoadID(EGO_ID) == exit_edge and (
-                vehicle.getLanePosition(EGO_ID) >= self._goal_pos
-            ):
-                outcome = "success"
                 break
         if not self._ego_gone:
             speed = vehicle.getSpeed(EGO_ID)

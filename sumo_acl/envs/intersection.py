@@ -12,7 +12,7 @@ from typing import Any, ClassVar, Protocol, SupportsFloat
 import gymnasium as gym
 import numpy as np
 
-from sumo_acl.envs.observation import N_COLS, N_ROWS, build_observation
+from sumo_acl.envs.observation import N_ROWS, build_observation
 from sumo_acl.envs.reward import StepEvents, reward_terms
 from sumo_acl.netgen import JunctionSpec, load_spec, network_files
 from sumo_acl.scenario import MAX_SV, Scenario, load_scenario
