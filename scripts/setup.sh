@@ -7,4 +7,12 @@ python3 -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
 .venv/bin/python -m pip install -q torch==2.13.0
 .venv/bin/python -m pip install -q -e '.[dev]'
+# Xvfb gives the test of render_mode="human" (sumo-gui) a virtual display.
+if ! command -v Xvfb >/dev/null; then
+  if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+    apt-get update -qq && apt-get install -y -qq xvfb >/dev/null
+  else
+    echo "note: install Xvfb (Debian: apt-get install xvfb) for the sumo-gui test" >&2
+  fi
+fi
 echo "sumo-acl installed in .venv"

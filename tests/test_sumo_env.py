@@ -280,3 +280,34 @@ def test_scenario_path_and_object(repo) -> None:  # type: ignore[no-untyped-def]
     env.close()
     with pytest.raises(FileNotFoundError):
         gym.make(ENV_ID, scenario=repo / "scenarios" / "missing.toml")
+
+
+@pytest.fixture
+def virtual_display(monkeypatch: pytest.MonkeyPatch) -> Iterator[str]:
+    import shutil
+    import time
+
+    xvfb = shutil.which("Xvfb")
+    if xvfb is None:
+        pytest.fail("Xvfb is needed for this test; .ci/run installs it (apt-get install xvfb)")
+    display = ":87"
+    proc = subprocess.Popen([xvfb, display, "-nolisten", "tcp"], stderr=subprocess.DEVNULL)
+    time.sleep(1.0)
+    monkeypatch.setenv("DISPLAY", display)
+    yield display
+    proc.terminate()
+    proc.wait(timeout=10)
+
+
+def test_human_render_opens_sumo_gui(virtual_display: str) -> None:
+    import libsumo
+
+    env = gym.make(ENV_ID, render_mode="human")
+    try:
+        env.reset(seed=0, options={"n_sv": 2})
+        assert libsumo.gui.getIDList() == ("View #0",)  # a real sumo-gui view
+        _, _, _, _, info = env.step(KEEP)
+        assert info["time"] == pytest.approx(1.0)
+        assert env.render() is None  # sumo-gui draws itself
+    finally:
+        env.close()

@@ -107,8 +107,9 @@ class LaneShape:
 
 
 def _sumo_command(scenario: Scenario, sumocfg: Path, gui: bool) -> list[str]:
-    return [
-        str(binary("sumo-gui" if gui else "sumo")),
+    # sumo-gui would otherwise wait for the user to press "play" before the first step.
+    gui_args = ["--start", "true", "--quit-on-end", "true"] if gui else []
+    return [str(binary("sumo-gui" if gui else "sumo")), *gui_args,
         "-c", str(sumocfg),
         "--step-length", repr(scenario.episode.step_length),
         # Contact only (not a violated minGap) counts, also inside the junction; the env ends the
