@@ -444,9 +444,8 @@ class SumoBackend:
 
     def ego_state(self) -> np.ndarray:
         """The EV's centre x, y [m], speed [m/s], heading psi [rad] in the world frame."""
-        if EGO_ID not in libsumo.vehicle.getIDList():
-            return self._last_ego
-        self._last_ego: np.ndarray = self._centre_states([EGO_ID], self.scenario.ego.length)[0]
+        if not self._ego_gone:  # after arrival SUMO has removed it: report its last state
+            self._last_ego = self._centre_states([EGO_ID], self.scenario.ego.length)[0]
         return self._last_ego
 
     def sv_states(self) -> np.ndarray:

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import dataclasses
 from pathlib import Path
-from typing import Any, ClassVar, Protocol, SupportsFloat
+from typing import Any, Protocol, SupportsFloat
 
 import gymnasium as gym
 import numpy as np
@@ -67,7 +67,8 @@ def resolve_scenario(scenario: Scenario | str | Path | None) -> Scenario:
 class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
     """Shared part of the intersection envs; subclasses create the backend."""
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array", "human"], "render_fps": 1}
+    # Gymnasium declares metadata an instance variable, hence no ClassVar.
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array", "human"], "render_fps": 1}  # noqa: RUF012
 
     def __init__(
         self, scenario: Scenario | str | Path | None = None, render_mode: str | None = None
