@@ -1,0 +1,44 @@
+"""Curricula over the number of SVs: the paper's bandit and its baselines."""
+
+from __future__ import annotations
+
+from sumo_acl.curriculum.bandit import BanditCurriculum, initial_weights, mixed_softmax
+from sumo_acl.curriculum.base import N_ARMS, Curriculum
+from sumo_acl.curriculum.schedules import FixedCurriculum, ManualCurriculum, RandomCurriculum
+from sumo_acl.scenario.schema import CurriculumSettings
+
+METHODS = ("rd-acppo-exp", "rd-acppo-equal", "random-cppo", "manual-cppo", "fixed-ppo")
+
+__all__ = [
+    "METHODS",
+    "N_ARMS",
+    "BanditCurriculum",
+    "Curriculum",
+    "FixedCurriculum",
+    "ManualCurriculum",
+    "RandomCurriculum",
+    "initial_weights",
+    "make_curriculum",
+    "mixed_softmax",
+]
+
+
+def make_curriculum(method: str, settings: CurriculumSettings, seed: int) -> Curriculum:
+    """The curriculum of a training method, from the scenario's curriculum settings."""
+    if method in ("rd-acppo-exp", "rd-acppo-equal"):
+        return BanditCurriculum(
+            seed,
+            init="exp" if method == "rd-acppo-exp" else "equal",
+            eta=settings.eta,
+            n_mab=settings.n_mab,
+            alpha=settings.alpha,
+            k0=settings.k0,
+            k1=settings.k1,
+        )
+    if method == "random-cppo":
+        return RandomCurriculum(seed)
+    if method == "manual-cppo":
+        return ManualCurriculum(seed, settings.manual_schedule)
+    if method == "fixed-ppo":
+        return FixedCurriculum(seed, settings.fixed_n_sv)
+    raise ValueError(f"method {method!r}: allowed: {', '.join(METHODS)}")

@@ -1,0 +1,99 @@
+"""The paper's reward-driven bandit (RD-ACPPO section III-B, Eq. 2-6)."""
+
+from __future__ import annotations
+
+from typing import Any, Literal
+
+import numpy as np
+
+from sumo_acl.curriculum.base import N_ARMS, Curriculum
+
+InitialWeights = Literal["exp", "equal"]
+
+
+def initial_weights(kind: InitialWeights) -> np.ndarray:
+    """Paper Eq. (10)-(11): w_i(0) = e^{-2i} ("exp") or 1 ("equal")."""
+    if kind == "exp":
+        return np.exp(-2.0 * np.arange(N_ARMS))
+    if kind == "equal":
+        return np.ones(N_ARMS)
+    raise ValueError(f"initial weights {kind!r}: allowed: 'exp', 'equal'")
+
+
+def mixed_softmax(weights: np.ndarray, eta: float) -> np.ndarray:
+    """Eq. (2): p_i = (1 - eta) e^{w_i} / sum_j e^{w_j} + eta / K."""
+    z = np.exp(weights - weights.max())  # shifted for overflow safety; softmax is unchanged
+    return (1.0 - eta) * z / z.sum() + eta / len(weights)
+
+
+class BanditCurriculum(Curriculum):
+    """Exponential-weight bandit with epsilon mixing, rescaled rewards and a target bandit.
+
+    The sampling bandit's weights ``w`` give the distribution (Eq. 2). After an episode on
+    arm i with return r, r is rescaled over the history of returns (Eq. 4),
+    r_norm = 2 (r - k0 R_min) / (k1 R_max - k0 R_min) - 1, divided by p_i (the probability
+    it was sampled with), and the *target* bandit's weight grows by alpha * r_hat (Eq. 5).
+    Every ``n_mab`` episodes the sampling bandit copies the target's weights (Eq. 6).
+    Before the history spans two distinct returns, r_norm is 0.
+    """
+
+    def __init__(
+        self,
+        seed: int | None,
+        *,
+        init: InitialWeights = "exp",
+        eta: float = 0.2,
+        n_mab: int = 1000,
+        alpha: float = 0.002,
+        k0: float = 1.0,
+        k1: float = 1.0,
+    ) -> None:
+        super().__init__(seed)
+        if not 0.0 <= eta <= 1.0:
+            raise ValueError(f"eta = {eta}: must be in [0, 1]")
+        if n_mab < 1:
+            raise ValueError(f"n_mab = {n_mab}: must be >= 1")
+        self.eta, self.n_mab, self.alpha, self.k0, self.k1 = eta, n_mab, alpha, k0, k1
+        self.weights = initial_weights(init)
+        self.target_weights = self.weights.copy()
+        self.r_min = np.inf
+        self.r_max = -np.inf
+        self.last_rescaled = 0.0
+        """r_hat of the latest update, for logging."""
+
+    def probabilities(self) -> np.ndarray:
+        """Eq. (2) over the sampling bandit's weights."""
+        return mixed_softmax(self.weights, self.eta)
+
+    def rescale(self, episode_return: float) -> float:
+        """Eq. (4): r_norm in [-1, 1] over the return history (which must include it)."""
+        denominator = self.k1 * self.r_max - self.k0 * self.r_min
+        if not np.isfinite(denominator) or denominator == 0.0:
+            return 0.0
+        return 2.0 * (episode_return - self.k0 * self.r_min) / denominator - 1.0
+
+    def _update(self, arm: int, episode_return: float) -> None:
+        p = self.probabilities()[arm]
+        self.r_min = min(self.r_min, episode_return)
+        self.r_max = max(self.r_max, episode_return)
+        self.last_rescaled = self.rescale(episode_return) / p
+        self.target_weights[arm] += self.alpha * self.last_rescaled
+        if (self.episodes + 1) % self.n_mab == 0:
+            self.weights = self.target_weights.copy()
+
+    def state_dict(self) -> dict[str, Any]:
+        """Weights of both bandits, the return history's range, and the base state."""
+        return {
+            **super().state_dict(),
+            "weights": self.weights.tolist(),
+            "target_weights": self.target_weights.tolist(),
+            "r_min": self.r_min,
+            "r_max": self.r_max,
+        }
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Restore a :meth:`state_dict`."""
+        super().load_state_dict(state)
+        self.weights = np.asarray(state["weights"], dtype=float)
+        self.target_weights = np.asarray(state["target_weights"], dtype=float)
+        self.r_min, self.r_max = float(state["r_min"]), float(state["r_max"])

@@ -1,0 +1,136 @@
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from sumo_acl.curriculum import (
+    METHODS,
+    N_ARMS,
+    BanditCurriculum,
+    FixedCurriculum,
+    ManualCurriculum,
+    RandomCurriculum,
+    make_curriculum,
+)
+from sumo_acl.scenario.schema import CurriculumSettings
+
+
+def softmax(w: list[float]) -> list[float]:
+    e = [math.exp(x) for x in w]
+    return [x / sum(e) for x in e]
+
+
+def test_exp_initialisation_is_softmax_of_exp_minus_2i_mixed_with_eta() -> None:
+    b = BanditCurriculum(0, init="exp", eta=0.2)
+    expected = [0.8 * p + 0.2 / 7 for p in softmax([math.exp(-2 * i) for i in range(7)])]
+    np.testing.assert_allclose(b.probabilities(), expected, rtol=1e-12)
+    np.testing.assert_allclose(BanditCurriculum(0, init="equal").probabilities(), 1 / 7)
+
+
+def test_bandit_against_hand_computed_steps() -> None:
+    b = BanditCurriculum(0, init="equal", eta=0.2, n_mab=3, alpha=0.1, k0=1.0, k1=1.0)
+    p = 1 / 7  # equal weights: every arm 1/7
+    # Episode 1: arm 2, return 5. History {5}: R_max = R_min, no spread yet -> r_norm 0.
+    b.update(2, 5.0)
+    assert b.last_rescaled == 0.0
+    np.testing.assert_allclose(b.target_weights, np.ones(7))
+    # Episode 2: arm 4, return -5. R_min -5, R_max 5: r_norm = 2(-5+5)/(5+5) - 1 = -1.
+    b.update(4, -5.0)
+    assert b.last_rescaled == pytest.approx(-1 / p)
+    assert b.target_weights[4] == pytest.approx(1 - 0.1 * 7)
+    np.testing.assert_allclose(b.weights, np.ones(7))  # not synced between
+    np.testing.assert_allclose(b.probabilities(), 1 / 7)
+    # Episode 3: arm 4, return 0: r_norm = 2(0+5)/10 - 1 = 0; then the sync (3 = n_mab).
+    b.update(4, 0.0)
+    assert b.last_rescaled == pytest.approx(0.0)
+    np.testing.assert_allclose(b.weights, b.target_weights)
+    w = [1.0] * 7
+    w[4] = 1 - 0.7
+    np.testing.assert_allclose(b.probabilities(), [0.8 * q + 0.2 / 7 for q in softmax(w)])
+    # Episode 4: arm 0, return 5 (= R_max): r_norm = 1, p_0 from the synced weights.
+    p0 = b.probabilities()[0]
+    b.update(0, 5.0)
+    assert b.last_rescaled == pytest.approx(1 / p0)
+    assert b.target_weights[0] == pytest.approx(1 + 0.1 / p0)
+    assert b.weights[0] == 1.0  # not synced until episode 6
+
+
+def test_k0_k1_rescaling() -> None:
+    b = BanditCurriculum(0, k0=0.5, k1=2.0)
+    b.r_min, b.r_max = -4.0, 6.0
+    # 2 (r - k0 Rmin) / (k1 Rmax - k0 Rmin) - 1 = 2 (1 + 2) / (12 + 2) - 1
+    assert b.rescale(1.0) == pytest.approx(6 / 14 - 1)
+
+
+def test_target_syncs_exactly_every_n_mab() -> None:
+    b = BanditCurriculum(1, init="equal", n_mab=5, alpha=0.05)
+    rng = np.random.default_rng(0)
+    synced_at = []
+    for episode in range(1, 21):
+        before = b.weights.copy()
+        b.update(int(rng.integers(7)), float(rng.normal()))
+        if not np.array_equal(before, b.weights):
+            synced_at.append(episode)
+    assert synced_at == [5, 10, 15, 20]
+
+
+def test_probability_moves_to_an_arm_whose_reward_rises() -> None:
+    b = BanditCurriculum(3, init="exp", eta=0.2, n_mab=200, alpha=0.002)
+    rng = np.random.default_rng(4)
+    for episode in range(6000):
+        arm = b.sample()
+        # Arm 5 starts as the worst and becomes the best at episode 1500. Weights sum all
+        # rescaled rewards since the start, so the rise must outweigh the bad early history.
+        mean = (2.0 if episode >= 1500 else -2.0) if arm == 5 else -0.5 * arm / 6
+        b.update(arm, mean + 0.3 * float(rng.normal()))
+        if episode == 1499:
+            early = b.probabilities()
+    late = b.probabilities()
+    assert early[5] < 1 / 7
+    assert late.argmax() == 5 and late[5] > 0.5
+    assert late.min() >= 0.2 / 7 - 1e-12  # eta keeps every arm alive
+
+
+def test_baselines() -> None:
+    f = FixedCurriculum(0, 6)
+    assert {f.sample() for _ in range(50)} == {6}
+    m = ManualCurriculum(0, ((0, 0), (3, 2), (5, 6)))
+    seen = []
+    for _ in range(7):
+        seen.append(m.sample())
+        m.update(seen[-1], 0.0)
+    assert seen == [0, 0, 0, 2, 2, 6, 6]
+    r = RandomCurriculum(0)
+    counts = np.bincount([r.sample() for _ in range(7000)], minlength=7)
+    assert counts.min() > 850 and counts.max() < 1150
+    with pytest.raises(ValueError, match="start at 0"):
+        ManualCurriculum(0, ((1, 0),))
+    with pytest.raises(ValueError, match="explicit integer seed"):
+        RandomCurriculum(None)
+    with pytest.raises(ValueError, match="arm 7"):
+        r.update(7, 0.0)
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_state_round_trip_continues_identically(method: str) -> None:
+    settings = CurriculumSettings(n_mab=7)
+    a = make_curriculum(method, settings, seed=11)
+    for i in range(20):
+        a.update(a.sample(), float(i % 5))
+    b = make_curriculum(method, settings, seed=99)
+    b.load_state_dict(a.state_dict())
+    run_a, run_b = [], []
+    for c, out in ((a, run_a), (b, run_b)):
+        for i in range(30):
+            arm = c.sample()
+            c.update(arm, float((i * 7) % 3))
+            out.append((arm, c.probabilities().tolist()))
+    assert run_a == run_b
+    assert len(a.probabilities()) == N_ARMS
+
+
+def test_make_curriculum_unknown_method() -> None:
+    with pytest.raises(ValueError, match="allowed: rd-acppo-exp"):
+        make_curriculum("ppo++", CurriculumSettings(), 0)
