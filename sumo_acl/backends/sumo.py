@@ -38,7 +38,7 @@ import libsumo
 import numpy as np
 
 from sumo_acl.envs.reward import StepEvents
-from sumo_acl.netgen import JunctionSpec, Movement, load_spec, movements, network_files
+from sumo_acl.netgen import JunctionSpec, Movement, movements, network_files
 from sumo_acl.netgen.spec import in_edge, out_edge
 from sumo_acl.scenario.schema import Scenario
 from sumo_acl.sumo_home import binary
@@ -130,7 +130,7 @@ def _sumo_command(scenario: Scenario, sumocfg: Path, gui: bool) -> list[str]:
 class SumoBackend:
     """One libsumo simulation of a junction network, driven one action period at a time."""
 
-    def __init__(self, scenario: Scenario, gui: bool = False) -> None:
+    def __init__(self, scenario: Scenario, junction: JunctionSpec, gui: bool = False) -> None:
         global _owner
         if _owner is not None:
             raise RuntimeError(
@@ -140,7 +140,7 @@ class SumoBackend:
             )
         self.scenario = scenario
         files = network_files(scenario.network.dir)
-        self.spec: JunctionSpec = load_spec(files.spec)
+        self.spec = junction
         arm_names = [a.name for a in self.spec.arms]
         if scenario.network.ego_arm not in arm_names:
             raise ValueError(
@@ -163,7 +163,6 @@ class SumoBackend:
         self._lane_count = {e: libsumo.edge.getLaneNumber(e) for e in self._edge_ids()}
         self._edge_length = {e: libsumo.lane.getLength(f"{e}_0") for e in self._edge_ids()}
         self._lanes_to = self._connected_lanes()
-        self._step_length = scenario.episode.step_length
         self._svs: list[str] = []
         self._placements: list[Placement] = []
         self._t0 = 0.0

@@ -95,7 +95,7 @@ class SumoIntersectionEnv(IntersectionEnv):
     def _make_backend(self) -> Backend:
         from sumo_acl.backends.sumo import SumoBackend  # libsumo is imported only here
 
-        return SumoBackend(self.scenario, gui=self.render_mode == "human")
+        return SumoBackend(self.scenario, self.junction, gui=self.render_mode == "human")
 
     def render(self) -> np.ndarray | None:
         """An RGB top-down frame in ``rgb_array`` mode; sumo-gui draws itself in ``human``."""

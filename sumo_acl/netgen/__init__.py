@@ -1,10 +1,9 @@
 """Programmatic junction networks: a spec, SUMO plain XML, netconvert, routes and config."""
 
-from sumo_acl.netgen.build import NETWORK_FILES, NetworkFiles, generate, network_files
+from sumo_acl.netgen.build import NetworkFiles, generate, network_files
 from sumo_acl.netgen.spec import ArmSpec, JunctionSpec, Movement, load_spec, movements
 
 __all__ = [
-    "NETWORK_FILES",
     "ArmSpec",
     "JunctionSpec",
     "Movement",

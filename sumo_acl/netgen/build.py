@@ -73,9 +73,6 @@ class NetworkFiles:
         return [self.spec, self.nodes, self.edges, self.net, self.routes, self.sumocfg]
 
 
-NETWORK_FILES = [p.name for p in NetworkFiles(Path()).all()]
-
-
 def network_files(folder: str | Path) -> NetworkFiles:
     """The files of the network in ``folder``; a clear error if any is missing."""
     files = NetworkFiles(Path(folder))

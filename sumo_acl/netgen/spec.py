@@ -90,13 +90,6 @@ class JunctionSpec:
                 f"arms: angles {angles} are closer than {MIN_ARM_SEPARATION_DEG} degrees"
             )
 
-    def arm(self, name: str) -> ArmSpec:
-        """The arm called ``name``."""
-        for a in self.arms:
-            if a.name == name:
-                return a
-        raise KeyError(name)
-
 
 @dataclass(frozen=True)
 class Movement:

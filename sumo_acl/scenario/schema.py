@@ -18,7 +18,6 @@ MAX_SV = 6
 
 Efficiency = Literal["remaining", "elapsed"]
 Activation = Literal["tanh", "relu"]
-InitialWeights = Literal["exp", "equal"]
 
 
 def _ordered(name: str, pair: tuple[float, float]) -> None:
