@@ -6,6 +6,9 @@ import gymnasium as gym
 
 SUMO_ENV_ID = "sumo_acl/SumoIntersection-v0"
 
+#: Env id of each backend, by the name the CLI takes (``--backend``).
+ENV_IDS = {"sumo": SUMO_ENV_ID}
+
 
 def register_envs() -> None:
     """Register the env ids with Gymnasium; calling it again does nothing."""
