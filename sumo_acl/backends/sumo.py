@@ -26,7 +26,6 @@ remove and re-add vehicles instead of reloading the simulation (measured in
 from __future__ import annotations
 
 import contextlib
-import dataclasses
 import math
 import os
 import sys
@@ -37,26 +36,22 @@ from pathlib import Path
 import libsumo
 import numpy as np
 
+from sumo_acl.envs.placement import EGO_ID, Placement, PlacementDrawer
 from sumo_acl.envs.reward import StepEvents
 from sumo_acl.netgen import JunctionSpec, Movement, movements, network_files
 from sumo_acl.netgen.spec import in_edge, out_edge
 from sumo_acl.scenario.schema import Scenario
 from sumo_acl.sumo_home import binary
 
-EGO_ID = "ego"
 SV_TYPE = "sv"
 EGO_TYPE = "ego"
 EGO_SPEED_MODE = 6
 EGO_LANE_CHANGE_MODE = 0
 #: Insertion rounds before a reset gives up on a scene that SUMO will not accept.
 MAX_INSERTION_ROUNDS = 50
-#: Placement draws per vehicle before the spacing is declared impossible.
-MAX_PLACEMENT_DRAWS = 1000
 #: SUMO's insertion checks minus "junction": that one refuses a vehicle that could not stop
 #: at a junction it may have to yield at; our draws are capped to a stoppable speed instead.
 INSERTION_CHECKS = "leaderGap followerGap stop arrivalSpeed speedLimit"
-#: Distance, m, an SV placed near a junction keeps for stopping before the stop line.
-STOP_MARGIN = 1.0
 #: Emergency deceleration of the EV, m/s^2: high, so that SUMO never clips a commanded stop.
 EGO_EMERGENCY_DECEL = 20.0
 
@@ -84,18 +79,6 @@ def _quiet_stderr() -> Iterator[None]:
 
 class SimulationError(RuntimeError):
     """libsumo failed; the message says in which call and why."""
-
-
-@dataclass(frozen=True)
-class Placement:
-    """Where a vehicle starts."""
-
-    vehicle: str
-    movement: Movement
-    lane: int
-    pos: float
-    """Lane position of the front bumper, m from the start of the edge."""
-    speed: float
 
 
 @dataclass(frozen=True)
@@ -163,6 +146,7 @@ class SumoBackend:
         self._lane_count = {e: libsumo.edge.getLaneNumber(e) for e in self._edge_ids()}
         self._edge_length = {e: libsumo.lane.getLength(f"{e}_0") for e in self._edge_ids()}
         self._lanes_to = self._connected_lanes()
+        self._drawer = PlacementDrawer(scenario, self._lanes_to, self._edge_length)
         self._svs: list[str] = []
         self._placements: list[Placement] = []
         self._t0 = 0.0
@@ -213,70 +197,6 @@ class SumoBackend:
 
     # -- reset ----------------------------------------------------------------------------
 
-    def _draw_placement(
-        self,
-        rng: np.random.Generator,
-        vehicle: str,
-        moves: list[Movement],
-        distance: tuple[float, float],
-        speed: tuple[float, float] | float,
-        length: float,
-        taken: list[Placement],
-    ) -> Placement:
-        spacing = self.scenario.traffic.min_spacing
-        for _ in range(MAX_PLACEMENT_DRAWS):
-            move = moves[int(rng.integers(len(moves)))]
-            lanes = self._lanes_to[move.edges]
-            lane = lanes[int(rng.integers(len(lanes)))]
-            edge_length = self._edge_length[move.edges[0]]
-            d = float(rng.uniform(*distance))
-            pos = min(max(edge_length - d, length), edge_length)
-            v = float(rng.uniform(*speed)) if isinstance(speed, tuple) else speed
-            if all(
-                p.movement.edges[0] != move.edges[0]
-                or p.lane != lane
-                or abs(p.pos - pos) >= spacing
-                for p in taken
-            ):
-                return Placement(vehicle, move, lane, pos, v)
-        raise RuntimeError(
-            f"could not place {vehicle} {spacing} m from the others after {MAX_PLACEMENT_DRAWS} "
-            "draws; lower traffic.min_spacing or widen traffic.spawn_distance"
-        )
-
-    def _cap_speeds(self, placed: list[Placement]) -> list[Placement]:
-        """Lower drawn SV speeds that SUMO's insertion checks would refuse.
-
-        Front to back on each lane, a speed is capped so that the SV can stop before the stop
-        line, and follow its leader, within one IDM headway of reaction plus braking at the
-        comfortable deceleration (the bounds SUMO checks at insertion, with a margin).
-        """
-        idm = self.scenario.traffic.idm
-        b, tau = idm.decel, idm.tau
-        capped: dict[str, Placement] = {}
-        by_lane: dict[tuple[str, int], list[Placement]] = {}
-        for p in placed:
-            by_lane.setdefault((p.movement.edges[0], p.lane), []).append(p)
-        for (edge, _), group in by_lane.items():
-            leader: Placement | None = None
-            for p in sorted(group, key=lambda q: -q.pos):
-                v = p.speed
-                if p.vehicle != EGO_ID:
-                    room = max(self._edge_length[edge] - p.pos - STOP_MARGIN, 0.0)
-                    v = min(v, b * (-tau + math.sqrt(tau * tau + 2.0 * room / b)))
-                    if leader is not None:
-                        gap = max(leader.pos - self._length(leader) - p.pos - idm.min_gap, 0.0)
-                        v_safe = -b * tau + math.sqrt(
-                            (b * tau) ** 2 + leader.speed**2 + 2 * b * gap
-                        )
-                        v = min(v, max(v_safe, 0.0))
-                capped[p.vehicle] = dataclasses.replace(p, speed=v)
-                leader = capped[p.vehicle]
-        return [capped[p.vehicle] for p in placed]
-
-    def _length(self, p: Placement) -> float:
-        return self.scenario.ego.length if p.vehicle == EGO_ID else self.scenario.traffic.length
-
     def _add(self, p: Placement, type_id: str, arrival_pos: str = "max") -> None:
         libsumo.vehicle.add(
             p.vehicle,
@@ -307,7 +227,7 @@ class SumoBackend:
             raise ValueError(f"task {task!r}: no such movement from arm {ego_arm} on this network")
         ego_cfg = self.scenario.ego
         traffic = self.scenario.traffic
-        ego = self._draw_placement(
+        ego = self._drawer.draw(
             rng,
             EGO_ID,
             ego_moves,
@@ -324,7 +244,7 @@ class SumoBackend:
         self._add(ego, EGO_TYPE, arrival_pos=f"{self._goal_pos:.6f}")
         for _ in range(MAX_INSERTION_ROUNDS):
             for vehicle in pending:
-                p = self._draw_placement(
+                p = self._drawer.draw(
                     rng,
                     vehicle,
                     sv_moves,
@@ -334,7 +254,7 @@ class SumoBackend:
                     placed,
                 )
                 placed.append(p)
-            placed = self._cap_speeds(placed)
+            placed = self._drawer.cap_speeds(placed)
             for p in placed:
                 if p.vehicle in pending:
                     self._add(p, SV_TYPE)
