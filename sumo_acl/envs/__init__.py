@@ -5,19 +5,26 @@ from __future__ import annotations
 import gymnasium as gym
 
 SUMO_ENV_ID = "sumo_acl/SumoIntersection-v0"
+HIGHWAY_ENV_ID = "sumo_acl/HighwayIntersection-v0"
 
 #: Env id of each backend, by the name the CLI takes (``--backend``).
-ENV_IDS = {"sumo": SUMO_ENV_ID}
+ENV_IDS = {"sumo": SUMO_ENV_ID, "highway": HIGHWAY_ENV_ID}
+
+_ENTRY_POINTS = {
+    SUMO_ENV_ID: "sumo_acl.envs.sumo_env:SumoIntersectionEnv",
+    HIGHWAY_ENV_ID: "sumo_acl.envs.highway_intersection:HighwayIntersectionEnv",
+}
 
 
 def register_envs() -> None:
     """Register the env ids with Gymnasium; calling it again does nothing."""
-    if SUMO_ENV_ID not in gym.registry:
-        gym.register(
-            id=SUMO_ENV_ID,
-            entry_point="sumo_acl.envs.sumo_env:SumoIntersectionEnv",
-            # The env truncates itself at the scenario's t_max; a fixed step limit here would
-            # contradict a scenario with another t_max.
-            max_episode_steps=None,
-            disable_env_checker=False,
-        )
+    for env_id, entry_point in _ENTRY_POINTS.items():
+        if env_id not in gym.registry:
+            gym.register(
+                id=env_id,
+                entry_point=entry_point,
+                # The env truncates itself at the scenario's t_max; a fixed step limit here
+                # would contradict a scenario with another t_max.
+                max_episode_steps=None,
+                disable_env_checker=False,
+            )

@@ -1,0 +1,654 @@
+"""The highway-env backend: the only module that imports highway_env.
+
+One :class:`HighwayBackend` builds a highway-env road network of the same junction as the SUMO
+network (from the junction spec, plus the junction size and lane connections netconvert chose,
+read from the generated ``.net.xml``), places an episode's vehicles with the same draws as the
+SUMO backend, and advances highway-env's road one action period at a time.
+
+What it takes from highway-env and what it does not:
+
+* The road, lane geometry, vehicle kinematics, lane-keeping controller, collision test
+  (``crashed``), IDM car-following and the junction right-of-way rules of
+  ``RegulatedRoad`` (lane priorities; on a tie the vehicle behind yields) are highway-env's.
+* Not its intersection env: that one spawns vehicles at random and during the episode,
+  removes vehicles near the EV and rewrites IDM constants on the vehicle class for the whole
+  process. Here exactly ``n_sv`` SVs are placed at reset, none is added later, an SV leaves
+  only at the end of its exit arm (as SUMO ends its route), and every IDM constant is set on
+  each vehicle instance.
+* No highway-env observation, action or reward classes: the env reads vehicle states directly.
+
+highway-env's plane has y pointing down (its screen convention); the network is built there
+with y negated, and states are converted back into the world frame (x east, y north, heading
+counter-clockwise from east) at this module's boundary.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from highway_env.road.lane import AbstractLane, CircularLane, LineType, StraightLane
+from highway_env.road.regulation import RegulatedRoad
+from highway_env.road.road import LaneIndex, RoadNetwork
+from highway_env.vehicle.behavior import IDMVehicle
+from highway_env.vehicle.controller import MDPVehicle
+
+from sumo_acl.envs.placement import EGO_ID, Placement, PlacementDrawer
+from sumo_acl.envs.reward import StepEvents
+from sumo_acl.netgen import JunctionSpec, Movement, movements, network_files
+from sumo_acl.netgen.layout import NetLayout, read_layout
+from sumo_acl.netgen.spec import arm_direction, in_edge, out_edge
+from sumo_acl.scenario.schema import Scenario
+
+#: Lane priority of approaches, exits, straight and right-turn paths (highway-env's
+#: ``RegulatedRoad``: the lower priority yields). All arms are equal, as at SUMO's
+#: right_before_left junction.
+PRIORITY = 1
+#: Lane priority of left-turn paths: a left turner yields to straight and right-turning
+#: traffic, as in highway-env's own intersection.
+LEFT_TURN_PRIORITY = 0
+#: IDM acceleration exponent: SUMO's (and the IDM's standard) value.
+IDM_DELTA = 4.0
+#: A turn whose heading change is within this many degrees is a straight path.
+STRAIGHT_TOLERANCE_DEG = 1.0
+#: Tangent lengths of a turn's two ends may differ by this much, m, for one circular arc.
+ARC_TOLERANCE_M = 1e-6
+#: Points per circular lane when drawn.
+ARC_DRAW_POINTS = 16
+#: highway-env viewer settings for render_mode "human".
+VIEWER_CONFIG: dict[str, Any] = {
+    "screen_width": 600,
+    "screen_height": 600,
+    "scaling": 2.8,
+    "centering_position": [0.5, 0.5],
+    "offscreen_rendering": False,
+    "real_time_rendering": False,
+    "render_agent": True,
+    "show_trajectories": False,
+}
+
+
+def _to_hw(p: np.ndarray) -> np.ndarray:
+    """World point -> highway-env plane (y down); the map is its own inverse."""
+    return np.array([p[0], -p[1]], dtype=float)
+
+
+def _node_src(arm: str) -> str:
+    return f"{arm}:src"
+
+
+def _node_stop(arm: str) -> str:
+    return f"{arm}:stop"
+
+
+def _node_exit(arm: str) -> str:
+    return f"{arm}:exit"
+
+
+def _node_sink(arm: str) -> str:
+    # Separate from the approach's start node, so that no path leads from an exit back in.
+    return f"{arm}:sink"
+
+
+@dataclass(frozen=True)
+class _LaneEnds:
+    """A lane's centre line ends and headings in the world frame."""
+
+    start: np.ndarray
+    end: np.ndarray
+    heading: float
+    """Driving direction, radians counter-clockwise from east."""
+
+
+class _JunctionGeometry:
+    """Lane centre lines of a junction spec in the world frame (SUMO's layout)."""
+
+    def __init__(self, spec: JunctionSpec, layout: NetLayout) -> None:
+        self.spec = spec
+        self.layout = layout
+
+    def _offset(self, lane: int) -> float:
+        # SUMO's lane 0 is the rightmost: its centre is farthest from the road's centre line.
+        return (self.spec.lanes - lane - 0.5) * self.spec.lane_width
+
+    def approach(self, arm_name: str, lane: int) -> _LaneEnds:
+        """The approach lane ``lane`` of an arm, from the arm's end to the stop line."""
+        arm = next(a for a in self.spec.arms if a.name == arm_name)
+        ux, uy = arm_direction(arm)
+        u = np.array([ux, uy])
+        right = np.array([-uy, ux])  # right of the direction -u, towards the centre
+        setback = self.spec.arm_length - self.layout.edge_length[in_edge(arm_name)]
+        off = self._offset(lane) * right
+        return _LaneEnds(u * self.spec.arm_length + off, u * setback + off, math.atan2(-uy, -ux))
+
+    def exit(self, arm_name: str, lane: int) -> _LaneEnds:
+        """The exit lane ``lane`` of an arm, from the junction out to the arm's end."""
+        arm = next(a for a in self.spec.arms if a.name == arm_name)
+        ux, uy = arm_direction(arm)
+        u = np.array([ux, uy])
+        right = np.array([uy, -ux])  # right of the direction u
+        setback = self.spec.arm_length - self.layout.edge_length[out_edge(arm_name)]
+        off = self._offset(lane) * right
+        return _LaneEnds(u * setback + off, u * self.spec.arm_length + off, math.atan2(uy, ux))
+
+
+def _lane_lines(lane: int, lanes: int) -> tuple[int, int]:
+    """highway-env line types (left side, right side) of a lane, for drawing."""
+    left = LineType.CONTINUOUS if lane == lanes - 1 else LineType.STRIPED
+    right = LineType.CONTINUOUS if lane == 0 else LineType.NONE
+    return left, right
+
+
+def _connector(
+    a: _LaneEnds, b: _LaneEnds, width: float, speed: float, priority: int, name: str
+) -> AbstractLane:
+    """The path from the end of lane ``a`` to the start of lane ``b``, in highway-env's plane.
+
+    A straight lane when the heading does not change, else one circular arc tangent to both
+    lanes (SUMO draws a Bezier curve through the same ends: about 3% longer on this junction).
+    """
+    turn = math.remainder(b.heading - a.heading, 2 * math.pi)
+    none = (LineType.NONE, LineType.NONE)
+    if abs(math.degrees(turn)) <= STRAIGHT_TOLERANCE_DEG:
+        return StraightLane(
+            _to_hw(a.end),
+            _to_hw(b.start),
+            width=width,
+            line_types=none,
+            speed_limit=speed,
+            priority=priority,
+        )
+    da = np.array([math.cos(a.heading), math.sin(a.heading)])
+    db = np.array([math.cos(b.heading), math.sin(b.heading)])
+    # The lane lines meet at a.end + ta * da = b.start - tb * db; an arc needs ta == tb.
+    tangent_a, tangent_b = np.linalg.solve(np.column_stack([da, db]), b.start - a.end)
+    if tangent_a <= 0 or abs(tangent_a - tangent_b) > ARC_TOLERANCE_M:
+        raise ValueError(
+            f"highway backend: the {name} path cannot be one circular arc on this junction "
+            f"(tangent lengths {tangent_a:.2f} m and {tangent_b:.2f} m); it supports junctions "
+            "whose turns are symmetric, such as arms at right angles"
+        )
+    radius = tangent_a * math.tan(abs(turn) / 2)
+    side = 1.0 if turn > 0 else -1.0  # left turns curve counter-clockwise
+    normal = side * np.array([-da[1], da[0]])
+    centre = a.end + radius * normal
+    phase0 = math.atan2(a.end[1] - centre[1], a.end[0] - centre[0])
+    # In highway-env's plane (y down) angles change sign, so does the sense of rotation.
+    return CircularLane(
+        _to_hw(centre),
+        radius,
+        -phase0,
+        -(phase0 + turn),
+        clockwise=turn < 0,
+        width=width,
+        line_types=none,
+        speed_limit=speed,
+        priority=priority,
+    )
+
+
+def connector_lanes(layout: NetLayout) -> dict[tuple[str, str, int], tuple[int, int]]:
+    """(approach edge, exit edge, approach lane) -> (junction path lane id, exit lane)."""
+    out: dict[tuple[str, str, int], tuple[int, int]] = {}
+    count: dict[tuple[str, str], int] = {}
+    for c in sorted(layout.connections, key=lambda c: (c.from_edge, c.to_edge, c.from_lane)):
+        k = count.get((c.from_edge, c.to_edge), 0)
+        count[(c.from_edge, c.to_edge)] = k + 1
+        out[(c.from_edge, c.to_edge, c.from_lane)] = (k, c.to_lane)
+    return out
+
+
+def build_network(spec: JunctionSpec, layout: NetLayout) -> RoadNetwork:
+    """highway-env road network of the junction: approach, junction and exit lanes.
+
+    Nodes per arm: ``A:src`` -> ``A:stop`` (approach), ``A:stop`` -> ``B:exit`` (one lane per
+    SUMO lane connection, ids as in :func:`connector_lanes`) and ``B:exit`` -> ``B:sink``
+    (exit). Approach and exit lane ids are SUMO's lane indices (0 the rightmost).
+    """
+    geo = _JunctionGeometry(spec, layout)
+    net = RoadNetwork()
+    w, v = spec.lane_width, spec.speed_limit
+    for arm in spec.arms:
+        for lane in range(spec.lanes):
+            ends = geo.approach(arm.name, lane)
+            net.add_lane(
+                _node_src(arm.name),
+                _node_stop(arm.name),
+                StraightLane(
+                    _to_hw(ends.start),
+                    _to_hw(ends.end),
+                    width=w,
+                    line_types=_lane_lines(lane, spec.lanes),
+                    speed_limit=v,
+                    priority=PRIORITY,
+                ),
+            )
+    kinds = {m.edges: m for m in movements(spec)}
+    by_link = {(c.from_edge, c.to_edge, c.from_lane): c for c in layout.connections}
+    # In lane-id order, so that the k-th lane added to a road is its lane k.
+    for key, (_, to_lane) in sorted(
+        connector_lanes(layout).items(), key=lambda kv: (kv[0][:2], kv[1][0])
+    ):
+        c, move = by_link[key], kinds[key[:2]]
+        priority = LEFT_TURN_PRIORITY if move.kind == "left" else PRIORITY
+        lane = _connector(
+            geo.approach(move.origin, c.from_lane),
+            geo.exit(move.destination, to_lane),
+            w,
+            c.speed,
+            priority,
+            f"{move.route_id} lane {c.from_lane}",
+        )
+        net.add_lane(_node_stop(move.origin), _node_exit(move.destination), lane)
+    for arm in spec.arms:
+        for lane in range(spec.lanes):
+            ends = geo.exit(arm.name, lane)
+            net.add_lane(
+                _node_exit(arm.name),
+                _node_sink(arm.name),
+                StraightLane(
+                    _to_hw(ends.start),
+                    _to_hw(ends.end),
+                    width=w,
+                    line_types=_lane_lines(lane, spec.lanes),
+                    speed_limit=v,
+                    priority=PRIORITY,
+                ),
+            )
+    return net
+
+
+def nearby_roads(net: RoadNetwork) -> dict[tuple[str, str], list[tuple[LaneIndex, AbstractLane]]]:
+    """For each road, the lanes a vehicle on it can be closest to next.
+
+    Its own road, the roads leaving its end node and those leaving its start node.
+    """
+    roads = [(a, b) for a, tos in net.graph.items() for b in tos]
+    out = {}
+    for a, b in roads:
+        near = [(x, y) for x, y in roads if (x, y) == (a, b) or x in (a, b)]
+        out[(a, b)] = [((x, y, i), lane) for x, y in near for i, lane in enumerate(net.graph[x][y])]
+    return out
+
+
+class _NearbyLaneSearch:
+    """Finds a vehicle's lane among the lanes near its current one, not the whole network.
+
+    highway-env searches every lane of the network for every vehicle in every step, which is
+    half of the step's cost here. The lanes next to a vehicle's road hold its closest lane
+    whenever it drives on the road; if none is within a lane width the whole network is
+    searched, as highway-env does, so the result is the same.
+    """
+
+    road: Any
+    position: np.ndarray
+    heading: float
+    lane_index: LaneIndex
+    lane: AbstractLane
+    history: Any
+    nearby: dict[tuple[str, str], list[tuple[LaneIndex, AbstractLane]]]
+
+    def on_state_update(self) -> None:
+        """Update the current lane after a move."""
+        best, best_d = None, math.inf
+        for index, lane in self.nearby.get(self.lane_index[:2], ()):
+            d = lane.distance_with_heading(self.position, self.heading)
+            if d < best_d:
+                best, best_d = (index, lane), d
+        if best is not None and best_d <= best[1].width_at(0.0):
+            self.lane_index, self.lane = best
+        else:
+            self.lane_index = self.road.network.get_closest_lane_index(self.position, self.heading)
+            self.lane = self.road.network.get_lane(self.lane_index)
+        if self.road.record_history:
+            self.history.appendleft(self.create_from(self))  # type: ignore[attr-defined]
+
+
+class SurroundingVehicle(_NearbyLaneSearch, IDMVehicle):
+    """highway-env's IDM vehicle with the scenario's IDM constants on this instance.
+
+    Setting them on the instance (never the class) keeps every other vehicle and env in the
+    process unchanged. Unlike highway-env's, it never reverses: the IDM's braking term could
+    otherwise push a nearly stopped car below 0 m/s, which SUMO's IDM does not do.
+    """
+
+    def configure(self, scenario: Scenario) -> None:
+        """Take IDM constants and size from the scenario (instance attributes)."""
+        idm, traffic = scenario.traffic.idm, scenario.traffic
+        self.COMFORT_ACC_MAX = idm.accel
+        self.COMFORT_ACC_MIN = -idm.decel
+        # highway-env clips the IDM's output to +-ACC_MAX; its braking bound is SUMO's
+        # emergency deceleration (the free-road term never exceeds COMFORT_ACC_MAX anyway).
+        self.ACC_MAX = idm.emergency_decel
+        self.TIME_WANTED = idm.tau
+        # highway-env measures gaps centre to centre: the standstill gap plus a car length.
+        self.DISTANCE_WANTED = idm.min_gap + traffic.length
+        self.DELTA = IDM_DELTA
+        self.LENGTH, self.WIDTH = traffic.length, traffic.width
+        self.diagonal = math.hypot(self.LENGTH, self.WIDTH)
+
+    def step(self, dt: float) -> None:
+        """Advance by ``dt`` s; the speed stays at or above 0."""
+        super().step(dt)
+        self.speed = max(self.speed, 0.0)
+
+
+class EgoVehicle(_NearbyLaneSearch, MDPVehicle):
+    """The EV: highway-env's lane-keeping controller, with SUMO's speed semantics.
+
+    A subclass of ``MDPVehicle`` because highway-env's ``RegulatedRoad`` never makes such a
+    vehicle yield: the policy alone decides. Its speed goes to the target speed at constant
+    acceleration ``accel`` or deceleration ``decel`` (as SUMO's EV in speed mode 6), not by
+    highway-env's proportional controller.
+    """
+
+    def configure(self, scenario: Scenario, dt: float) -> None:
+        """Take limits and size from the scenario (instance attributes); ``dt`` the step, s."""
+        ego = scenario.ego
+        self.accel, self.decel, self.dt = ego.accel, ego.decel, dt
+        self.target_speeds = np.array(ego.target_speeds, dtype=float)
+        self.LENGTH, self.WIDTH = ego.length, ego.width
+        self.diagonal = math.hypot(self.LENGTH, self.WIDTH)
+
+    def speed_control(self, target_speed: float) -> float:
+        """Acceleration that reaches ``target_speed`` as fast as the limits allow, m/s^2."""
+        wanted = (target_speed - self.speed) / self.dt
+        return float(min(max(wanted, -self.decel), self.accel))
+
+
+@dataclass(frozen=True)
+class LaneShape:
+    """A lane's centre line (world frame) and width, for drawing."""
+
+    points: np.ndarray
+    width: float
+
+
+class _ViewerHost:
+    """The few attributes of a highway-env env that its pygame viewer reads."""
+
+    def __init__(self, backend: HighwayBackend) -> None:
+        self._backend = backend
+        self.config = {**VIEWER_CONFIG, "simulation_frequency": backend.frequency}
+        self.observation_type = None
+        self.action_type = None
+
+    @property
+    def road(self) -> RegulatedRoad:
+        return self._backend.road
+
+    @property
+    def vehicle(self) -> EgoVehicle | None:
+        return None  # the window stays centred on the junction
+
+    def close(self) -> None:
+        pass  # the env owns the viewer's life
+
+
+class HighwayBackend:
+    """A highway-env road of the junction, driven one action period at a time."""
+
+    def __init__(self, scenario: Scenario, junction: JunctionSpec, human: bool = False) -> None:
+        self.scenario = scenario
+        self.spec = junction
+        files = network_files(scenario.network.dir)
+        arm_names = [a.name for a in junction.arms]
+        if scenario.network.ego_arm not in arm_names:
+            raise ValueError(
+                f"network.ego_arm = {scenario.network.ego_arm!r}: not an arm of "
+                f"{files.folder}; arms: {', '.join(arm_names)}"
+            )
+        if human and not os.environ.get("DISPLAY"):
+            raise RuntimeError(
+                "render_mode='human' opens highway-env's pygame viewer, which needs a display, "
+                "and DISPLAY is not set; use render_mode='rgb_array' for headless frames"
+            )
+        self.layout = read_layout(files.net)
+        self.network = build_network(junction, self.layout)
+        self._nearby = nearby_roads(self.network)
+        self._moves = movements(junction)
+        self._lanes_to = self.layout.lanes_to()
+        self._connectors = connector_lanes(self.layout)
+        self._drawer = PlacementDrawer(scenario, self._lanes_to, self.layout.edge_length)
+        self.dt = scenario.episode.step_length
+        self.frequency = round(1.0 / self.dt)
+        self.road = RegulatedRoad(network=self.network, np_random=np.random.default_rng(0))
+        self.ego: EgoVehicle | None = None
+        self._svs: list[SurroundingVehicle] = []
+        self._placements: list[Placement] = []
+        self._ego_move: Movement | None = None
+        self._speed_index = 0
+        self._steps = 0
+        self._goal_pos = 0.0
+        self._human = human
+        self._viewer: Any = None
+        self._closed = False
+
+    # -- reset ----------------------------------------------------------------------------
+
+    def _route(self, move: Movement, lane: int) -> list[LaneIndex]:
+        # Every lane id explicit: highway-env's trajectory prediction mis-indexes an open one
+        # where the next road has fewer lanes than the current.
+        path, to_lane = self._connectors[(*move.edges, lane)]
+        return [
+            (_node_src(move.origin), _node_stop(move.origin), lane),
+            (_node_stop(move.origin), _node_exit(move.destination), path),
+            (_node_exit(move.destination), _node_sink(move.destination), to_lane),
+        ]
+
+    def _start(self, p: Placement, length: float) -> tuple[LaneIndex, np.ndarray, float]:
+        index = (_node_src(p.movement.origin), _node_stop(p.movement.origin), p.lane)
+        lane = self.network.get_lane(index)
+        s = p.pos - length / 2.0  # front bumper -> centre
+        return index, lane.position(s, 0.0), float(lane.heading_at(s))
+
+    def reset(self, rng: np.random.Generator, n_sv: int, task: str) -> None:
+        """Start an episode: the EV on its arm with ``task``, and exactly ``n_sv`` SVs."""
+        ego_arm = self.scenario.network.ego_arm
+        ego_moves = [m for m in self._moves if m.origin == ego_arm and m.kind == task]
+        if not ego_moves:
+            raise ValueError(f"task {task!r}: no such movement from arm {ego_arm} on this network")
+        ego_cfg, traffic = self.scenario.ego, self.scenario.traffic
+        # The same draws, in the same order, as the SUMO backend's first insertion round.
+        ego = self._drawer.draw(
+            rng,
+            EGO_ID,
+            ego_moves,
+            ego_cfg.start_distance,
+            ego_cfg.target_speeds[ego_cfg.start_speed_index],
+            ego_cfg.length,
+            [],
+        )
+        sv_moves = [m for m in self._moves if m.origin != ego_arm]
+        placed = [ego]
+        for i in range(n_sv):
+            placed.append(
+                self._drawer.draw(
+                    rng,
+                    f"sv{i}",
+                    sv_moves,
+                    traffic.spawn_distance,
+                    traffic.spawn_speed,
+                    traffic.length,
+                    placed,
+                )
+            )
+        placed = self._drawer.cap_speeds(placed)
+        # highway-env draws only where a vehicle has no route; seeded anyway, from the reset.
+        self.road = RegulatedRoad(
+            network=self.network, np_random=np.random.default_rng(int(rng.integers(2**63)))
+        )
+        index, position, heading = self._start(placed[0], ego_cfg.length)
+        ev = EgoVehicle(
+            self.road,
+            position,
+            heading=heading,
+            speed=placed[0].speed,
+            target_lane_index=index,
+            route=self._route(ego.movement, ego.lane),
+        )
+        ev.configure(self.scenario, self.dt)
+        ev.nearby = self._nearby
+        self._speed_index = ego_cfg.start_speed_index
+        ev.target_speed = ego_cfg.target_speeds[self._speed_index]
+        self.road.vehicles.append(ev)
+        self._svs = []
+        for p in placed[1:]:
+            index, position, heading = self._start(p, traffic.length)
+            sv = SurroundingVehicle(
+                self.road,
+                position,
+                heading=heading,
+                speed=p.speed,
+                target_lane_index=index,
+                target_speed=self.spec.speed_limit,
+                route=self._route(p.movement, p.lane),
+                enable_lane_change=False,
+            )
+            sv.configure(self.scenario)
+            sv.nearby = self._nearby
+            self.road.vehicles.append(sv)
+            self._svs.append(sv)
+        self.ego = ev
+        self._ego_move = ego.movement
+        self._placements = placed
+        self._goal_pos = self.layout.edge_length[ego.movement.edges[1]] - ego_cfg.goal_margin
+        self._steps = 0
+
+    # -- step -----------------------------------------------------------------------------
+
+    def _lane_change(self, direction: int) -> bool:
+        """Retarget the EV one lane over; False (a no-op) where the rule forbids it."""
+        ev, move = self.ego, self._ego_move
+        assert ev is not None and move is not None
+        _from, _to, lane = ev.lane_index
+        if _from.endswith(":stop"):
+            return False  # inside the junction: no lane change
+        if ev.target_lane_index[:2] == (_from, _to):
+            lane = ev.target_lane_index[2]  # a change under way counts as made
+        target = lane + direction
+        on_approach = _from == _node_src(move.origin)
+        if on_approach:
+            allowed = self._lanes_to[move.edges]  # only lanes that lead to the EV's exit
+        else:
+            allowed = tuple(range(len(self.network.graph[_from][_to])))
+        if target not in allowed:
+            return False
+        ev.target_lane_index = (_from, _to, target)
+        ev.route = self._route(move, target) if on_approach else [(_from, _to, target)]
+        return True
+
+    def _arrived(self, v: IDMVehicle | EgoVehicle, front_pos: float, dest: str) -> bool:
+        _from, _to, _ = v.lane_index
+        if _from != _node_exit(dest):
+            return False
+        s, _ = v.lane.local_coordinates(v.position)
+        return s + v.LENGTH / 2.0 >= front_pos
+
+    def step(self, action: int) -> StepEvents:
+        """Apply ``action`` (0 left, 1 keep, 2 right, 3 slower, 4 faster) for one period."""
+        ev, move = self.ego, self._ego_move
+        assert ev is not None and move is not None, "reset() first"
+        ego_cfg = self.scenario.ego
+        lane_changed = False
+        if action == 0:
+            lane_changed = self._lane_change(+1)  # lane indices grow to the left
+        elif action == 2:
+            lane_changed = self._lane_change(-1)
+        elif action in (3, 4):
+            index = self._speed_index + (1 if action == 4 else -1)
+            self._speed_index = min(max(index, 0), len(ego_cfg.target_speeds) - 1)
+            ev.target_speed = ego_cfg.target_speeds[self._speed_index]
+        outcome = None
+        for _ in range(self.scenario.episode.steps_per_action):
+            self.road.act()
+            self.road.step(self.dt)
+            self._steps += 1
+            if ev.crashed:
+                outcome = "collision"
+                break
+            if self._arrived(ev, self._goal_pos, move.destination):
+                outcome = "success"
+                break
+            if not ev.on_road:
+                outcome = "offroad"
+                break
+            self._remove_arrived_svs()
+        return StepEvents(
+            outcome=outcome,  # type: ignore[arg-type]
+            lane_changed=lane_changed,
+            ego_speed=float(ev.speed),
+            elapsed=round(self._steps * self.dt, 9),
+        )
+
+    def _remove_arrived_svs(self) -> None:
+        """SVs leave at the end of their exit arm, as SUMO ends their route there."""
+        for sv, p in zip(list(self._svs), list(self._placements[1:]), strict=False):
+            dest = p.movement.destination
+            end = self.layout.edge_length[out_edge(dest)]
+            if sv in self.road.vehicles and self._arrived(sv, end, dest):
+                self.road.vehicles.remove(sv)
+
+    # -- state ----------------------------------------------------------------------------
+
+    @staticmethod
+    def _states(vehicles: list[Any]) -> np.ndarray:
+        out = np.empty((len(vehicles), 4))
+        for row, v in enumerate(vehicles):
+            # highway-env plane (y down) -> world frame.
+            psi = math.remainder(-v.heading, 2 * math.pi)
+            out[row] = (v.position[0], -v.position[1], v.speed, psi)
+        return out
+
+    def ego_state(self) -> np.ndarray:
+        """The EV's centre x, y [m], speed [m/s], heading psi [rad] in the world frame."""
+        assert self.ego is not None, "reset() first"
+        return self._states([self.ego])[0]
+
+    def sv_states(self) -> np.ndarray:
+        """(n, 4) states of the SVs still on the road, in SV id order."""
+        present = [v for v in self._svs if v in self.road.vehicles]
+        return self._states(present)
+
+    @property
+    def placements(self) -> list[Placement]:
+        """Where this episode's vehicles started."""
+        return list(self._placements)
+
+    def lane_shapes(self) -> list[LaneShape]:
+        """Every lane's centre line in the world frame, for drawing."""
+        shapes = []
+        for lane in self.network.lanes_list():
+            n = 2 if isinstance(lane, StraightLane) else ARC_DRAW_POINTS
+            pts = np.array([_to_hw(lane.position(s, 0.0)) for s in np.linspace(0, lane.length, n)])
+            shapes.append(LaneShape(pts, float(lane.width)))
+        return shapes
+
+    def vehicle_boxes(self) -> list[tuple[np.ndarray, float, float, bool]]:
+        """(centre x, y, speed, psi), length, width, is_ego of every vehicle, for drawing."""
+        s = self.scenario
+        boxes = [(self.ego_state(), s.ego.length, s.ego.width, True)]
+        boxes.extend((st, s.traffic.length, s.traffic.width, False) for st in self.sv_states())
+        return boxes
+
+    def show(self) -> None:
+        """Draw the road in highway-env's pygame window (render_mode "human")."""
+        from highway_env.envs.common.graphics import EnvViewer  # pygame, only when asked
+
+        if self._viewer is None:
+            self._viewer = EnvViewer(_ViewerHost(self))  # type: ignore[arg-type]
+        self._viewer.display()
+        self._viewer.handle_events()
+
+    def close(self) -> None:
+        """Release the viewer, if any; safe to call more than once."""
+        if self._closed:
+            return
+        self._closed = True
+        if self._viewer is not None:
+            self._viewer.close()
+            self._viewer = None
+        self.road.vehicles = []

@@ -1,0 +1,122 @@
+"""``sumo_acl/HighwayIntersection-v0``: the intersection MDP on highway-env."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from sumo_acl.envs.intersection import Backend, IntersectionEnv
+from sumo_acl.envs.render import TopDownRenderer
+from sumo_acl.scenario import Scenario
+
+
+class HighwayIntersectionEnv(IntersectionEnv):
+    """An ego vehicle crossing a four-way unsignalized junction among 0-6 highway-env vehicles.
+
+    The paper's MDP (RD-ACPPO, section II-B) on highway-env, the simulator the paper trained
+    in, with the same observation, actions, reward and outcomes as
+    ``sumo_acl/SumoIntersection-v0`` and the same scenario file. The road is the SUMO
+    network's junction rebuilt in highway-env: the spec's arms, two lanes per direction, lane
+    width and arm length, the junction size and lane connections netconvert chose, and each
+    turn one circular arc between SUMO's lane ends. highway-env runs at ``1 / step_length``
+    Hz. Pure Python: about two orders of magnitude slower than SUMO (``scripts/bench_env.py``).
+
+    ## Action Space
+    ``Discrete(5)``, the paper's order, each held for ``episode.action_period`` (1 s of
+    0.1 s highway-env steps by default):
+
+    | Num | Action      | highway-env command                                                 |
+    |-----|-------------|---------------------------------------------------------------------|
+    | 0   | lane left   | steer to the lane on the left; a no-op inside the junction, with no |
+    |     |             | lane there, or onto an approach lane that does not lead to the task |
+    | 1   | keep        | nothing: lane and target speed are kept                             |
+    | 2   | lane right  | as 0, to the right                                                  |
+    | 3   | decelerate  | target speed one rung down ``ego.target_speeds`` (0/4.5/9/13.5 m/s) |
+    | 4   | accelerate  | target speed one rung up                                            |
+
+    The EV ramps to its target speed at ``ego.accel`` / ``ego.decel``, as on SUMO. It never
+    yields by itself (highway-env's priority rules do not apply to it), so it can collide. A
+    lane change is highway-env's lane-keeping controller steering onto the neighbouring lane
+    (it takes longer than one action period; a second request the same way while it is under
+    way goes one lane further, as on SUMO).
+
+    ## Observation Space
+    ``Box(-inf, inf, (7, 6), float32)``. Row 0 the EV, rows 1-6 the SVs nearest the EV first,
+    zero rows for absent vehicles. World frame: origin at the junction centre, x east, y north,
+    psi counter-clockwise from east (highway-env's y-down plane is converted); positions of
+    vehicle centres.
+
+    | Col | Observation | Unit / scale                          |
+    |-----|-------------|---------------------------------------|
+    | 0   | x           | m / ``observation.position_scale``    |
+    | 1   | y           | m / ``observation.position_scale``    |
+    | 2   | vx          | m/s / ``observation.velocity_scale``  |
+    | 3   | vy          | m/s / ``observation.velocity_scale``  |
+    | 4   | sin psi     | -                                     |
+    | 5   | cos psi     | -                                     |
+
+    ## Rewards
+    r = r_S + r_C + r_TO + r_OfR + r_LC + r_l (paper Eq. 8-9), each term in
+    ``info["reward_terms"]`` every step: success ``alpha1 f(t_c) N_sv^2 + alpha2`` with
+    f(t_c) = 1 - t_c/t_max by default (``reward.efficiency``); collision
+    ``alpha3 v_EV N_sv^2 + alpha4``; constants for time-out, off-road and each accepted lane
+    change; ``living`` for every step that does not end in a collision or off the road.
+
+    ## Starting State
+    As on SUMO, from the same draws of the same seed (so the same scene, vehicle for vehicle):
+    the EV on the ``network.ego_arm`` approach (south), heading north, its front bumper
+    ``ego.start_distance`` m before the stop line, on a lane that serves its task, at the
+    start rung of the speed ladder. Exactly ``n_sv`` SVs (``options["n_sv"]`` in 0..6, or drawn
+    from ``traffic.n_sv_min..n_sv_max``) on the other arms' approaches at drawn lanes,
+    positions, speeds and legal movements, at least ``traffic.min_spacing`` apart on a lane.
+    SVs are highway-env IDM vehicles with the scenario's IDM constants (set on each vehicle,
+    exponent 4, no lane changes of their own), desired speed the lane's limit (lower on
+    turns, as SUMO's), and they yield by highway-env's ``RegulatedRoad`` rules: left-turn
+    paths have lower priority; otherwise the vehicle behind yields. None is added during the
+    episode; an SV leaves only at the end of its exit arm.
+
+    ## Episode End
+    Terminated on ``"success"`` (the EV's front within ``ego.goal_margin`` m of the end of
+    its exit arm), ``"collision"`` (highway-env's ``crashed``: any contact involving the EV,
+    checked every simulation step) or ``"offroad"`` (the EV's centre off every lane).
+    Truncated on ``"timeout"`` at ``episode.t_max``. ``info["outcome"]`` names it on the
+    final step.
+
+    ## Arguments
+    ``gymnasium.make("sumo_acl/HighwayIntersection-v0", scenario=None, render_mode=None)``:
+    ``scenario`` a :class:`~sumo_acl.scenario.Scenario` or a TOML path (default
+    ``scenarios/paper.toml``); ``render_mode`` ``"rgb_array"`` (headless top-down frames, as
+    the SUMO env's) or ``"human"`` (highway-env's pygame window; needs a display). Any number
+    of instances may share a process.
+
+    ## Version History
+    * v0: initial version.
+    """
+
+    def __init__(
+        self, scenario: Scenario | str | Path | None = None, render_mode: str | None = None
+    ) -> None:
+        self._renderer: TopDownRenderer | None = None
+        super().__init__(scenario, render_mode)
+
+    def _make_backend(self) -> Backend:
+        from sumo_acl.backends.highway import HighwayBackend  # highway_env is imported only here
+
+        return HighwayBackend(self.scenario, self.junction, human=self.render_mode == "human")
+
+    def render(self) -> np.ndarray | None:
+        """An RGB top-down frame in ``rgb_array`` mode; highway-env's window in ``human``."""
+        from sumo_acl.backends.highway import HighwayBackend
+
+        backend = self.backend
+        assert isinstance(backend, HighwayBackend)
+        if self.render_mode == "human":
+            backend.show()
+            return None
+        if self.render_mode != "rgb_array":
+            return None
+        if self._renderer is None:
+            self._renderer = TopDownRenderer(backend.spec.arm_length)
+            self._renderer.set_lanes([(s.points, s.width) for s in backend.lane_shapes()])
+        return self._renderer.draw(backend.vehicle_boxes())
