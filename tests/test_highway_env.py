@@ -1,0 +1,468 @@
+from __future__ import annotations
+
+import dataclasses
+import subprocess
+import sys
+import warnings
+from collections.abc import Iterator
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import sumo_acl
+from sumo_acl.envs.reward import TERMS
+from sumo_acl.scenario import Scenario, load_scenario
+
+ENV_ID = sumo_acl.HIGHWAY_ENV_ID
+KEEP, LEFT, RIGHT, SLOWER, FASTER = 1, 0, 2, 3, 4
+#: Reset parity: the shared draws give the same start on both backends, so positions agree to
+#: float32 rounding of the scaled observation (SUMO keeps positions in double precision too).
+RESET_TOLERANCE = 1e-5
+#: Alone at constant speed, the EV's completion times on the two backends differ by less than
+#: this, s: highway-env's turn arcs are up to 3% shorter than SUMO's Bezier curves.
+COMPLETION_TOLERANCE_S = 0.3
+
+
+@pytest.fixture
+def env() -> Iterator[gym.Env]:
+    e = gym.make(ENV_ID)
+    yield e
+    e.close()
+
+
+def run_episode(env: gym.Env, policy, **reset_kwargs):  # type: ignore[no-untyped-def]
+    obs, info = env.reset(**reset_kwargs)
+    steps = []
+    while True:
+        obs, reward, terminated, truncated, info = env.step(policy(obs))
+        steps.append((obs, reward, terminated, truncated, info))
+        if terminated or truncated:
+            return steps
+
+
+def rollout(env: gym.Env, seed: int, n_sv: int = 6) -> list:
+    obs, _ = env.reset(seed=seed, options={"n_sv": n_sv})
+    rng = np.random.default_rng(seed)
+    traj = [obs.tolist()]
+    while True:
+        obs, r, te, tr, info = env.step(int(rng.choice(5, p=[0.1, 0.4, 0.1, 0.1, 0.3])))
+        traj.append([obs.tolist(), r, te, tr, info.get("outcome")])
+        if te or tr:
+            return traj
+
+
+def scene(ego_distance: float, sv_distance: float, sv_speed: float) -> Scenario:
+    """The default scenario with the start distances and SV speed pinned."""
+    s = load_scenario()
+    return dataclasses.replace(
+        s,
+        ego=dataclasses.replace(s.ego, start_distance=(ego_distance, ego_distance)),
+        traffic=dataclasses.replace(
+            s.traffic, spawn_distance=(sv_distance, sv_distance), spawn_speed=(sv_speed, sv_speed)
+        ),
+    )
+
+
+def test_registration_and_imports() -> None:
+    sumo_acl.register_envs()
+    assert sumo_acl.envs.ENV_IDS["highway"] == ENV_ID and ENV_ID in gym.registry
+    code = "import sys, sumo_acl; print('highway_env' in sys.modules, 'libsumo' in sys.modules)"
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert proc.stdout.split() == ["False", "False"]
+    code = (
+        "import sys, gymnasium as gym, sumo_acl; gym.make(sumo_acl.HIGHWAY_ENV_ID).close(); "
+        "print('libsumo' in sys.modules)"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert proc.stdout.strip() == "False"
+
+
+def test_check_env_passes_without_warnings() -> None:
+    # check_env's render check also opens render_mode "human", which needs a display; the
+    # rgb_array frame is checked here instead.
+    from gymnasium.utils.passive_env_checker import env_render_passive_checker
+
+    env = gym.make(ENV_ID, render_mode="rgb_array")
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            check_env(env.unwrapped, skip_render_check=True)
+            env_render_passive_checker(env.unwrapped)
+    finally:
+        env.close()
+    env.close()  # a second close is harmless
+
+
+def test_same_seed_same_rollout_independent_of_history() -> None:
+    a, b = gym.make(ENV_ID), gym.make(ENV_ID)
+    try:
+        fresh = rollout(a, 7)
+        for seed in (1, 2):
+            rollout(b, seed)
+        assert rollout(b, 7) == fresh  # another instance, after other episodes
+        assert rollout(a, 7) == fresh  # the same instance again
+        assert rollout(a, 8) != fresh
+    finally:
+        a.close()
+        b.close()
+
+
+def test_exactly_k_svs_after_reset(env: gym.Env) -> None:
+    for k in range(7):
+        for seed in range(4):
+            obs, info = env.reset(seed=seed, options={"n_sv": k})
+            assert info["n_sv"] == k
+            present = np.abs(obs).sum(axis=1) > 0
+            assert present[0] and present[1:].sum() == k and not present[1 + k :].any()
+            backend = env.unwrapped.backend
+            assert len(backend.road.vehicles) == k + 1
+            np.testing.assert_allclose((obs[: k + 1, 4:6] ** 2).sum(axis=1), 1.0, atol=1e-5)
+
+
+def test_no_spawning_and_svs_leave_only_at_the_end_of_their_exit(env: gym.Env) -> None:
+    s = env.unwrapped.scenario
+    for seed in range(3):
+        env.reset(seed=seed, options={"n_sv": 6, "task": "left"})
+        backend = env.unwrapped.backend
+        seen = len(backend.sv_states())
+        last = {id(v): v for v in backend.road.vehicles if v is not backend.ego}
+        for _ in range(s.episode.max_actions):
+            _, _, te, tr, _ = env.step(SLOWER)  # the EV waits; the SVs drive through
+            now = {id(v): v for v in backend.road.vehicles if v is not backend.ego}
+            assert set(now) <= set(last)  # nobody added
+            for gone in set(last) - set(now):
+                v = last[gone]
+                assert v.lane_index[0].endswith(":exit")  # only off the end of an exit arm
+                s_long, _ = v.lane.local_coordinates(v.position)
+                assert s_long + v.LENGTH / 2 > v.lane.length - 15.0
+            last = now
+            if te or tr:
+                break
+        assert len(backend.sv_states()) <= seen
+
+
+def test_nearest_sv_first(env: gym.Env) -> None:
+    obs, _ = env.reset(seed=3, options={"n_sv": 6})
+    d = np.hypot(obs[1:, 0] - obs[0, 0], obs[1:, 1] - obs[0, 1])
+    assert np.all(np.diff(d) >= 0)
+
+
+@pytest.mark.parametrize("task", ["left", "straight", "right"])
+def test_alone_the_ev_completes_each_task_on_both_backends(env: gym.Env, task: str) -> None:
+    results = {}
+    sumo = gym.make(sumo_acl.SUMO_ENV_ID)  # libsumo: one at a time, closed at once
+    try:
+        for name, e in (("highway", env), ("sumo", sumo)):
+            steps = run_episode(e, lambda obs: KEEP, seed=11, options={"n_sv": 0, "task": task})
+            results[name] = steps[-1]
+            assert all(not st[2] and not st[3] for st in steps[:-1])
+    finally:
+        sumo.close()
+    exit_xy = {"left": (-1, 0), "straight": (0, 1), "right": (1, 0)}[task]
+    for obs, _reward, terminated, truncated, info in results.values():
+        assert info["outcome"] == "success" and terminated and not truncated
+        np.testing.assert_allclose(obs[0, [5, 4]], exit_xy, atol=1e-3)  # heading out
+    s = env.unwrapped.scenario
+    info = results["highway"][4]
+    assert info["reward_terms"]["success"] == pytest.approx(s.reward.alpha2)  # N_sv = 0
+    t_hw, t_sumo = results["highway"][4]["time"], results["sumo"][4]["time"]
+    assert abs(t_hw - t_sumo) <= COMPLETION_TOLERANCE_S
+
+
+def test_full_speed_into_a_crossing_sv_collides_on_both_backends() -> None:
+    # A left turner from the east 15 m before its stop line at 7.6 m/s, the EV straight on the
+    # left lane 36.7 m before its own: at full speed the EV meets it inside the junction.
+    s = scene(36.7, 15.0, 7.6)
+    outcomes = {}
+    for env_id in (ENV_ID, sumo_acl.SUMO_ENV_ID):
+        env = gym.make(env_id, scenario=s)
+        try:
+            for seed in range(100):  # the seed only picks the SV's movement and the lanes
+                env.reset(seed=seed, options={"n_sv": 1, "task": "straight"})
+                ego, sv = env.unwrapped.backend.placements
+                if sv.movement.route_id == "E_S" and ego.lane == 1:
+                    break
+            steps = run_episode(
+                env, lambda obs: FASTER, seed=seed, options={"n_sv": 1, "task": "straight"}
+            )
+            obs, _, terminated, _, info = steps[-1]
+            outcomes[env_id] = info["outcome"]
+            assert terminated and info["reward_terms"]["living"] == 0.0
+            speed = float(np.hypot(*obs[0, 2:4])) * s.observation.velocity_scale
+            assert info["reward_terms"]["collision"] == pytest.approx(
+                s.reward.alpha3 * speed + s.reward.alpha4, rel=1e-4
+            )
+            assert abs(obs[0, 0]) * s.observation.position_scale < 11.0  # in the junction
+            assert abs(obs[0, 1]) * s.observation.position_scale < 11.0
+        finally:
+            env.close()
+    assert outcomes == {ENV_ID: "collision", sumo_acl.SUMO_ENV_ID: "collision"}
+
+
+def test_reset_observation_agrees_with_sumo() -> None:
+    options = [{"n_sv": k, "task": t} for k in (0, 3, 6) for t in ("left", "straight", "right")]
+    highway, sumo = [], []
+    env = gym.make(ENV_ID)
+    try:
+        highway = [env.reset(seed=seed, options=o)[0] for seed, o in enumerate(options)]
+    finally:
+        env.close()
+    env = gym.make(sumo_acl.SUMO_ENV_ID)
+    try:
+        for seed, o in enumerate(options):
+            retries = env.unwrapped.backend.insertion_retries
+            obs, _ = env.reset(seed=seed, options=o)
+            # A placement SUMO refused is drawn again after one more SUMO step: that scene
+            # differs (and the EV has moved on by a step).
+            sumo.append(obs if env.unwrapped.backend.insertion_retries == retries else None)
+    finally:
+        env.close()
+    compared = 0
+    for hw, su in zip(highway, sumo, strict=True):
+        if su is not None:
+            np.testing.assert_allclose(hw, su, atol=RESET_TOLERANCE)  # every row
+            compared += 1
+    assert compared >= len(options) - 3
+
+
+def test_outcomes_mostly_agree_with_sumo() -> None:
+    # One SV, full speed: the backends differ in right-of-way (SUMO: right before left;
+    # highway-env: lane priorities, the vehicle behind yields), so some scenes end differently.
+    seeds = range(40)
+    outcomes = {}
+    for env_id in (ENV_ID, sumo_acl.SUMO_ENV_ID):
+        env = gym.make(env_id)
+        try:
+            outcomes[env_id] = [
+                run_episode(
+                    env, lambda obs: FASTER, seed=seed, options={"n_sv": 1, "task": "straight"}
+                )[-1][4]["outcome"]
+                for seed in seeds
+            ]
+        finally:
+            env.close()
+    agree = sum(a == b for a, b in zip(*outcomes.values(), strict=True))
+    assert agree >= 0.75 * len(seeds)  # measured: 35 of 40
+
+
+def test_lane_changes_follow_the_route(env: gym.Env) -> None:
+    backend = env.unwrapped.backend
+    env.reset(seed=0, options={"n_sv": 0, "task": "left"})
+    assert backend.ego.lane_index[2] == 1  # only the left lane turns left
+    _, _, _, _, info = env.step(RIGHT)
+    assert not info["lane_changed"] and info["reward_terms"]["lane_change"] == 0.0
+    assert backend.ego.target_lane_index[2] == 1
+    for seed in range(4):
+        env.reset(seed=seed, options={"n_sv": 0, "task": "straight"})
+        lane = backend.ego.lane_index[2]
+        action = LEFT if lane == 0 else RIGHT
+        _, _, _, _, info = env.step(action)
+        assert info["lane_changed"]
+        assert info["reward_terms"]["lane_change"] == env.unwrapped.scenario.reward.lane_change
+        _, _, _, _, info = env.step(action)  # no lane beyond: a no-op
+        assert not info["lane_changed"]
+        env.step(KEEP)
+        assert backend.ego.lane_index[2] == 1 - lane  # a real manoeuvre: it got there
+
+
+def test_no_lane_change_inside_the_junction(env: gym.Env) -> None:
+    env.reset(seed=1, options={"n_sv": 0, "task": "straight"})
+    backend = env.unwrapped.backend
+    while not backend.ego.lane_index[0].endswith(":stop"):
+        env.step(KEEP)
+    lane = backend.ego.lane_index
+    _, _, _, _, info = env.step(LEFT if lane[2] == 0 else RIGHT)
+    assert not info["lane_changed"] and info["reward_terms"]["lane_change"] == 0.0
+    assert backend.ego.target_lane_index[2] == lane[2]  # straight on, in its lane
+
+
+def test_offroad_is_detected(env: gym.Env) -> None:
+    env.reset(seed=0, options={"n_sv": 0, "task": "straight"})
+    ego = env.unwrapped.backend.ego
+    ego.position = ego.position + np.array([30.0, 0.0])  # pushed off the road, east
+    _, reward, terminated, truncated, info = env.step(KEEP)
+    assert info["outcome"] == "offroad" and terminated and not truncated
+    s = env.unwrapped.scenario
+    assert info["reward_terms"]["offroad"] == s.reward.offroad
+    assert info["reward_terms"]["living"] == 0.0
+    assert reward == pytest.approx(s.reward.offroad)
+
+
+def test_timeout_at_t_max(env: gym.Env) -> None:
+    steps = run_episode(env, lambda obs: SLOWER, seed=2, options={"n_sv": 0, "task": "left"})
+    obs, _reward, terminated, truncated, info = steps[-1]
+    s = env.unwrapped.scenario
+    assert info["outcome"] == "timeout" and truncated and not terminated
+    assert len(steps) == s.episode.max_actions
+    assert info["time"] == pytest.approx(s.episode.t_max)
+    assert info["reward_terms"]["timeout"] == s.reward.timeout
+    assert obs[0, 2] == 0.0 and obs[0, 3] == pytest.approx(0.0, abs=1e-6)  # stopped
+
+
+def test_speed_ladder_ramps_at_the_limits(env: gym.Env) -> None:
+    s = env.unwrapped.scenario
+    obs, _ = env.reset(seed=0, options={"n_sv": 0, "task": "straight"})
+    v0 = s.ego.target_speeds[s.ego.start_speed_index]
+    obs, *_ = env.step(FASTER)  # 9 -> 13.5 m/s at 3 m/s^2: 12 m/s after 1 s
+    assert obs[0, 3] * s.observation.velocity_scale == pytest.approx(v0 + s.ego.accel, abs=1e-4)
+    obs, *_ = env.step(SLOWER)  # back to 9 m/s at 8 m/s^2: reached within the period
+    assert obs[0, 3] * s.observation.velocity_scale == pytest.approx(v0, abs=1e-4)
+
+
+def test_reward_terms_in_every_info(env: gym.Env) -> None:
+    rng = np.random.default_rng(0)
+    steps = run_episode(env, lambda obs: int(rng.integers(5)), seed=4, options={"n_sv": 3})
+    for _, reward, _, _, info in steps:
+        assert set(info["reward_terms"]) == set(TERMS)
+        assert reward == pytest.approx(sum(info["reward_terms"].values()))
+
+
+def test_settings_are_per_instance() -> None:
+    from highway_env.vehicle.behavior import IDMVehicle
+
+    defaults = (IDMVehicle.COMFORT_ACC_MAX, IDMVehicle.TIME_WANTED, IDMVehicle.DISTANCE_WANTED)
+    base = load_scenario()
+    soft = dataclasses.replace(
+        base,
+        traffic=dataclasses.replace(
+            base.traffic, idm=dataclasses.replace(base.traffic.idm, accel=1.1, tau=2.2)
+        ),
+    )
+    a, b = gym.make(ENV_ID), gym.make(ENV_ID, scenario=soft)
+    try:
+        reference = rollout(a, 5)
+        b.reset(seed=5, options={"n_sv": 6})
+        for v in b.unwrapped.backend.road.vehicles[1:]:
+            got = (v.COMFORT_ACC_MAX, v.TIME_WANTED)
+            assert got == (1.1, 2.2)
+        rollout(b, 5)
+        a.reset(seed=5, options={"n_sv": 6})
+        for v in a.unwrapped.backend.road.vehicles[1:]:
+            idm = base.traffic.idm
+            got = (v.COMFORT_ACC_MAX, v.TIME_WANTED, v.DISTANCE_WANTED)
+            assert got == (idm.accel, idm.tau, idm.min_gap + base.traffic.length)
+        assert rollout(a, 5) == reference  # the other instance changed nothing here
+        now = (IDMVehicle.COMFORT_ACC_MAX, IDMVehicle.TIME_WANTED, IDMVehicle.DISTANCE_WANTED)
+        assert now == defaults  # the class is untouched
+    finally:
+        a.close()
+        b.close()
+
+
+def test_nearby_lane_search_matches_highway_env(env: gym.Env) -> None:
+    backend = env.unwrapped.backend
+    for seed in range(2):
+        env.reset(seed=seed, options={"n_sv": 6})
+        rng = np.random.default_rng(seed)
+        while True:
+            _, _, te, tr, _ = env.step(int(rng.integers(5)))
+            for v in backend.road.vehicles:
+                assert v.lane_index == backend.network.get_closest_lane_index(v.position, v.heading)
+            if te or tr:
+                break
+
+
+def test_road_matches_the_sumo_network(repo) -> None:  # type: ignore[no-untyped-def]
+    import sumolib
+
+    from sumo_acl.backends.highway import build_network
+    from sumo_acl.netgen import load_spec, network_files
+    from sumo_acl.netgen.layout import read_layout
+
+    files = network_files(repo / "networks" / "cross4")
+    net = build_network(load_spec(files.spec), read_layout(files.net))
+    sumo = sumolib.net.readNet(str(files.net), withInternal=True)
+
+    def world(lane, s):  # type: ignore[no-untyped-def]
+        x, y = lane.position(s, 0.0)
+        return np.array([x, -y])
+
+    for edge in sumo.getEdges():
+        if edge.getFunction() == "internal":
+            continue
+        arm, kind = edge.getID().split("_")
+        road = (f"{arm}:src", f"{arm}:stop") if kind == "in" else (f"{arm}:exit", f"{arm}:sink")
+        for sl in edge.getLanes():
+            hl = net.get_lane((*road, sl.getIndex()))
+            shape = np.array(sl.getShape())
+            np.testing.assert_allclose(world(hl, 0), shape[0], atol=1e-6)
+            np.testing.assert_allclose(world(hl, hl.length), shape[-1], atol=1e-6)
+            assert hl.width == pytest.approx(sl.getWidth())
+    for edge in sumo.getEdges():
+        if edge.getFunction() == "internal" or not edge.getID().endswith("_in"):
+            continue
+        for sl in edge.getLanes():
+            for conn in sl.getOutgoing():
+                via = sumo.getLane(conn.getViaLaneID())
+                shape = np.array(via.getShape())
+                origin = edge.getID().split("_")[0]
+                dest = conn.getTo().getID().split("_")[0]
+                lanes = net.graph[f"{origin}:stop"][f"{dest}:exit"]
+                hl = min(lanes, key=lambda lane: np.linalg.norm(world(lane, 0) - shape[0]))
+                np.testing.assert_allclose(world(hl, 0), shape[0], atol=1e-6)
+                np.testing.assert_allclose(world(hl, hl.length), shape[-1], atol=1e-6)
+                # The arc stays within 0.8 m of SUMO's curve, and is at most 3% shorter.
+                ours = np.array([world(hl, s) for s in np.linspace(0, hl.length, 50)])
+                gap = max(np.min(np.linalg.norm(ours - p, axis=1)) for p in shape)
+                assert gap < 0.8
+                assert 0.97 * via.getLength() <= hl.length <= via.getLength() + 1e-6
+                assert hl.speed_limit == pytest.approx(via.getSpeed())
+
+
+@pytest.mark.parametrize("action", [5, -1, 2.5, "1", True, None])
+def test_bad_action_is_clear_error(env: gym.Env, action: object) -> None:
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="not in Discrete"):
+        env.unwrapped.step(action)
+
+
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        ({"n_sv": 7}, "n_sv = 7: must be in 0..6"),
+        ({"n_sv": "3"}, "must be an integer"),
+        ({"task": "uturn"}, "task = 'uturn': allowed: left, straight, right"),
+        ({"nsv": 3}, "unknown; allowed: n_sv, task"),
+    ],
+)
+def test_bad_option_is_clear_error(env: gym.Env, options: dict, message: str) -> None:
+    with pytest.raises(ValueError, match=message):
+        env.reset(seed=0, options=options)
+
+
+def test_step_before_reset_and_after_the_end(env: gym.Env) -> None:
+    with pytest.raises(RuntimeError, match="call reset"):
+        env.unwrapped.step(KEEP)
+    run_episode(env, lambda obs: KEEP, seed=0, options={"n_sv": 0})
+    with pytest.raises(RuntimeError, match="call reset"):
+        env.unwrapped.step(KEEP)
+
+
+def test_rgb_array_render_headless() -> None:
+    env = gym.make(ENV_ID, render_mode="rgb_array")
+    try:
+        env.reset(seed=5, options={"n_sv": 4})
+        frame = env.render()
+        assert frame.shape == (480, 480, 3) and frame.dtype == np.uint8
+        red = np.all(frame == (220, 40, 40), axis=-1).sum()
+        blue = np.all(frame == (50, 110, 230), axis=-1).sum()
+        assert red > 20 and blue > 4 * 20
+    finally:
+        env.close()
+
+
+def test_human_render_without_display_is_clear(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("DISPLAY", raising=False)
+    with pytest.raises(RuntimeError, match="needs a display"):
+        gym.make(ENV_ID, render_mode="human")
+
+
+def test_scenario_path_and_object(repo) -> None:  # type: ignore[no-untyped-def]
+    s = load_scenario(repo / "scenarios" / "paper.toml")
+    env = gym.make(ENV_ID, scenario=s)
+    assert env.unwrapped.scenario == s
+    env.close()
+    with pytest.raises(FileNotFoundError):
+        gym.make(ENV_ID, scenario=repo / "scenarios" / "missing.toml")
