@@ -1,10 +1,13 @@
-"""Benchmark the SUMO env against the bare libsumo loop it drives, in one run.
+"""Benchmark the SUMO env against the bare libsumo loop it drives, and the highway-env envs.
 
-    .venv/bin/python scripts/bench_env.py [--episodes 200] [--n-sv 6]
+    .venv/bin/python scripts/bench_env.py [--episodes 200] [--n-sv 6] [--highway-episodes 30]
 
 Prints env steps/s and reset ms, and as the floor a bare libsumo loop that replays the same
 episodes' vehicle placements and does the same simulation steps and state reads per action,
-plus the cost of the alternative reset (``simulation.load``). Compare ratios: machines are noisy.
+plus the cost of the alternative reset (``simulation.load``). Then, in the same run, the
+highway-env backend on the first ``--highway-episodes`` of the same seeds and action draws, and
+highway-env's stock ``intersection-v0`` (its own scene and 3 actions, 15 Hz) as a reference.
+Compare ratios: machines are noisy.
 """
 
 from __future__ import annotations
@@ -31,8 +34,10 @@ def machine() -> str:
     return f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}"
 
 
-def run_env(episodes: int, n_sv: int) -> tuple[list, list[float], float, int]:
-    env = gym.make(sumo_acl.SUMO_ENV_ID)
+def run_env(
+    episodes: int, n_sv: int, env_id: str = sumo_acl.SUMO_ENV_ID
+) -> tuple[list, list[float], float, int]:
+    env = gym.make(env_id)
     rng = np.random.default_rng(0)
     scenes, reset_s = [], []
     step_s, steps = 0.0, 0
@@ -101,13 +106,45 @@ def run_floor(scenes: list) -> tuple[float, int, float]:
     return total, steps, statistics.median(loads)
 
 
+def run_stock(episodes: int) -> tuple[list[float], float, int]:
+    """highway-env's own intersection env, default config, random actions."""
+    import warnings
+
+    import highway_env  # noqa: F401  (registers intersection-v0)
+
+    with warnings.catch_warnings():
+        # v0 is the stock env as the paper used it; gymnasium flags that a v2 exists.
+        warnings.simplefilter("ignore", DeprecationWarning)
+        env = gym.make("intersection-v0")
+    rng = np.random.default_rng(0)
+    reset_s, step_s, steps = [], 0.0, 0
+    for ep in range(episodes):
+        t = time.perf_counter()
+        env.reset(seed=ep)
+        reset_s.append(time.perf_counter() - t)
+        t = time.perf_counter()
+        while True:
+            _, _, terminated, truncated, _ = env.step(int(rng.integers(env.action_space.n)))
+            steps += 1
+            if terminated or truncated:
+                break
+        step_s += time.perf_counter() - t
+    env.close()
+    return reset_s, step_s, steps
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=200)
     parser.add_argument("--n-sv", type=int, default=6)
+    parser.add_argument("--highway-episodes", type=int, default=30)
     args = parser.parse_args()
     scenes, reset_s, env_s, env_steps = run_env(args.episodes, args.n_sv)
     floor_s, floor_steps, load_s = run_floor(scenes)
+    _, hw_reset_s, hw_s, hw_steps = run_env(
+        args.highway_episodes, args.n_sv, sumo_acl.HIGHWAY_ENV_ID
+    )
+    stock_reset_s, stock_s, stock_steps = run_stock(args.highway_episodes)
     env_rate, floor_rate = env_steps / env_s, floor_steps / floor_s
     print(f"machine: {machine()}")
     print(f"scene: default scenario, N_sv = {args.n_sv}, {args.episodes} episodes, "
@@ -119,6 +156,18 @@ def main() -> None:
     print(f"reset, remove + re-add (env): median {1e3 * statistics.median(reset_s):.2f} ms, "
           f"mean {1e3 * statistics.mean(reset_s):.2f} ms")  # fmt: skip
     print(f"reset by simulation.load (not used): median {1e3 * load_s:.2f} ms")
+    hw_rate, stock_rate = hw_steps / hw_s, stock_steps / stock_s
+    print(
+        f"highway-env: {args.highway_episodes} episodes each, {hw_steps} steps "
+        f"(ours, N_sv = {args.n_sv}), {stock_steps} steps (stock)"
+    )
+    print(f"{'':34s}{'steps/s':>10s}{'ms/step':>10s}{'reset ms':>10s}")
+    for name, rate, resets in (
+        ("env: HighwayIntersection-v0", hw_rate, hw_reset_s),
+        ("stock highway-env intersection-v0", stock_rate, stock_reset_s),
+    ):
+        print(f"{name:34s}{rate:10.1f}{1e3 / rate:10.2f}{1e3 * statistics.median(resets):10.2f}")
+    print(f"SUMO env step / HighwayIntersection-v0 step: {env_rate / hw_rate:.0f}x faster")
 
 
 if __name__ == "__main__":

@@ -479,7 +479,12 @@ class HighwayBackend:
         placed = self._drawer.cap_speeds(placed)
         # highway-env draws only where a vehicle has no route; seeded anyway, from the reset.
         self.road = RegulatedRoad(
-            network=self.network, np_random=np.random.default_rng(int(rng.integers(2**63)))
+            network=self.network,
+            np_random=np.random.default_rng(int(rng.integers(2**63))),
+            # IDM leaders are looked for on the next and previous lanes too (highway-env 1.12's
+            # option; its intersection-v0 leaves it off): a follower then sees a leader that
+            # has entered the junction, as in SUMO, instead of closing in on it.
+            neighbour_vehicles_connected_lanes=True,
         )
         index, position, heading = self._start(placed[0], ego_cfg.length)
         ev = EgoVehicle(
