@@ -244,7 +244,7 @@ def test_outcomes_mostly_agree_with_sumo() -> None:
         finally:
             env.close()
     agree = sum(a == b for a, b in zip(*outcomes.values(), strict=True))
-    assert agree >= 0.75 * len(seeds)  # measured: 35 of 40
+    assert agree >= 0.75 * len(seeds)  # measured: 32 of 40 (129 of the first 150 seeds)
 
 
 def test_lane_changes_follow_the_route(env: gym.Env) -> None:
@@ -466,3 +466,37 @@ def test_scenario_path_and_object(repo) -> None:  # type: ignore[no-untyped-def]
     env.close()
     with pytest.raises(FileNotFoundError):
         gym.make(ENV_ID, scenario=repo / "scenarios" / "missing.toml")
+
+
+@pytest.fixture
+def virtual_display(monkeypatch: pytest.MonkeyPatch) -> Iterator[str]:
+    import shutil
+    import time
+
+    xvfb = shutil.which("Xvfb")
+    if xvfb is None:
+        pytest.fail("Xvfb is needed for this test; .ci/run installs it (apt-get install xvfb)")
+    display = ":88"
+    proc = subprocess.Popen([xvfb, display, "-nolisten", "tcp"], stderr=subprocess.DEVNULL)
+    time.sleep(1.0)
+    monkeypatch.setenv("DISPLAY", display)
+    monkeypatch.delenv("SDL_VIDEODRIVER", raising=False)
+    yield display
+    proc.terminate()
+    proc.wait(timeout=10)
+
+
+def test_human_render_opens_highway_env_viewer(virtual_display: str) -> None:
+    import pygame
+
+    env = gym.make(ENV_ID, render_mode="human")
+    try:
+        env.reset(seed=0, options={"n_sv": 2})  # draws the first frame
+        assert pygame.display.get_surface().get_size() == (600, 600)
+        _, _, _, _, info = env.step(KEEP)
+        assert info["time"] == pytest.approx(1.0)
+        assert env.render() is None  # the window is the output
+        frame = pygame.surfarray.array3d(pygame.display.get_surface())
+        assert len(np.unique(frame.reshape(-1, 3), axis=0)) > 3  # road, lanes and cars drawn
+    finally:
+        env.close()
