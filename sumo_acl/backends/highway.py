@@ -333,7 +333,7 @@ class SurroundingVehicle(_NearbyLaneSearch, IDMVehicle):
     def step(self, dt: float) -> None:
         """Advance by ``dt`` s; the speed stays at or above 0."""
         super().step(dt)
-        self.speed = max(self.speed, 0.0)
+        self.speed = max(self.speed, 0.0)  # type: ignore[has-type]
 
 
 class EgoVehicle(_NearbyLaneSearch, MDPVehicle):
@@ -432,7 +432,7 @@ class HighwayBackend:
     def _route(self, move: Movement, lane: int) -> list[LaneIndex]:
         # Every lane id explicit: highway-env's trajectory prediction mis-indexes an open one
         # where the next road has fewer lanes than the current.
-        path, to_lane = self._connectors[(*move.edges, lane)]
+        path, to_lane = self._connectors[(move.edges[0], move.edges[1], lane)]
         return [
             (_node_src(move.origin), _node_stop(move.origin), lane),
             (_node_stop(move.origin), _node_exit(move.destination), path),
@@ -532,8 +532,9 @@ class HighwayBackend:
         _from, _to, lane = ev.lane_index
         if _from.endswith(":stop"):
             return False  # inside the junction: no lane change
-        if ev.target_lane_index[:2] == (_from, _to):
-            lane = ev.target_lane_index[2]  # a change under way counts as made
+        if ev.target_lane_index[:2] != (_from, _to):
+            return False  # already steering onto the junction path: committed
+        lane = ev.target_lane_index[2]  # a change under way counts as made
         target = lane + direction
         on_approach = _from == _node_src(move.origin)
         if on_approach:
@@ -644,7 +645,7 @@ class HighwayBackend:
         from highway_env.envs.common.graphics import EnvViewer  # pygame, only when asked
 
         if self._viewer is None:
-            self._viewer = EnvViewer(_ViewerHost(self))  # type: ignore[arg-type]
+            self._viewer = EnvViewer(_ViewerHost(self))
         self._viewer.display()
         self._viewer.handle_events()
 
