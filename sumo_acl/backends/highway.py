@@ -423,7 +423,6 @@ class HighwayBackend:
         self._speed_index = 0
         self._steps = 0
         self._goal_pos = 0.0
-        self._human = human
         self._viewer: Any = None
         self._closed = False
 
