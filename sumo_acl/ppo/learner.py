@@ -1,0 +1,180 @@
+"""The paper's PPO: clipped objective, separate actor and critic optimisers, GAE."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import torch
+
+from sumo_acl.ppo.gae import gae
+from sumo_acl.ppo.policy import Actor, Critic, PolicyShape
+from sumo_acl.ppo.rollout import Rollout
+from sumo_acl.scenario.schema import PpoSettings
+
+
+@dataclass(frozen=True)
+class UpdateStats:
+    """What one PPO update reports (means over its gradient steps)."""
+
+    actor_loss: float
+    critic_loss: float
+    entropy: float
+    approx_kl: float
+    clip_fraction: float
+    samples: int
+    seconds: float
+
+
+class PPO:
+    """PPO with the paper's settings; every random draw from generators seeded by ``seed``.
+
+    Action selection is batched over envs and skips ``torch.distributions`` (its per-call
+    argument validation costs more than the tiny networks).
+    """
+
+    def __init__(
+        self, settings: PpoSettings, obs_shape: tuple[int, ...], n_actions: int, seed: int
+    ) -> None:
+        torch.set_num_threads(settings.torch_threads)
+        self.settings = settings
+        init = torch.Generator().manual_seed(seed)
+        self.actor = Actor(
+            PolicyShape(tuple(obs_shape), n_actions, settings.actor_hidden, settings.activation),
+            init,
+        )
+        self.critic = Critic(obs_shape, settings.critic_hidden, settings.activation, init)
+        self.actor_optim = torch.optim.Adam(self.actor.parameters(), lr=settings.actor_lr)
+        self.critic_optim = torch.optim.Adam(self.critic.parameters(), lr=settings.critic_lr)
+        # Separate streams: sampling actions and shuffling minibatches do not disturb each other.
+        self.sample_gen = torch.Generator().manual_seed(seed + 1)
+        self.shuffle_rng = np.random.default_rng(seed + 2)
+        self.updates = 0
+
+    @torch.no_grad()
+    def act(self, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Sample an action for each observation of a batch; returns (actions, log-probs)."""
+        logits = self.actor(torch.as_tensor(obs, dtype=torch.float32))
+        log_p = torch.log_softmax(logits, dim=1)
+        actions = torch.multinomial(log_p.exp(), 1, generator=self.sample_gen).squeeze(1)
+        return actions.numpy(), log_p.gather(1, actions[:, None]).squeeze(1).numpy()
+
+    @torch.no_grad()
+    def values(self, obs: np.ndarray) -> np.ndarray:
+        """Critic values of a batch of observations."""
+        return self.critic(torch.as_tensor(obs, dtype=torch.float32)).numpy().astype(np.float64)
+
+    def update(self, rollout: Rollout) -> UpdateStats:
+        """Learn from the filled part of ``rollout`` (epochs x shuffled minibatches)."""
+        start = time.perf_counter()
+        s = self.settings
+        n = rollout.size
+        if n == 0:
+            raise ValueError("update on an empty rollout")
+        obs_shape = rollout.obs.shape[2:]
+        obs = rollout.obs[:n]
+        steps_envs = obs.shape[:2]
+        values = self.values(obs.reshape(-1, *obs_shape)).reshape(steps_envs)
+        next_values = self.values(rollout.next_obs[:n].reshape(-1, *obs_shape)).reshape(steps_envs)
+        adv, returns = gae(
+            rollout.rewards[:n],
+            values,
+            next_values,
+            rollout.terminated[:n],
+            rollout.truncated[:n],
+            s.gamma,
+            s.gae_lambda,
+            s.bootstrap_timeouts,
+        )
+        b_obs = torch.as_tensor(obs.reshape(-1, *obs_shape))
+        b_actions = torch.as_tensor(rollout.actions[:n].reshape(-1))
+        b_logp = torch.as_tensor(rollout.log_probs[:n].reshape(-1))
+        b_adv = torch.as_tensor(adv.reshape(-1), dtype=torch.float32)
+        b_ret = torch.as_tensor(returns.reshape(-1), dtype=torch.float32)
+        total = b_obs.shape[0]
+        mb = min(s.minibatch_size, total)
+        sums = np.zeros(5)
+        count = 0
+        for _ in range(s.epochs):
+            order = torch.as_tensor(self.shuffle_rng.permutation(total))
+            for lo in range(0, total, mb):
+                idx = order[lo : lo + mb]
+                sums += self._step(b_obs[idx], b_actions[idx], b_logp[idx], b_adv[idx], b_ret[idx])
+                count += 1
+        self.updates += 1
+        m = sums / max(count, 1)
+        return UpdateStats(
+            float(m[0]),
+            float(m[1]),
+            float(m[2]),
+            float(m[3]),
+            float(m[4]),
+            total,
+            time.perf_counter() - start,
+        )
+
+    def _step(
+        self,
+        obs: torch.Tensor,
+        actions: torch.Tensor,
+        old_logp: torch.Tensor,
+        adv: torch.Tensor,
+        returns: torch.Tensor,
+    ) -> np.ndarray:
+        s = self.settings
+        if s.normalize_advantages and adv.numel() > 1:
+            adv = (adv - adv.mean()) / (adv.std() + 1e-8)
+        log_p_all = torch.log_softmax(self.actor(obs), dim=1)
+        log_p = log_p_all.gather(1, actions[:, None]).squeeze(1)
+        entropy = -(log_p_all.exp() * log_p_all).sum(dim=1).mean()
+        log_ratio = log_p - old_logp
+        ratio = log_ratio.exp()
+        surrogate = torch.min(ratio * adv, ratio.clamp(1.0 - s.clip, 1.0 + s.clip) * adv)
+        actor_loss = -surrogate.mean() - s.entropy_coef * entropy
+        self.actor_optim.zero_grad(set_to_none=True)
+        actor_loss.backward()
+        torch.nn.utils.clip_grad_norm_(self.actor.parameters(), s.max_grad_norm)
+        self.actor_optim.step()
+
+        critic_loss = 0.5 * (self.critic(obs) - returns).pow(2).mean()
+        self.critic_optim.zero_grad(set_to_none=True)
+        critic_loss.backward()
+        torch.nn.utils.clip_grad_norm_(self.critic.parameters(), s.max_grad_norm)
+        self.critic_optim.step()
+        with torch.no_grad():
+            # The low-variance KL estimator (Schulman): mean of (r - 1) - log r.
+            approx_kl = ((ratio - 1.0) - log_ratio).mean()
+            clipped = ((ratio - 1.0).abs() > s.clip).float().mean()
+        return np.array(
+            [
+                actor_loss.item(),
+                critic_loss.item(),
+                entropy.item(),
+                approx_kl.item(),
+                clipped.item(),
+            ]
+        )
+
+    def state_dict(self) -> dict[str, Any]:
+        """Networks, optimisers and random streams: enough to continue bit for bit."""
+        return {
+            "actor": self.actor.state_dict(),
+            "critic": self.critic.state_dict(),
+            "actor_optim": self.actor_optim.state_dict(),
+            "critic_optim": self.critic_optim.state_dict(),
+            "sample_gen": self.sample_gen.get_state(),
+            "shuffle_rng": self.shuffle_rng.bit_generator.state,
+            "updates": self.updates,
+        }
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Restore a :meth:`state_dict`."""
+        self.actor.load_state_dict(state["actor"])
+        self.critic.load_state_dict(state["critic"])
+        self.actor_optim.load_state_dict(state["actor_optim"])
+        self.critic_optim.load_state_dict(state["critic_optim"])
+        self.sample_gen.set_state(state["sample_gen"])
+        self.shuffle_rng.bit_generator.state = state["shuffle_rng"]
+        self.updates = int(state["updates"])

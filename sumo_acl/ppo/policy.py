@@ -1,0 +1,148 @@
+"""The paper's actor and critic, and the policy file that holds a trained actor."""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from torch import nn
+
+#: Written into every policy file; a file of another format or version is refused.
+POLICY_FORMAT = "sumo-acl-policy"
+POLICY_VERSION = 1
+
+_ACTIVATIONS: dict[str, type[nn.Module]] = {"tanh": nn.Tanh, "relu": nn.ReLU}
+
+
+def mlp(
+    n_in: int, hidden: int, n_out: int, activation: str, out_gain: float, generator: torch.Generator
+) -> nn.Sequential:
+    """One hidden layer, orthogonal initialisation (hidden gain sqrt 2, output ``out_gain``)."""
+    net = nn.Sequential(
+        nn.Linear(n_in, hidden), _ACTIVATIONS[activation](), nn.Linear(hidden, n_out)
+    )
+    for layer, gain in ((net[0], math.sqrt(2.0)), (net[2], out_gain)):
+        assert isinstance(layer, nn.Linear)
+        nn.init.orthogonal_(layer.weight, gain=gain, generator=generator)
+        nn.init.zeros_(layer.bias)
+    return net
+
+
+@dataclass(frozen=True)
+class PolicyShape:
+    """What a policy file must match: observation size, actions, actor layout."""
+
+    obs_shape: tuple[int, ...]
+    n_actions: int
+    hidden: int
+    activation: str
+
+
+class Actor(nn.Module):
+    """Observation matrix -> action logits; one hidden layer (the paper: 128 units)."""
+
+    def __init__(self, shape: PolicyShape, generator: torch.Generator) -> None:
+        super().__init__()
+        self.shape = shape
+        # A small output gain starts the policy near uniform, as in SB3 and CleanRL.
+        self.net = mlp(
+            int(np.prod(shape.obs_shape)),
+            shape.hidden,
+            shape.n_actions,
+            shape.activation,
+            0.01,
+            generator,
+        )
+
+    def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        """Logits of shape (batch, n_actions) for observations of shape (batch, *obs_shape)."""
+        return self.net(obs.flatten(1))
+
+    @torch.no_grad()
+    def greedy(self, obs: np.ndarray) -> np.ndarray:
+        """The most probable action of each observation in a batch (evaluation)."""
+        logits = self(torch.as_tensor(obs, dtype=torch.float32))
+        return logits.argmax(dim=1).numpy()
+
+
+class Critic(nn.Module):
+    """Observation matrix -> state value; one hidden layer (the paper: 64 units)."""
+
+    def __init__(
+        self, obs_shape: tuple[int, ...], hidden: int, activation: str, generator: torch.Generator
+    ) -> None:
+        super().__init__()
+        self.net = mlp(int(np.prod(obs_shape)), hidden, 1, activation, 1.0, generator)
+
+    def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        """Values of shape (batch,)."""
+        return self.net(obs.flatten(1)).squeeze(1)
+
+
+def save_policy(actor: Actor, path: str | Path) -> None:
+    """Write the actor to ``path`` atomically (a temporary file, then a rename)."""
+    path = Path(path)
+    payload = {
+        "format": POLICY_FORMAT,
+        "version": POLICY_VERSION,
+        "obs_shape": list(actor.shape.obs_shape),
+        "n_actions": actor.shape.n_actions,
+        "hidden": actor.shape.hidden,
+        "activation": actor.shape.activation,
+        "state_dict": actor.state_dict(),
+    }
+    atomic_torch_save(payload, path)
+
+
+def atomic_torch_save(payload: Any, path: Path) -> None:
+    """``torch.save`` that never leaves a half-written file at ``path``."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            torch.save(payload, f)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def load_policy(path: str | Path, expect: PolicyShape | None = None) -> Actor:
+    """Read a policy file; a clear ``ValueError`` if it is not one, or of another shape."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"policy file {path}: not found")
+    try:
+        payload = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as err:
+        raise ValueError(f"policy file {path}: not a readable torch file ({err})") from None
+    if not isinstance(payload, dict) or payload.get("format") != POLICY_FORMAT:
+        raise ValueError(f"policy file {path}: not a sumo-acl policy")
+    if payload.get("version") != POLICY_VERSION:
+        raise ValueError(
+            f"policy file {path}: version {payload.get('version')!r}; this sumo-acl reads "
+            f"version {POLICY_VERSION}"
+        )
+    shape = PolicyShape(
+        tuple(payload["obs_shape"]), payload["n_actions"], payload["hidden"], payload["activation"]
+    )
+    if expect is not None and (shape.obs_shape, shape.n_actions) != (
+        expect.obs_shape,
+        expect.n_actions,
+    ):
+        raise ValueError(
+            f"policy file {path}: observation {shape.obs_shape} and {shape.n_actions} actions; "
+            f"the env has observation {expect.obs_shape} and {expect.n_actions} actions"
+        )
+    actor = Actor(shape, torch.Generator().manual_seed(0))
+    actor.load_state_dict(payload["state_dict"])
+    actor.eval()
+    return actor

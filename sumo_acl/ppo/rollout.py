@@ -1,0 +1,57 @@
+"""The on-policy rollout of parallel envs that one PPO update learns from."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class Rollout:
+    """Preallocated arrays of shape (steps, n_envs, ...), filled one env step at a time.
+
+    ``next_obs`` keeps the observation each step led to, before any reset, so that the value
+    of a time-out's final state can be bootstrapped.
+    """
+
+    def __init__(self, steps: int, n_envs: int, obs_shape: tuple[int, ...]) -> None:
+        self.capacity = steps
+        self.n_envs = n_envs
+        self.obs = np.zeros((steps, n_envs, *obs_shape), dtype=np.float32)
+        self.next_obs = np.zeros_like(self.obs)
+        self.actions = np.zeros((steps, n_envs), dtype=np.int64)
+        self.log_probs = np.zeros((steps, n_envs), dtype=np.float32)
+        self.rewards = np.zeros((steps, n_envs), dtype=np.float64)
+        self.terminated = np.zeros((steps, n_envs), dtype=np.float64)
+        self.truncated = np.zeros((steps, n_envs), dtype=np.float64)
+        self.size = 0
+
+    @property
+    def full(self) -> bool:
+        """Whether every step slot is filled."""
+        return self.size == self.capacity
+
+    def add(
+        self,
+        obs: np.ndarray,
+        actions: np.ndarray,
+        log_probs: np.ndarray,
+        rewards: np.ndarray,
+        terminated: np.ndarray,
+        truncated: np.ndarray,
+        next_obs: np.ndarray,
+    ) -> None:
+        """Store one step of every env."""
+        if self.full:
+            raise RuntimeError("rollout is full; update and clear it first")
+        t = self.size
+        self.obs[t] = obs
+        self.actions[t] = actions
+        self.log_probs[t] = log_probs
+        self.rewards[t] = rewards
+        self.terminated[t] = terminated
+        self.truncated[t] = truncated
+        self.next_obs[t] = next_obs
+        self.size += 1
+
+    def clear(self) -> None:
+        """Forget the stored steps (the arrays are reused)."""
+        self.size = 0

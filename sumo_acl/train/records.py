@@ -1,0 +1,144 @@
+"""What a training run writes as it goes: the per-episode CSV, TensorBoard, the progress bar."""
+
+from __future__ import annotations
+
+import csv
+import os
+import sys
+import tempfile
+from collections import deque
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sumo_acl.curriculum import N_ARMS
+
+METRICS_FILE = "metrics.csv"
+COLUMNS = (
+    "episode", "env", "n_sv", "task", "outcome", "return", "length", "time", "step",
+    *(f"prob_{i}" for i in range(N_ARMS)), "wall_s",
+)  # fmt: skip
+#: Columns that depend on the machine's speed, not on the seed.
+WALL_COLUMNS = ("wall_s",)
+
+
+def _atomic_write_text(path: Path, text: str) -> None:
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", newline="") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def read_metrics(path: str | Path) -> list[dict[str, str]]:
+    """The rows of a run's ``metrics.csv`` as dicts of strings."""
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+class MetricsCsv:
+    """Appends one row per finished episode; on resume, cut back to the checkpoint's rows.
+
+    Rows are flushed to disk at each checkpoint, before the checkpoint is written, so the file
+    always holds at least the rows the last checkpoint counts; rows past it are dropped on resume.
+    """
+
+    def __init__(self, folder: Path, keep_rows: int | None) -> None:
+        self.path = folder / METRICS_FILE
+        if keep_rows is None or not self.path.exists():
+            if keep_rows:
+                raise RuntimeError(f"{self.path}: missing, but the checkpoint counts {keep_rows}")
+            _atomic_write_text(self.path, ",".join(COLUMNS) + "\n")
+        else:
+            with open(self.path, newline="") as f:
+                lines = f.read().splitlines(keepends=True)
+            if len(lines) < keep_rows + 1 or lines[0].rstrip("\r\n") != ",".join(COLUMNS):
+                raise RuntimeError(
+                    f"{self.path}: has {len(lines) - 1} rows, the checkpoint counts {keep_rows}"
+                )
+            _atomic_write_text(self.path, "".join(lines[: keep_rows + 1]))
+        self._file = open(self.path, "a", newline="")  # noqa: SIM115 -- open for the run
+        self._writer = csv.writer(self._file)
+
+    def write(self, row: dict[str, Any]) -> None:
+        """Append one episode's row (keys: :data:`COLUMNS`)."""
+        self._writer.writerow([_format(row[c]) for c in COLUMNS])
+
+    def sync(self) -> None:
+        """Flush the rows to disk."""
+        self._file.flush()
+        os.fsync(self._file.fileno())
+
+    def close(self) -> None:
+        """Flush and close the file."""
+        if not self._file.closed:
+            self.sync()
+            self._file.close()
+
+
+def _format(value: Any) -> str:
+    if isinstance(value, float):
+        return repr(round(value, 6))
+    return str(value)
+
+
+class TensorBoard:
+    """Scalars for TensorBoard under ``folder/tb``; resumed runs purge what came after."""
+
+    def __init__(self, folder: Path, episodes_done: int) -> None:
+        from torch.utils.tensorboard import SummaryWriter
+
+        # Episode-indexed scalars restart cleanly: purge_step hides events past the checkpoint.
+        self._writer = SummaryWriter(str(folder / "tb"), purge_step=episodes_done or None)
+
+    def episode(self, row: dict[str, Any]) -> None:
+        """One finished episode."""
+        step = row["episode"]
+        w = self._writer
+        w.add_scalar("episode/return", row["return"], step)
+        w.add_scalar("episode/n_sv", row["n_sv"], step)
+        w.add_scalar("episode/success", float(row["outcome"] == "success"), step)
+        for i in range(N_ARMS):
+            w.add_scalar(f"curriculum/prob_{i}", row[f"prob_{i}"], step)
+
+    def update(self, episode: int, stats: dict[str, float]) -> None:
+        """One PPO update, indexed by the episodes finished when it ran."""
+        for key, value in stats.items():
+            self._writer.add_scalar(key, value, episode)
+
+    def close(self) -> None:
+        """Flush and close the event file."""
+        self._writer.close()
+
+
+class Progress:
+    """A progress bar: episodes, recent success rate, arm probabilities, env steps/s."""
+
+    def __init__(self, total: int, done: int, enabled: bool) -> None:
+        from tqdm import tqdm
+
+        self._bar = tqdm(
+            total=total, initial=done, unit="ep", disable=not enabled, dynamic_ncols=True,
+            mininterval=0.5 if sys.stderr.isatty() else 30.0, file=sys.stderr,
+        )  # fmt: skip
+        self._recent: deque[bool] = deque(maxlen=100)
+
+    def episode(self, success: bool, probs: np.ndarray, steps_per_s: float) -> None:
+        """Advance by one finished episode."""
+        self._recent.append(success)
+        rate = sum(self._recent) / len(self._recent)
+        p = " ".join(f"{x:.2f}" for x in probs)
+        self._bar.set_postfix_str(
+            f"success(100) {rate:.0%} | p {p} | {steps_per_s:.0f} steps/s", refresh=False
+        )
+        self._bar.update(1)
+
+    def close(self) -> None:
+        """End the bar."""
+        self._bar.close()

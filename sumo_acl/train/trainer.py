@@ -1,0 +1,296 @@
+"""The one training loop of all five methods; they differ only in the curriculum.
+
+Each env's next episode gets its N_sv from the curriculum when the env's previous episode
+ends; rollouts of ``rollout_steps`` env steps feed PPO; each finished episode's return updates
+the curriculum. Checkpoints are taken right after a PPO update, when the rollout is empty:
+the episodes still running are saved as their reset seed, options and actions so far, and a
+resumed run rebuilds them by replaying those actions (the envs are deterministic), so it ends
+exactly where an uninterrupted run ends.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from collections import deque
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from sumo_acl.curriculum import METHODS, make_curriculum
+from sumo_acl.envs import ENV_IDS
+from sumo_acl.envs.intersection import ACTIONS, TASKS
+from sumo_acl.envs.observation import N_COLS, N_ROWS
+from sumo_acl.ppo import PPO, Rollout, save_policy
+from sumo_acl.ppo.policy import atomic_torch_save
+from sumo_acl.scenario import Scenario
+from sumo_acl.train.envpool import EnvPool
+from sumo_acl.train.records import METRICS_FILE, MetricsCsv, Progress, TensorBoard, read_metrics
+from sumo_acl.typedconfig import dumps
+
+CHECKPOINT_FILE = "checkpoint.pt"
+POLICY_FILE = "policy.pt"
+CONFIG_FILE = "run.toml"
+CHECKPOINT_VERSION = 1
+#: The summary's success rate is over this many last episodes.
+TAIL_EPISODES = 500
+#: Training episode seeds are drawn below this; evaluation uses seeds from it up (disjoint).
+TRAIN_SEED_LIMIT = 2**31
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """What a training run is, apart from its scenario."""
+
+    method: str
+    backend: str = "sumo"
+    episodes: int = 8000
+    seed: int = 0
+    envs: int = 1
+    checkpoint_every: int = 500
+    """Take a checkpoint at the first PPO update at least this many episodes after the last."""
+
+    def __post_init__(self) -> None:
+        if self.method not in METHODS:
+            raise ValueError(f"method {self.method!r}: allowed: {', '.join(METHODS)}")
+        if self.backend not in ENV_IDS:
+            raise ValueError(f"backend {self.backend!r}: allowed: {', '.join(ENV_IDS)}")
+        for name in ("episodes", "envs", "checkpoint_every"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"{name} = {getattr(self, name)}: must be at least 1")
+        if not 0 <= self.seed < 2**32:
+            raise ValueError(f"seed = {self.seed}: must be in 0..2**32-1")
+
+
+@dataclass
+class _Episode:
+    """A running episode, as much as is needed to rebuild it by replay."""
+
+    seed: int
+    n_sv: int
+    task: str
+    actions: list[int] = field(default_factory=list)
+    ret: float = 0.0
+
+    def options(self) -> dict[str, Any]:
+        return {"n_sv": self.n_sv, "task": self.task}
+
+
+@dataclass(frozen=True)
+class TrainSummary:
+    """How a run went."""
+
+    episodes: int
+    steps: int
+    wall_s: float
+    success_rate_last: float
+    """Success rate over the last :data:`TAIL_EPISODES` episodes (or all, if fewer)."""
+    folder: Path
+
+
+def run_config_text(config: TrainConfig, scenario: Scenario) -> str:
+    """The run's ``run.toml``: the train settings, then the scenario exactly as used."""
+    return f"# sumo-acl training run\n[train]\n{dumps(config)}\n{dumps(scenario)}"
+
+
+class Trainer:
+    """Trains one run into ``folder``; :meth:`run` trains until ``config.episodes``."""
+
+    def __init__(
+        self,
+        config: TrainConfig,
+        scenario: Scenario,
+        folder: str | Path,
+        resume: bool = False,
+        progress: bool = True,
+        subprocess: bool | None = None,
+    ) -> None:
+        self.config = config
+        self.scenario = scenario
+        self.folder = Path(folder)
+        self.progress_enabled = progress
+        self.subprocess = subprocess
+        checkpoint = self.folder / CHECKPOINT_FILE
+        config_text = run_config_text(config, scenario)
+        if resume:
+            if not checkpoint.exists():
+                raise FileNotFoundError(f"--resume: no checkpoint in {self.folder}")
+            stored = (self.folder / CONFIG_FILE).read_text()
+            if stored != config_text:
+                raise ValueError(
+                    f"--resume: {self.folder / CONFIG_FILE} differs from this command's method, "
+                    "seed, envs, episodes or scenario; resume with the same ones"
+                )
+        elif self.folder.exists() and any(self.folder.iterdir()):
+            raise ValueError(
+                f"run folder {self.folder}: not empty; pass --resume to continue it, or another "
+                "--out"
+            )
+        self.folder.mkdir(parents=True, exist_ok=True)
+        if not resume:
+            (self.folder / CONFIG_FILE).write_text(config_text)
+        self._resume_state = self._load_checkpoint(checkpoint) if resume else None
+
+    @staticmethod
+    def _load_checkpoint(path: Path) -> dict[str, Any]:
+        try:
+            state = torch.load(path, map_location="cpu", weights_only=True)
+        except Exception as err:
+            raise ValueError(f"checkpoint {path}: unreadable ({err})") from None
+        if state.get("version") != CHECKPOINT_VERSION:
+            raise ValueError(f"checkpoint {path}: version {state.get('version')!r} unknown")
+        return state
+
+    def run(self) -> TrainSummary:
+        """Train to the configured number of episodes (or finish a resumed run)."""
+        cfg, scenario = self.config, self.scenario
+        s = scenario.ppo
+        ss = np.random.SeedSequence(cfg.seed)
+        ppo_seed, loop_seed = (int(x) for x in ss.generate_state(2))
+        curriculum = make_curriculum(cfg.method, scenario.curriculum, cfg.seed)
+        rng = np.random.default_rng(loop_seed)
+        state = self._resume_state
+        obs_shape = (N_ROWS, N_COLS)
+        ppo = PPO(s, obs_shape, len(ACTIONS), ppo_seed)
+        done = steps = 0
+        wall_before = 0.0
+        episodes: list[_Episode] = []
+        if state is not None:
+            ppo.load_state_dict(state["ppo"])
+            curriculum.load_state_dict(state["curriculum"])
+            rng.bit_generator.state = state["rng"]
+            done, steps, wall_before = state["episodes"], state["steps"], state["wall_s"]
+            episodes = [_Episode(**e) for e in state["running"]]
+        outcomes: deque[bool] = deque(maxlen=TAIL_EPISODES)
+        if state is not None:
+            rows = read_metrics(self.folder / METRICS_FILE)[:done]
+            outcomes.extend(r["outcome"] == "success" for r in rows)
+            if state["complete"]:
+                return TrainSummary(done, steps, wall_before, _rate(outcomes), self.folder)
+
+        metrics = MetricsCsv(self.folder, done if state is not None else None)
+        board = TensorBoard(self.folder, done)
+        bar = Progress(cfg.episodes, done, self.progress_enabled)
+        start = time.perf_counter()
+
+        def new_episode() -> _Episode:
+            n_sv = curriculum.sample()
+            task = TASKS[int(rng.integers(len(TASKS)))]
+            return _Episode(int(rng.integers(TRAIN_SEED_LIMIT)), n_sv, task)
+
+        pool = EnvPool(ENV_IDS[cfg.backend], scenario, cfg.envs, subprocess=self.subprocess)
+        try:
+            if not episodes:
+                episodes = [new_episode() for _ in range(cfg.envs)]
+            obs = np.stack(
+                [pool.reset(i, e.seed, e.options(), e.actions) for i, e in enumerate(episodes)]
+            )
+            if state is not None and not np.array_equal(obs, state["obs"].numpy()):
+                raise RuntimeError(
+                    "resume: replaying the running episodes did not rebuild the checkpointed "
+                    "observations (a different simulator version?)"
+                )
+            rollout = Rollout(math.ceil(s.rollout_steps / cfg.envs), cfg.envs, obs_shape)
+            last_checkpoint = done
+            finished = done >= cfg.episodes
+            while not finished:
+                actions, log_probs = ppo.act(obs)
+                results = pool.step(actions)
+                next_obs = np.stack([r.obs for r in results])
+                rollout.add(
+                    obs, actions, log_probs,
+                    np.array([r.reward for r in results]),
+                    np.array([r.terminated for r in results], dtype=np.float64),
+                    np.array([r.truncated for r in results], dtype=np.float64),
+                    next_obs,
+                )  # fmt: skip
+                steps += cfg.envs
+                obs = next_obs.copy()
+                for i, (ep, r) in enumerate(zip(episodes, results, strict=True)):
+                    ep.actions.append(int(actions[i]))
+                    ep.ret += r.reward
+                    if not (r.terminated or r.truncated):
+                        continue
+                    curriculum.update(ep.n_sv, ep.ret)
+                    probs = curriculum.probabilities()
+                    wall = wall_before + time.perf_counter() - start
+                    row = {
+                        "episode": done, "env": i, "n_sv": ep.n_sv, "task": ep.task,
+                        "outcome": r.outcome, "return": ep.ret, "length": len(ep.actions),
+                        "time": r.time, "step": steps, "wall_s": wall,
+                        **{f"prob_{k}": float(p) for k, p in enumerate(probs)},
+                    }  # fmt: skip
+                    metrics.write(row)
+                    board.episode(row)
+                    outcomes.append(r.outcome == "success")
+                    done += 1
+                    bar.episode(outcomes[-1], probs, steps / max(wall, 1e-9))
+                    if done >= cfg.episodes:
+                        finished = True
+                        break
+                    episodes[i] = new_episode()
+                    obs[i] = pool.reset(i, episodes[i].seed, episodes[i].options())
+                if rollout.full or finished:
+                    stats = ppo.update(rollout)
+                    rollout.clear()
+                    wall = wall_before + time.perf_counter() - start
+                    board.update(
+                        done,
+                        {
+                            "loss/actor": stats.actor_loss, "loss/critic": stats.critic_loss,
+                            "loss/entropy": stats.entropy, "loss/approx_kl": stats.approx_kl,
+                            "loss/clip_fraction": stats.clip_fraction,
+                            "perf/update_s": stats.seconds, "perf/steps_per_s": steps / wall,
+                        },
+                    )  # fmt: skip
+                    if finished or done - last_checkpoint >= cfg.checkpoint_every:
+                        metrics.sync()
+                        save_policy(ppo.actor, self.folder / POLICY_FILE)
+                        self._save_checkpoint(
+                            ppo, curriculum.state_dict(), rng, done, steps, wall, episodes, obs,
+                            finished,
+                        )  # fmt: skip
+                        last_checkpoint = done
+        finally:
+            pool.close()
+            bar.close()
+            board.close()
+            metrics.close()
+        wall = wall_before + time.perf_counter() - start
+        return TrainSummary(done, steps, wall, _rate(outcomes), self.folder)
+
+    def _save_checkpoint(
+        self,
+        ppo: PPO,
+        curriculum: dict[str, Any],
+        rng: np.random.Generator,
+        done: int,
+        steps: int,
+        wall: float,
+        episodes: list[_Episode],
+        obs: np.ndarray,
+        complete: bool,
+    ) -> None:
+        atomic_torch_save(
+            {
+                "version": CHECKPOINT_VERSION,
+                "ppo": ppo.state_dict(),
+                "curriculum": curriculum,
+                "rng": rng.bit_generator.state,
+                "episodes": done,
+                "steps": steps,
+                "wall_s": wall,
+                "running": [dataclasses.asdict(e) for e in episodes],
+                "obs": torch.as_tensor(obs),
+                "complete": complete,
+            },
+            self.folder / CHECKPOINT_FILE,
+        )
+
+
+def _rate(outcomes: deque[bool]) -> float:
+    return sum(outcomes) / len(outcomes) if outcomes else 0.0
