@@ -87,6 +87,44 @@ def _demo(args: argparse.Namespace) -> int:
     return 0
 
 
+def _train(args: argparse.Namespace) -> int:
+    from sumo_acl.envs import ENV_IDS
+    from sumo_acl.evaluation import evaluate, format_table, summarize
+    from sumo_acl.ppo import load_policy
+    from sumo_acl.scenario import load_scenario
+    from sumo_acl.train import TrainConfig, Trainer
+    from sumo_acl.train.trainer import POLICY_FILE
+
+    scenario = load_scenario(args.scenario)
+    config = TrainConfig(
+        method=args.method,
+        backend=args.backend,
+        episodes=args.episodes,
+        seed=args.seed,
+        envs=args.envs,
+        checkpoint_every=args.checkpoint_every,
+    )
+    out = args.out or Path("runs") / args.backend / args.method / f"seed{args.seed}"
+    trainer = Trainer(config, scenario, out, resume=args.resume, progress=not args.no_progress)
+    print(f"training {config.method} on {config.backend}, seed {config.seed}, "
+          f"{config.episodes} episodes, {config.envs} env(s) -> {out}")  # fmt: skip
+    summary = trainer.run()
+    print(f"trained {summary.episodes} episodes, {summary.steps} env steps in "
+          f"{summary.wall_s:.0f} s ({summary.steps / max(summary.wall_s, 1e-9):.0f} steps/s); "
+          f"success over the last episodes {100 * summary.success_rate_last:.1f}%")  # fmt: skip
+    print(f"policy: {out / POLICY_FILE}")
+    if args.eval_episodes:
+        actor = load_policy(out / POLICY_FILE)
+        records = evaluate(
+            actor, ENV_IDS[config.backend], scenario, range(7), args.eval_episodes, args.seed
+        )
+        print(f"evaluation on {config.backend}: {args.eval_episodes} episodes per N_sv "
+              "(greedy policy, tasks in equal shares, seeds disjoint from training); "
+              "rates in % with Wilson 95% intervals")  # fmt: skip
+        print(format_table(summarize(records)))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``sumo-acl``."""
     parser = argparse.ArgumentParser(
@@ -118,7 +156,50 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--task", choices=["left", "straight", "right"], help="EV task (drawn)")
     demo.add_argument("--out", type=Path, default=Path("runs/demo"), help="output folder")
     demo.set_defaults(func=_demo)
+
+    from sumo_acl.curriculum import METHODS
+    from sumo_acl.envs import ENV_IDS
+
+    train = sub.add_parser("train", help="train a policy with one of the five methods")
+    train.add_argument("--scenario", type=Path, help="scenario TOML (default scenarios/paper.toml)")
+    train.add_argument("--backend", choices=sorted(ENV_IDS), default="sumo", help="simulator")
+    train.add_argument("--method", choices=METHODS, default="rd-acppo-exp", help="method")
+    train.add_argument("--episodes", type=_positive, default=8000, help="training episodes")
+    train.add_argument("--seed", type=_seed, default=0, help="run seed")
+    train.add_argument("--envs", type=_positive, default=1,
+                       help="parallel envs (more than 1: one subprocess each)")  # fmt: skip
+    train.add_argument("--out", type=Path,
+                       help="run folder (default runs/BACKEND/METHOD/seedSEED)")  # fmt: skip
+    train.add_argument("--resume", action="store_true", help="continue the run in --out")
+    train.add_argument("--checkpoint-every", type=_positive, default=500,
+                       help="episodes between checkpoints")  # fmt: skip
+    train.add_argument("--eval-episodes", type=_non_negative, default=200,
+                       help="test episodes per N_sv after training (0: none)")  # fmt: skip
+    train.add_argument("--no-progress", action="store_true", help="no progress bar")
+    train.set_defaults(func=_train)
     return parser
+
+
+def _int_in(text: str, low: int, high: int | None, what: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < low or (high is not None and value > high):
+        raise argparse.ArgumentTypeError(f"{value}: must be {what}")
+    return value
+
+
+def _positive(text: str) -> int:
+    return _int_in(text, 1, None, "at least 1")
+
+
+def _non_negative(text: str) -> int:
+    return _int_in(text, 0, None, "at least 0")
+
+
+def _seed(text: str) -> int:
+    return _int_in(text, 0, 2**32 - 1, "in 0..4294967295")
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -28,7 +28,16 @@ def test_default_network_structure(cross4: Path) -> None:
     spec = JunctionSpec()
     net = read_net(cross4)
     centre = net.getNode("C")
-    assert centre.getType() == "right_before_left"
+    assert centre.getType() == "priority"
+    # East-west is the major road: its links have right of way, the EV's south arm yields.
+
+    def states(src: str, dst: str) -> set[str]:
+        conns = net.getEdge(f"{src}_in").getOutgoing()[net.getEdge(f"{dst}_out")]
+        return {c.getState() for c in conns}
+
+    assert states("E", "W") == states("W", "E") == {"M"}
+    assert all(states("S", d) == {"m"} for d in "NWE")
+    assert all(states("N", d) == {"m"} for d in "SWE")
     assert not net.getTrafficLights()
     x, y = centre.getCoord()
     assert abs(x) < 1e-6 and abs(y) < 1e-6  # junction centre is the world origin

@@ -45,7 +45,10 @@
         <lane id=":C_5_1" index="1" speed="13.89" length="22.00" width="3.50" shape="11.00,1.75 -11.00,1.75"/>
     </edge>
     <edge id=":C_7" function="internal">
-        <lane id=":C_7_0" index="0" speed="9.55" length="20.56" width="3.50" shape="11.00,1.75 5.42,0.95 1.44,-1.44 -0.95,-5.42 -1.75,-11.00"/>
+        <lane id=":C_7_0" index="0" speed="9.55" length="5.63" width="3.50" shape="11.00,1.75 5.42,0.95"/>
+    </edge>
+    <edge id=":C_16" function="internal">
+        <lane id=":C_16_0" index="0" speed="9.55" length="14.93" width="3.50" shape="5.42,0.95 1.44,-1.44 -0.95,-5.42 -1.75,-11.00"/>
     </edge>
     <edge id=":C_8" function="internal">
         <lane id=":C_8_0" index="0" speed="6.62" length="9.27" width="3.50" shape="5.25,-11.00 5.61,-8.48 6.69,-6.69 8.48,-5.61 11.00,-5.25"/>
@@ -65,14 +68,17 @@
         <lane id=":C_13_1" index="1" speed="13.89" length="22.00" width="3.50" shape="-11.00,-1.75 11.00,-1.75"/>
     </edge>
     <edge id=":C_15" function="internal">
-        <lane id=":C_15_0" index="0" speed="9.55" length="20.56" width="3.50" shape="-11.00,-1.75 -5.42,-0.95 -1.44,1.44 0.95,5.42 1.75,11.00"/>
+        <lane id=":C_15_0" index="0" speed="9.55" length="5.63" width="3.50" shape="-11.00,-1.75 -5.42,-0.95"/>
+    </edge>
+    <edge id=":C_17" function="internal">
+        <lane id=":C_17_0" index="0" speed="9.55" length="14.93" width="3.50" shape="-5.42,-0.95 -1.44,1.44 0.95,5.42 1.75,11.00"/>
     </edge>
 
-    <edge id="E_in" from="E" to="C" priority="1">
+    <edge id="E_in" from="E" to="C" priority="2">
         <lane id="E_in_0" index="0" speed="13.89" length="89.00" width="3.50" shape="100.00,5.25 11.00,5.25"/>
         <lane id="E_in_1" index="1" speed="13.89" length="89.00" width="3.50" shape="100.00,1.75 11.00,1.75"/>
     </edge>
-    <edge id="E_out" from="C" to="E" priority="1">
+    <edge id="E_out" from="C" to="E" priority="2">
         <lane id="E_out_0" index="0" speed="13.89" length="89.00" width="3.50" shape="11.00,-5.25 100.00,-5.25"/>
         <lane id="E_out_1" index="1" speed="13.89" length="89.00" width="3.50" shape="11.00,-1.75 100.00,-1.75"/>
     </edge>
@@ -92,54 +98,57 @@
         <lane id="S_out_0" index="0" speed="13.89" length="89.00" width="3.50" shape="-5.25,-11.00 -5.25,-100.00"/>
         <lane id="S_out_1" index="1" speed="13.89" length="89.00" width="3.50" shape="-1.75,-11.00 -1.75,-100.00"/>
     </edge>
-    <edge id="W_in" from="W" to="C" priority="1">
+    <edge id="W_in" from="W" to="C" priority="2">
         <lane id="W_in_0" index="0" speed="13.89" length="89.00" width="3.50" shape="-100.00,-5.25 -11.00,-5.25"/>
         <lane id="W_in_1" index="1" speed="13.89" length="89.00" width="3.50" shape="-100.00,-1.75 -11.00,-1.75"/>
     </edge>
-    <edge id="W_out" from="C" to="W" priority="1">
+    <edge id="W_out" from="C" to="W" priority="2">
         <lane id="W_out_0" index="0" speed="13.89" length="89.00" width="3.50" shape="-11.00,5.25 -100.00,5.25"/>
         <lane id="W_out_1" index="1" speed="13.89" length="89.00" width="3.50" shape="-11.00,1.75 -100.00,1.75"/>
     </edge>
 
-    <junction id="C" type="right_before_left" x="0.00" y="0.00" incLanes="N_in_0 N_in_1 E_in_0 E_in_1 S_in_0 S_in_1 W_in_0 W_in_1" intLanes=":C_0_0 :C_1_0 :C_1_1 :C_3_0 :C_4_0 :C_5_0 :C_5_1 :C_7_0 :C_8_0 :C_9_0 :C_9_1 :C_11_0 :C_12_0 :C_13_0 :C_13_1 :C_15_0" shape="-7.00,11.00 7.00,11.00 7.44,8.78 8.00,8.00 8.78,7.44 9.78,7.11 11.00,7.00 11.00,-7.00 8.78,-7.44 8.00,-8.00 7.44,-8.78 7.11,-9.78 7.00,-11.00 -7.00,-11.00 -7.44,-8.78 -8.00,-8.00 -8.78,-7.44 -9.78,-7.11 -11.00,-7.00 -11.00,7.00 -8.78,7.44 -8.00,8.00 -7.44,8.78 -7.11,9.78">
-        <request index="0"  response="0000000000000000" foes="0000000001100000" cont="0"/>
-        <request index="1"  response="1111000000000000" foes="1111100011100000" cont="0"/>
-        <request index="2"  response="1111000000000000" foes="1111100011100000" cont="0"/>
-        <request index="3"  response="1110011000000000" foes="1110011011100000" cont="0"/>
+    <junction id="C" type="priority" x="0.00" y="0.00" incLanes="N_in_0 N_in_1 E_in_0 E_in_1 S_in_0 S_in_1 W_in_0 W_in_1" intLanes=":C_0_0 :C_1_0 :C_1_1 :C_3_0 :C_4_0 :C_5_0 :C_5_1 :C_16_0 :C_8_0 :C_9_0 :C_9_1 :C_11_0 :C_12_0 :C_13_0 :C_13_1 :C_17_0" shape="-7.00,11.00 7.00,11.00 7.44,8.78 8.00,8.00 8.78,7.44 9.78,7.11 11.00,7.00 11.00,-7.00 8.78,-7.44 8.00,-8.00 7.44,-8.78 7.11,-9.78 7.00,-11.00 -7.00,-11.00 -7.44,-8.78 -8.00,-8.00 -8.78,-7.44 -9.78,-7.11 -11.00,-7.00 -11.00,7.00 -8.78,7.44 -8.00,8.00 -7.44,8.78 -7.11,9.78">
+        <request index="0"  response="0000000001100000" foes="0000000001100000" cont="0"/>
+        <request index="1"  response="1111000011100000" foes="1111100011100000" cont="0"/>
+        <request index="2"  response="1111000011100000" foes="1111100011100000" cont="0"/>
+        <request index="3"  response="1110011011100000" foes="1110011011100000" cont="0"/>
         <request index="4"  response="0000000000000000" foes="0000011000000000" cont="0"/>
-        <request index="5"  response="0000000000001111" foes="1000111000001111" cont="0"/>
-        <request index="6"  response="0000000000001111" foes="1000111000001111" cont="0"/>
-        <request index="7"  response="0110000000001110" foes="0110111000001110" cont="0"/>
-        <request index="8"  response="0000000000000000" foes="0110000000000000" cont="0"/>
-        <request index="9"  response="0000000011110000" foes="1110000011111000" cont="0"/>
-        <request index="10" response="0000000011110000" foes="1110000011111000" cont="0"/>
-        <request index="11" response="0000000011100110" foes="1110000011100110" cont="0"/>
+        <request index="5"  response="0000000000000000" foes="1000111000001111" cont="0"/>
+        <request index="6"  response="0000000000000000" foes="1000111000001111" cont="0"/>
+        <request index="7"  response="0110000000000000" foes="0110111000001110" cont="1"/>
+        <request index="8"  response="0110000000000000" foes="0110000000000000" cont="0"/>
+        <request index="9"  response="1110000011110000" foes="1110000011111000" cont="0"/>
+        <request index="10" response="1110000011110000" foes="1110000011111000" cont="0"/>
+        <request index="11" response="1110000011100110" foes="1110000011100110" cont="0"/>
         <request index="12" response="0000000000000000" foes="0000000000000110" cont="0"/>
-        <request index="13" response="0000111100000000" foes="0000111110001110" cont="0"/>
-        <request index="14" response="0000111100000000" foes="0000111110001110" cont="0"/>
-        <request index="15" response="0000111001100000" foes="0000111001101110" cont="0"/>
+        <request index="13" response="0000000000000000" foes="0000111110001110" cont="0"/>
+        <request index="14" response="0000000000000000" foes="0000111110001110" cont="0"/>
+        <request index="15" response="0000000001100000" foes="0000111001101110" cont="1"/>
     </junction>
     <junction id="E" type="dead_end" x="100.00" y="0.00" incLanes="E_out_0 E_out_1" intLanes="" shape="100.00,0.00 100.00,-7.00 100.00,0.00"/>
     <junction id="N" type="dead_end" x="0.00" y="100.00" incLanes="N_out_0 N_out_1" intLanes="" shape="0.00,100.00 7.00,100.00 0.00,100.00"/>
     <junction id="S" type="dead_end" x="0.00" y="-100.00" incLanes="S_out_0 S_out_1" intLanes="" shape="0.00,-100.00 -7.00,-100.00 0.00,-100.00"/>
     <junction id="W" type="dead_end" x="-100.00" y="0.00" incLanes="W_out_0 W_out_1" intLanes="" shape="-100.00,0.00 -100.00,7.00 -100.00,0.00"/>
 
+    <junction id=":C_16_0" type="internal" x="5.42" y="0.95" incLanes=":C_7_0 W_in_0 W_in_1" intLanes=":C_1_0 :C_1_1 :C_3_0 :C_9_0 :C_9_1 :C_11_0 :C_12_0 :C_13_0 :C_13_1"/>
+    <junction id=":C_17_0" type="internal" x="-5.42" y="-0.95" incLanes=":C_15_0 E_in_0 E_in_1" intLanes=":C_1_0 :C_1_1 :C_3_0 :C_4_0 :C_5_0 :C_5_1 :C_9_0 :C_9_1 :C_11_0"/>
+
     <connection from="E_in" to="N_out" fromLane="0" toLane="0" via=":C_4_0" dir="r" state="M"/>
-    <connection from="E_in" to="W_out" fromLane="0" toLane="0" via=":C_5_0" dir="s" state="="/>
-    <connection from="E_in" to="W_out" fromLane="1" toLane="1" via=":C_5_1" dir="s" state="="/>
-    <connection from="E_in" to="S_out" fromLane="1" toLane="1" via=":C_7_0" dir="l" state="="/>
-    <connection from="N_in" to="W_out" fromLane="0" toLane="0" via=":C_0_0" dir="r" state="M"/>
-    <connection from="N_in" to="S_out" fromLane="0" toLane="0" via=":C_1_0" dir="s" state="="/>
-    <connection from="N_in" to="S_out" fromLane="1" toLane="1" via=":C_1_1" dir="s" state="="/>
-    <connection from="N_in" to="E_out" fromLane="1" toLane="1" via=":C_3_0" dir="l" state="="/>
-    <connection from="S_in" to="E_out" fromLane="0" toLane="0" via=":C_8_0" dir="r" state="M"/>
-    <connection from="S_in" to="N_out" fromLane="0" toLane="0" via=":C_9_0" dir="s" state="="/>
-    <connection from="S_in" to="N_out" fromLane="1" toLane="1" via=":C_9_1" dir="s" state="="/>
-    <connection from="S_in" to="W_out" fromLane="1" toLane="1" via=":C_11_0" dir="l" state="="/>
+    <connection from="E_in" to="W_out" fromLane="0" toLane="0" via=":C_5_0" dir="s" state="M"/>
+    <connection from="E_in" to="W_out" fromLane="1" toLane="1" via=":C_5_1" dir="s" state="M"/>
+    <connection from="E_in" to="S_out" fromLane="1" toLane="1" via=":C_7_0" dir="l" state="m"/>
+    <connection from="N_in" to="W_out" fromLane="0" toLane="0" via=":C_0_0" dir="r" state="m"/>
+    <connection from="N_in" to="S_out" fromLane="0" toLane="0" via=":C_1_0" dir="s" state="m"/>
+    <connection from="N_in" to="S_out" fromLane="1" toLane="1" via=":C_1_1" dir="s" state="m"/>
+    <connection from="N_in" to="E_out" fromLane="1" toLane="1" via=":C_3_0" dir="l" state="m"/>
+    <connection from="S_in" to="E_out" fromLane="0" toLane="0" via=":C_8_0" dir="r" state="m"/>
+    <connection from="S_in" to="N_out" fromLane="0" toLane="0" via=":C_9_0" dir="s" state="m"/>
+    <connection from="S_in" to="N_out" fromLane="1" toLane="1" via=":C_9_1" dir="s" state="m"/>
+    <connection from="S_in" to="W_out" fromLane="1" toLane="1" via=":C_11_0" dir="l" state="m"/>
     <connection from="W_in" to="S_out" fromLane="0" toLane="0" via=":C_12_0" dir="r" state="M"/>
-    <connection from="W_in" to="E_out" fromLane="0" toLane="0" via=":C_13_0" dir="s" state="="/>
-    <connection from="W_in" to="E_out" fromLane="1" toLane="1" via=":C_13_1" dir="s" state="="/>
-    <connection from="W_in" to="N_out" fromLane="1" toLane="1" via=":C_15_0" dir="l" state="="/>
+    <connection from="W_in" to="E_out" fromLane="0" toLane="0" via=":C_13_0" dir="s" state="M"/>
+    <connection from="W_in" to="E_out" fromLane="1" toLane="1" via=":C_13_1" dir="s" state="M"/>
+    <connection from="W_in" to="N_out" fromLane="1" toLane="1" via=":C_15_0" dir="l" state="m"/>
 
     <connection from=":C_0" to="W_out" fromLane="0" toLane="0" dir="r" state="M"/>
     <connection from=":C_1" to="S_out" fromLane="0" toLane="0" dir="s" state="M"/>
@@ -148,7 +157,8 @@
     <connection from=":C_4" to="N_out" fromLane="0" toLane="0" dir="r" state="M"/>
     <connection from=":C_5" to="W_out" fromLane="0" toLane="0" dir="s" state="M"/>
     <connection from=":C_5" to="W_out" fromLane="1" toLane="1" dir="s" state="M"/>
-    <connection from=":C_7" to="S_out" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":C_7" to="S_out" fromLane="0" toLane="1" via=":C_16_0" dir="l" state="m"/>
+    <connection from=":C_16" to="S_out" fromLane="0" toLane="1" dir="l" state="M"/>
     <connection from=":C_8" to="E_out" fromLane="0" toLane="0" dir="r" state="M"/>
     <connection from=":C_9" to="N_out" fromLane="0" toLane="0" dir="s" state="M"/>
     <connection from=":C_9" to="N_out" fromLane="1" toLane="1" dir="s" state="M"/>
@@ -156,6 +166,7 @@
     <connection from=":C_12" to="S_out" fromLane="0" toLane="0" dir="r" state="M"/>
     <connection from=":C_13" to="E_out" fromLane="0" toLane="0" dir="s" state="M"/>
     <connection from=":C_13" to="E_out" fromLane="1" toLane="1" dir="s" state="M"/>
-    <connection from=":C_15" to="N_out" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":C_15" to="N_out" fromLane="0" toLane="1" via=":C_17_0" dir="l" state="m"/>
+    <connection from=":C_17" to="N_out" fromLane="0" toLane="1" dir="l" state="M"/>
 
 </net>

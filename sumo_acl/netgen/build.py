@@ -123,14 +123,14 @@ def _plain_edges(spec: JunctionSpec) -> etree._Element:
         "numLanes": str(spec.lanes),
         "speed": f"{spec.speed_limit:.2f}",
         "width": f"{spec.lane_width:.2f}",
-        "priority": "1",
     }
     for arm in spec.arms:
+        attrs = {**common, "priority": str(arm.priority)}
         etree.SubElement(
-            root, "edge", id=in_edge(arm.name), **{"from": arm.name}, to=CENTRE_NODE, **common
+            root, "edge", id=in_edge(arm.name), **{"from": arm.name}, to=CENTRE_NODE, **attrs
         )
         etree.SubElement(
-            root, "edge", id=out_edge(arm.name), **{"from": CENTRE_NODE}, to=arm.name, **common
+            root, "edge", id=out_edge(arm.name), **{"from": CENTRE_NODE}, to=arm.name, **attrs
         )
     return root
 

@@ -36,6 +36,8 @@ class ArmSpec:
     """Arm id, used in edge and route ids (letters and digits, starting with a letter)."""
     angle: float = setting(ge=0.0, lt=360.0)
     """Direction from the junction centre to the arm's end, degrees counter-clockwise from east."""
+    priority: int = setting(1, ge=1, le=100)
+    """Road priority of the arm's edges; at a ``priority`` junction the highest pair is major."""
 
     def __post_init__(self) -> None:
         if not _NAME.match(self.name):
@@ -44,10 +46,12 @@ class ArmSpec:
             )
 
 
+#: East-west is the major road, as in highway-env's intersection and the paper's scene: the EV
+#: comes from the south on the minor road and must find gaps in the crossing traffic.
 DEFAULT_ARMS = (
-    ArmSpec("E", 0.0),
+    ArmSpec("E", 0.0, priority=2),
     ArmSpec("N", 90.0),
-    ArmSpec("W", 180.0),
+    ArmSpec("W", 180.0, priority=2),
     ArmSpec("S", 270.0),
 )
 
@@ -66,7 +70,7 @@ class JunctionSpec:
     """Distance from the junction centre to the arm's outer end, m."""
     speed_limit: float = setting(13.89, gt=0.0, le=40.0)
     """Speed limit on every lane, m/s."""
-    junction_type: JunctionType = "right_before_left"
+    junction_type: JunctionType = "priority"
     """SUMO node type of the centre junction (an unsignalized one)."""
     arms: tuple[ArmSpec, ...] = DEFAULT_ARMS
     """The arms; four at right angles by default."""

@@ -28,6 +28,7 @@ from sumo_acl.envs.observation import N_COLS, N_ROWS
 from sumo_acl.ppo import PPO, Rollout, save_policy
 from sumo_acl.ppo.policy import atomic_torch_save
 from sumo_acl.scenario import Scenario
+from sumo_acl.seeds import TRAIN_SEED_LIMIT
 from sumo_acl.train.envpool import EnvPool
 from sumo_acl.train.records import METRICS_FILE, MetricsCsv, Progress, TensorBoard, read_metrics
 from sumo_acl.typedconfig import dumps
@@ -38,8 +39,6 @@ CONFIG_FILE = "run.toml"
 CHECKPOINT_VERSION = 1
 #: The summary's success rate is over this many last episodes.
 TAIL_EPISODES = 500
-#: Training episode seeds are drawn below this; evaluation uses seeds from it up (disjoint).
-TRAIN_SEED_LIMIT = 2**31
 
 
 @dataclass(frozen=True)
