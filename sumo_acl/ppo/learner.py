@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import time
 from dataclasses import dataclass
 from typing import Any
@@ -158,16 +159,19 @@ class PPO:
         )
 
     def state_dict(self) -> dict[str, Any]:
-        """Networks, optimisers and random streams: enough to continue bit for bit."""
-        return {
-            "actor": self.actor.state_dict(),
-            "critic": self.critic.state_dict(),
-            "actor_optim": self.actor_optim.state_dict(),
-            "critic_optim": self.critic_optim.state_dict(),
-            "sample_gen": self.sample_gen.get_state(),
-            "shuffle_rng": self.shuffle_rng.bit_generator.state,
-            "updates": self.updates,
-        }
+        """A snapshot of networks, optimisers and random streams: enough to continue bit for bit."""
+        # Deep-copied: the optimisers' state dicts share tensors that later steps change in place.
+        return copy.deepcopy(
+            {
+                "actor": self.actor.state_dict(),
+                "critic": self.critic.state_dict(),
+                "actor_optim": self.actor_optim.state_dict(),
+                "critic_optim": self.critic_optim.state_dict(),
+                "sample_gen": self.sample_gen.get_state(),
+                "shuffle_rng": self.shuffle_rng.bit_generator.state,
+                "updates": self.updates,
+            }
+        )
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         """Restore a :meth:`state_dict`."""

@@ -1,0 +1,153 @@
+"""The PPO learner on problems whose answer is known, and policy files."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+from sumo_acl.ppo import PPO, PolicyShape, Rollout, load_policy, save_policy
+from sumo_acl.scenario.schema import PpoSettings
+
+OBS = (7, 6)
+
+
+def contextual_bandit_obs(rng: np.random.Generator, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Observations whose cell (0, 0) names the rewarded action (one of 5)."""
+    target = rng.integers(5, size=n)
+    obs = rng.normal(0.0, 0.1, size=(n, *OBS)).astype(np.float32)
+    obs[:, 0, 0] = (target - 2) / 2.0
+    return obs, target
+
+
+def test_ppo_solves_a_contextual_bandit() -> None:
+    settings = PpoSettings(rollout_steps=256, minibatch_size=64, epochs=10, entropy_coef=0.0)
+    ppo = PPO(settings, OBS, 5, seed=3)
+    rng = np.random.default_rng(0)
+    n_envs, steps = 8, 32
+    rollout = Rollout(steps, n_envs, OBS)
+    for _ in range(25):
+        obs, target = contextual_bandit_obs(rng, steps * n_envs)
+        obs, target = obs.reshape(steps, n_envs, *OBS), target.reshape(steps, n_envs)
+        for t in range(steps):
+            actions, logp = ppo.act(obs[t])
+            reward = (actions == target[t]).astype(float)
+            ones = np.ones(n_envs)
+            rollout.add(obs[t], actions, logp, reward, ones, 0 * ones, obs[t])
+        ppo.update(rollout)
+        rollout.clear()
+    test_obs, test_target = contextual_bandit_obs(np.random.default_rng(99), 1000)
+    accuracy = (ppo.actor.greedy(test_obs) == test_target).mean()
+    assert accuracy > 0.95
+    # A one-step episode's value is its expected reward: the probability of the right action.
+    with torch.no_grad():
+        probs = torch.softmax(ppo.actor(torch.as_tensor(test_obs)), dim=1).numpy()
+    p_right = probs[np.arange(1000), test_target]
+    assert ppo.values(test_obs).mean() == pytest.approx(p_right.mean(), abs=0.1)
+
+
+def test_ppo_learns_to_wait_for_a_delayed_reward() -> None:
+    """A chain: action 4 moves right, the end pays 1, anything else ends the episode with 0."""
+    length, gamma = 4, 0.9
+    settings = PpoSettings(gamma=gamma, rollout_steps=256, minibatch_size=64, epochs=10)
+    ppo = PPO(settings, OBS, 5, seed=1)
+    n_envs, steps = 4, 64
+
+    def observe(pos: np.ndarray) -> np.ndarray:
+        obs = np.zeros((len(pos), *OBS), dtype=np.float32)
+        obs[np.arange(len(pos)), 0, 0] = 1.0
+        obs[np.arange(len(pos)), 1 + pos, 1] = 1.0  # one-hot position
+        return obs
+
+    pos = np.zeros(n_envs, dtype=int)
+    rollout = Rollout(steps, n_envs, OBS)
+    for _ in range(30):
+        for _t in range(steps):
+            obs = observe(pos)
+            actions, logp = ppo.act(obs)
+            advance = actions == 4
+            new_pos = np.where(advance, pos + 1, pos)
+            reached = new_pos == length
+            reward = reached.astype(float)
+            terminated = (~advance | reached).astype(float)
+            rollout.add(
+                obs, actions, logp, reward, terminated, np.zeros(n_envs), observe(new_pos % length)
+            )
+            pos = np.where(terminated > 0, 0, new_pos)
+        ppo.update(rollout)
+        rollout.clear()
+    start = observe(np.arange(length))
+    assert (ppo.actor.greedy(start) == 4).all()
+    # V(pos) = gamma^(length - 1 - pos) under the optimal policy.
+    expected = gamma ** (length - 1 - np.arange(length))
+    np.testing.assert_allclose(ppo.values(start), expected, atol=0.1)
+
+
+def test_same_seed_same_learner_and_state_round_trip() -> None:
+    settings = PpoSettings(rollout_steps=64, minibatch_size=16, epochs=2)
+    rng = np.random.default_rng(0)
+    obs, target = contextual_bandit_obs(rng, 64)
+
+    def run(ppo: PPO) -> tuple[np.ndarray, float]:
+        rollout = Rollout(64, 1, OBS)
+        actions = np.zeros(64, dtype=int)
+        for t in range(64):
+            a, logp = ppo.act(obs[t : t + 1])
+            actions[t] = a[0]
+            rollout.add(
+                obs[t : t + 1], a, logp, (a == target[t]) * 1.0, [1.0], [0.0], obs[t : t + 1]
+            )
+        return actions, ppo.update(rollout).actor_loss
+
+    a, b = PPO(settings, OBS, 5, seed=7), PPO(settings, OBS, 5, seed=7)
+    first_a, first_b = run(a), run(b)
+    np.testing.assert_array_equal(first_a[0], first_b[0])
+    assert first_a[1] == first_b[1]
+    # A learner restored from a state dict continues exactly like the original.
+    c = PPO(settings, OBS, 5, seed=12345)
+    c.load_state_dict(a.state_dict())
+    next_a, next_c = run(a), run(c)
+    np.testing.assert_array_equal(next_a[0], next_c[0])
+    assert next_a[1] == next_c[1]
+    for pa, pc in zip(a.actor.parameters(), c.actor.parameters(), strict=True):
+        assert torch.equal(pa, pc)
+    assert not np.array_equal(run(PPO(settings, OBS, 5, seed=8))[0], run(a)[0])
+
+
+def test_network_sizes_are_the_papers() -> None:
+    ppo = PPO(PpoSettings(), OBS, 5, seed=0)
+    assert [p.shape for p in ppo.actor.parameters()] == [(128, 42), (128,), (5, 128), (5,)]
+    assert [p.shape for p in ppo.critic.parameters()] == [(64, 42), (64,), (1, 64), (1,)]
+    assert ppo.actor_optim.defaults["lr"] == 5e-4
+    assert ppo.critic_optim.defaults["lr"] == 1e-3
+    assert torch.get_num_threads() == 1
+
+
+def test_policy_file_round_trip_and_bad_files(tmp_path: Path) -> None:
+    ppo = PPO(PpoSettings(), OBS, 5, seed=0)
+    path = tmp_path / "policy.pt"
+    save_policy(ppo.actor, path)
+    actor = load_policy(path, PolicyShape(OBS, 5, 128, "tanh"))
+    obs = np.random.default_rng(0).normal(size=(10, *OBS)).astype(np.float32)
+    np.testing.assert_array_equal(actor.greedy(obs), ppo.actor.greedy(obs))
+    assert [p.name for p in tmp_path.iterdir()] == ["policy.pt"]  # no temporary left
+
+    with pytest.raises(ValueError, match="observation \\(7, 6\\) and 5 actions; the env has"):
+        load_policy(path, PolicyShape((8, 6), 5, 128, "tanh"))
+    junk = tmp_path / "junk.pt"
+    junk.write_bytes(b"not a torch file")
+    with pytest.raises(ValueError, match="not a readable torch file"):
+        load_policy(junk)
+    other = tmp_path / "other.pt"
+    torch.save({"weights": torch.zeros(3)}, other)
+    with pytest.raises(ValueError, match="not a sumo-acl policy"):
+        load_policy(other)
+    payload = torch.load(path, weights_only=True)
+    payload["version"] = 99
+    torch.save(payload, other)
+    with pytest.raises(ValueError, match="version 99; this sumo-acl reads version 1"):
+        load_policy(other)
+    with pytest.raises(FileNotFoundError, match="not found"):
+        load_policy(tmp_path / "missing.pt")

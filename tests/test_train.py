@@ -1,0 +1,188 @@
+"""The training loop on the real SUMO env: determinism, the curriculum in the loop, resume."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+from sumo_acl.cli import main
+from sumo_acl.envs import ENV_IDS
+from sumo_acl.ppo import load_policy
+from sumo_acl.scenario import Scenario, load_scenario
+from sumo_acl.train import TrainConfig, Trainer
+from sumo_acl.train.records import COLUMNS, WALL_COLUMNS, read_metrics
+from sumo_acl.typedconfig import dumps
+
+N_MAB = 10
+
+
+def tiny(scenario: Scenario) -> Scenario:
+    """Small updates and a fast-syncing bandit, so that short runs exercise everything."""
+    return dataclasses.replace(
+        scenario,
+        ppo=dataclasses.replace(scenario.ppo, rollout_steps=128, minibatch_size=64, epochs=2),
+        curriculum=dataclasses.replace(scenario.curriculum, n_mab=N_MAB, alpha=0.05),
+    )
+
+
+@pytest.fixture(scope="module")
+def scenario() -> Scenario:
+    return tiny(load_scenario())
+
+
+def seed_columns(rows: list[dict[str, str]]) -> list[list[str]]:
+    return [[r[c] for c in COLUMNS if c not in WALL_COLUMNS] for r in rows]
+
+
+def train(scenario: Scenario, folder: Path, **kw: object) -> list[dict[str, str]]:
+    config = TrainConfig(**{"method": "rd-acppo-exp", "episodes": 60, "seed": 5, **kw})  # type: ignore[arg-type]
+    Trainer(config, scenario, folder, progress=False).run()
+    return read_metrics(folder / "metrics.csv")
+
+
+def test_same_seed_same_run_and_the_curriculum_in_the_loop(
+    scenario: Scenario, tmp_path: Path
+) -> None:
+    a = train(scenario, tmp_path / "a")
+    b = train(scenario, tmp_path / "b")
+    assert seed_columns(a) == seed_columns(b)
+    assert len(a) == 60 and list(a[0]) == list(COLUMNS)
+    assert [int(r["episode"]) for r in a] == list(range(60))
+    assert {r["outcome"] for r in a} <= {"success", "collision", "offroad", "timeout"}
+    assert {r["task"] for r in a} == {"left", "straight", "right"}
+    # The bandit syncs every N_MAB episodes: the logged probabilities change only there.
+    probs = np.array([[float(r[f"prob_{i}"]) for i in range(7)] for r in a])
+    np.testing.assert_allclose(probs.sum(axis=1), 1.0, atol=1e-5)
+    changes = [e for e in range(1, 60) if not np.allclose(probs[e], probs[e - 1])]
+    assert changes and all((e + 1) % N_MAB == 0 for e in changes)
+    c = train(scenario, tmp_path / "c", seed=6)
+    assert seed_columns(c) != seed_columns(a)
+    torch.testing.assert_close(
+        load_policy(tmp_path / "a" / "policy.pt").state_dict(),
+        load_policy(tmp_path / "b" / "policy.pt").state_dict(),
+        rtol=0,
+        atol=0,
+    )
+
+
+def test_baseline_curricula_pick_their_arms(scenario: Scenario, tmp_path: Path) -> None:
+    fixed = train(scenario, tmp_path / "fixed", method="fixed-ppo", episodes=12)
+    assert {r["n_sv"] for r in fixed} == {"6"}
+    manual_scenario = dataclasses.replace(
+        scenario,
+        curriculum=dataclasses.replace(scenario.curriculum, manual_schedule=((0, 0), (5, 3))),
+    )
+    manual = train(manual_scenario, tmp_path / "manual", method="manual-cppo", episodes=12)
+    assert [int(r["n_sv"]) for r in manual] == [0] * 5 + [3] * 7
+
+
+def test_subprocess_env_matches_the_in_process_env(scenario: Scenario, tmp_path: Path) -> None:
+    config = TrainConfig("random-cppo", episodes=25, seed=2)
+    Trainer(config, scenario, tmp_path / "local", progress=False, subprocess=False).run()
+    Trainer(config, scenario, tmp_path / "sub", progress=False, subprocess=True).run()
+    local = read_metrics(tmp_path / "local" / "metrics.csv")
+    sub = read_metrics(tmp_path / "sub" / "metrics.csv")
+    assert seed_columns(local) == seed_columns(sub)
+
+
+def test_two_envs_fill_the_metrics_from_both(scenario: Scenario, tmp_path: Path) -> None:
+    rows = train(scenario, tmp_path / "two", envs=2, episodes=20)
+    assert {r["env"] for r in rows} == {"0", "1"}
+    assert [int(r["episode"]) for r in rows] == list(range(20))
+
+
+def run_cli(folder: Path, scenario_file: Path, *extra: str) -> subprocess.Popen[bytes]:
+    args = ["train", "--scenario", str(scenario_file), "--episodes", "400", "--seed", "3"]
+    args += ["--checkpoint-every", "40", "--eval-episodes", "0", "--no-progress"]
+    args += ["--out", str(folder), *extra]
+    code = f"import sys; from sumo_acl.cli import main; sys.exit(main({args!r}))"
+    return subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.DEVNULL)
+
+
+def test_killed_run_resumes_to_the_uninterrupted_end(scenario: Scenario, tmp_path: Path) -> None:
+    scenario_file = tmp_path / "tiny.toml"
+    scenario_file.write_text(dumps(scenario))
+    whole = run_cli(tmp_path / "whole", scenario_file)
+    cut = tmp_path / "cut"
+    killed = run_cli(cut, scenario_file)
+    # Kill the run some time after its second checkpoint, mid-rollout.
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        if (cut / "checkpoint.pt").exists():
+            state = torch.load(cut / "checkpoint.pt", weights_only=True)
+            if state["episodes"] >= 80:
+                break
+        time.sleep(0.05)
+    time.sleep(0.3)
+    os.kill(killed.pid, signal.SIGKILL)
+    killed.wait()
+    state = torch.load(cut / "checkpoint.pt", weights_only=True)
+    assert not state["complete"], "the run finished before it was killed"
+    assert whole.wait() == 0
+    resumed = run_cli(cut, scenario_file, "--resume")
+    assert resumed.wait() == 0
+    a, b = read_metrics(tmp_path / "whole" / "metrics.csv"), read_metrics(cut / "metrics.csv")
+    assert len(a) == len(b) == 400
+    assert seed_columns(a) == seed_columns(b)
+    torch.testing.assert_close(
+        load_policy(tmp_path / "whole" / "policy.pt").state_dict(),
+        load_policy(cut / "policy.pt").state_dict(),
+        rtol=0,
+        atol=0,
+    )
+    assert not [p for p in cut.iterdir() if p.name.startswith(".")]  # no temporary left
+
+
+@pytest.mark.parametrize("backend", sorted(ENV_IDS))
+def test_cli_train_smoke(
+    backend: str, scenario: Scenario, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    scenario_file = tmp_path / "tiny.toml"
+    scenario_file.write_text(dumps(scenario))
+    out = tmp_path / "run"
+    argv = ["train", "--backend", backend, "--scenario", str(scenario_file), "--episodes", "6"]
+    argv += ["--eval-episodes", "2", "--out", str(out), "--no-progress"]
+    assert main(argv) == 0
+    text = capsys.readouterr().out
+    assert "trained 6 episodes" in text
+    table = text.split("t_success/s\n")[1].strip().splitlines()
+    assert [line.split()[0] for line in table] == [str(k) for k in range(7)]
+    assert all(line.split()[1] == "2" for line in table)
+    assert len(read_metrics(out / "metrics.csv")) == 6
+    assert sorted(p.name for p in out.iterdir()) == [
+        "checkpoint.pt", "metrics.csv", "policy.pt", "run.toml", "tb"
+    ]  # fmt: skip
+    assert any((out / "tb").iterdir())
+    # The same command again: the folder is taken.
+    assert main(argv) == 2
+    assert "not empty; pass --resume" in capsys.readouterr().err
+    # Resuming a finished run does nothing more.
+    assert main([*argv, "--resume"]) == 0
+    assert len(read_metrics(out / "metrics.csv")) == 6
+
+
+def test_resume_refuses_other_settings_and_missing_runs(
+    scenario: Scenario, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    scenario_file = tmp_path / "tiny.toml"
+    scenario_file.write_text(dumps(scenario))
+    out = tmp_path / "run"
+    argv = ["train", "--scenario", str(scenario_file), "--episodes", "4", "--out", str(out)]
+    argv += ["--eval-episodes", "0", "--no-progress"]
+    assert main([*argv, "--resume"]) == 2
+    assert f"--resume: no checkpoint in {out}" in capsys.readouterr().err
+    assert main(argv) == 0
+    assert main([*argv, "--seed", "9", "--resume"]) == 2
+    assert "differs from this command's" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exit_info:
+        main([*argv, "--method", "nope"])
+    assert exit_info.value.code == 2
