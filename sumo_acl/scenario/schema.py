@@ -169,7 +169,7 @@ class ObservationSettings:
 class RewardSettings:
     """Reward terms of the paper's Eq. (8)-(9)."""
 
-    alpha1: float = 0.5
+    alpha1: float = 1.5
     """Success: weight of f(t_c) * N_sv^2."""
     alpha2: float = 10.0
     """Success: constant part."""
