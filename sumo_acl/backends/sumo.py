@@ -165,7 +165,9 @@ class SumoBackend:
         self._lanes_to = self._connected_lanes()
         self._svs: list[str] = []
         self._placements: list[Placement] = []
-        self._t0 = 0.0
+        self._sim_steps = 0
+        """SUMO steps since the reset: elapsed time from an integer count, not a subtraction
+        of absolute times, so that it does not depend on how long the simulation has run."""
         self._ego_move: Movement | None = None
         self._speed_index = 0
         self._goal_pos = 0.0
@@ -364,7 +366,7 @@ class SumoBackend:
         libsumo.vehicle.setLaneChangeMode(EGO_ID, EGO_LANE_CHANGE_MODE)
         self._speed_index = ego_cfg.start_speed_index
         libsumo.vehicle.setSpeed(EGO_ID, ego_cfg.target_speeds[self._speed_index])
-        self._t0 = libsumo.simulation.getTime()
+        self._sim_steps = 0
         self._ego_gone = False
 
     # -- step -----------------------------------------------------------------------------
@@ -409,6 +411,7 @@ class SumoBackend:
         speed = 0.0  # stays 0 only if the EV has left the network
         for _ in range(self.scenario.episode.steps_per_action):
             libsumo.simulationStep()
+            self._sim_steps += 1
             if simulation.getCollidingVehiclesNumber() and EGO_ID in (
                 simulation.getCollidingVehiclesIDList()
             ):
@@ -424,7 +427,7 @@ class SumoBackend:
             outcome=outcome,  # type: ignore[arg-type]
             lane_changed=lane_changed,
             ego_speed=speed,
-            elapsed=simulation.getTime() - self._t0,
+            elapsed=self._sim_steps * self.scenario.episode.step_length,
         )
 
     # -- state ----------------------------------------------------------------------------
