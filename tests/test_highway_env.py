@@ -5,6 +5,7 @@ import subprocess
 import sys
 import warnings
 from collections.abc import Iterator
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -228,8 +229,9 @@ def test_reset_observation_agrees_with_sumo() -> None:
 
 
 def test_outcomes_mostly_agree_with_sumo() -> None:
-    # One SV, full speed: the backends differ in right-of-way (SUMO: right before left;
-    # highway-env: lane priorities, the vehicle behind yields), so some scenes end differently.
+    # One SV, full speed: the backends resolve right-of-way differently (SUMO: its junction
+    # model with the major road's links first; highway-env: lane priorities 3/2/1/0 and, on a
+    # tie, the vehicle behind yields), so some scenes end differently.
     seeds = range(40)
     outcomes = {}
     for env_id in (ENV_ID, sumo_acl.SUMO_ENV_ID):
@@ -244,7 +246,7 @@ def test_outcomes_mostly_agree_with_sumo() -> None:
         finally:
             env.close()
     agree = sum(a == b for a, b in zip(*outcomes.values(), strict=True))
-    assert agree >= 0.75 * len(seeds)  # measured: 32 of 40 (129 of the first 150 seeds)
+    assert agree >= 0.75 * len(seeds)  # measured: 34 of 40 (130 of the first 150 seeds)
 
 
 def test_lane_changes_follow_the_route(env: gym.Env) -> None:
@@ -395,8 +397,14 @@ def test_road_matches_the_sumo_network(repo) -> None:  # type: ignore[no-untyped
             continue
         for sl in edge.getLanes():
             for conn in sl.getOutgoing():
-                via = sumo.getLane(conn.getViaLaneID())
-                shape = np.array(via.getShape())
+                # A major-road left turn is split at its waiting point into two internal lanes.
+                parts = [sumo.getLane(conn.getViaLaneID())]
+                while nxt := [
+                    c.getViaLaneID() for c in parts[-1].getOutgoing() if c.getViaLaneID()
+                ]:
+                    parts.append(sumo.getLane(nxt[0]))
+                shape = np.concatenate([np.array(p.getShape()) for p in parts])
+                via_length = sum(p.getLength() for p in parts)
                 origin = edge.getID().split("_")[0]
                 dest = conn.getTo().getID().split("_")[0]
                 lanes = net.graph[f"{origin}:stop"][f"{dest}:exit"]
@@ -407,8 +415,8 @@ def test_road_matches_the_sumo_network(repo) -> None:  # type: ignore[no-untyped
                 ours = np.array([world(hl, s) for s in np.linspace(0, hl.length, 50)])
                 gap = max(np.min(np.linalg.norm(ours - p, axis=1)) for p in shape)
                 assert gap < 0.8
-                assert 0.97 * via.getLength() <= hl.length <= via.getLength() + 1e-6
-                assert hl.speed_limit == pytest.approx(via.getSpeed())
+                assert 0.97 * via_length <= hl.length <= via_length + 1e-6
+                assert hl.speed_limit == pytest.approx(parts[0].getSpeed())
 
 
 @pytest.mark.parametrize("action", [5, -1, 2.5, "1", True, None])
@@ -500,3 +508,29 @@ def test_human_render_opens_highway_env_viewer(virtual_display: str) -> None:
         assert len(np.unique(frame.reshape(-1, 3), axis=0)) > 3  # road, lanes and cars drawn
     finally:
         env.close()
+
+
+def test_lane_priorities_follow_the_junction_spec(repo: Path) -> None:
+    from sumo_acl.backends.highway import arm_priority, build_network
+    from sumo_acl.netgen import JunctionSpec, load_spec, network_files
+    from sumo_acl.netgen.layout import read_layout
+
+    files = network_files(repo / "networks" / "cross4")
+    spec = load_spec(files.spec)
+    assert spec.junction_type == "priority"
+    assert {a.name: arm_priority(spec, a.name) for a in spec.arms} == {
+        "E": 3, "W": 3, "N": 1, "S": 1
+    }  # fmt: skip
+    net = build_network(spec, read_layout(files.net))
+    assert {lane.priority for lane in net.graph["E:src"]["E:stop"]} == {3}
+    assert {lane.priority for lane in net.graph["E:stop"]["S:exit"]} == {2}  # major left turn
+    assert {lane.priority for lane in net.graph["S:stop"]["N:exit"]} == {1}
+    assert {lane.priority for lane in net.graph["S:stop"]["W:exit"]} == {0}  # minor left turn
+    equal = dataclasses.replace(spec, junction_type="right_before_left")
+    assert {arm_priority(equal, a.name) for a in equal.arms} == {1}
+    assert {
+        arm_priority(
+            JunctionSpec(arms=tuple(dataclasses.replace(a, priority=1) for a in spec.arms)), a.name
+        )
+        for a in spec.arms
+    } == {1}

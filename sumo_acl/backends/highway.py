@@ -43,13 +43,29 @@ from sumo_acl.netgen.layout import NetLayout, read_layout
 from sumo_acl.netgen.spec import arm_direction, in_edge, out_edge
 from sumo_acl.scenario.schema import Scenario
 
-#: Lane priority of approaches, exits, straight and right-turn paths (highway-env's
-#: ``RegulatedRoad``: the lower priority yields). All arms are equal, as at SUMO's
-#: right_before_left junction.
-PRIORITY = 1
-#: Lane priority of left-turn paths: a left turner yields to straight and right-turning
-#: traffic, as in highway-env's own intersection.
-LEFT_TURN_PRIORITY = 0
+#: Lane priority (highway-env's ``RegulatedRoad``: the lower priority yields) of a minor arm's
+#: approach, exit, straight and right-turn lanes; its left turns get one less, so that a left
+#: turner yields to straight and right-turning traffic, as in highway-env's own intersection.
+MINOR_PRIORITY = 1
+#: The same for the major road of a ``priority`` junction: its left turns (2) still outrank
+#: the minor road's through traffic (1), as SUMO's major-road links do; highway-env's own
+#: intersection uses the same levels 3/2/1/0 for its horizontal major road.
+MAJOR_PRIORITY = 3
+#: Junction types with a major road: the arms of the highest edge priority.
+MAJOR_ROAD_TYPES = ("priority", "priority_stop")
+
+
+def arm_priority(spec: JunctionSpec, arm: str) -> int:
+    """Lane priority of an arm's lanes (a left-turn path gets one less)."""
+    if spec.junction_type not in MAJOR_ROAD_TYPES:
+        return MINOR_PRIORITY  # all arms equal, as at right_before_left
+    top = max(a.priority for a in spec.arms)
+    if all(a.priority == top for a in spec.arms):
+        return MINOR_PRIORITY
+    mine = next(a.priority for a in spec.arms if a.name == arm)
+    return MAJOR_PRIORITY if mine == top else MINOR_PRIORITY
+
+
 #: IDM acceleration exponent: SUMO's (and the IDM's standard) value.
 IDM_DELTA = 4.0
 #: A turn whose heading change is within this many degrees is a straight path.
@@ -223,7 +239,7 @@ def build_network(spec: JunctionSpec, layout: NetLayout) -> RoadNetwork:
                     width=w,
                     line_types=_lane_lines(lane, spec.lanes),
                     speed_limit=v,
-                    priority=PRIORITY,
+                    priority=arm_priority(spec, arm.name),
                 ),
             )
     kinds = {m.edges: m for m in movements(spec)}
@@ -233,7 +249,7 @@ def build_network(spec: JunctionSpec, layout: NetLayout) -> RoadNetwork:
         connector_lanes(layout).items(), key=lambda kv: (kv[0][:2], kv[1][0])
     ):
         c, move = by_link[key], kinds[key[:2]]
-        priority = LEFT_TURN_PRIORITY if move.kind == "left" else PRIORITY
+        priority = arm_priority(spec, move.origin) - (1 if move.kind == "left" else 0)
         lane = _connector(
             geo.approach(move.origin, c.from_lane),
             geo.exit(move.destination, to_lane),
@@ -255,7 +271,7 @@ def build_network(spec: JunctionSpec, layout: NetLayout) -> RoadNetwork:
                     width=w,
                     line_types=_lane_lines(lane, spec.lanes),
                     speed_limit=v,
-                    priority=PRIORITY,
+                    priority=arm_priority(spec, arm.name),
                 ),
             )
     return net
