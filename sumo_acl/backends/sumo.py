@@ -54,6 +54,8 @@ MAX_INSERTION_ROUNDS = 50
 INSERTION_CHECKS = "leaderGap followerGap stop arrivalSpeed speedLimit"
 #: Emergency deceleration of the EV, m/s^2: high, so that SUMO never clips a commanded stop.
 EGO_EMERGENCY_DECEL = 20.0
+#: Surrogate safety measures the EV's SSM device computes (SUMO's names).
+SSM_MEASURES = "TTC PET"
 
 _owner: SumoBackend | None = None
 
@@ -89,10 +91,21 @@ class LaneShape:
     width: float
 
 
-def _sumo_command(scenario: Scenario, sumocfg: Path, gui: bool) -> list[str]:
+def _ssm_args() -> list[str]:
+    """Options that give the EV (only) SUMO's SSM device, which measures and never acts.
+
+    Its conflict log goes to the null device: the values are read from the running device
+    (``getParameter``), so no file is left behind.
+    """
+    return ["--device.ssm.explicit", EGO_ID, "--device.ssm.measures", SSM_MEASURES,
+            "--device.ssm.file", os.devnull]  # fmt: skip
+
+
+def _sumo_command(scenario: Scenario, sumocfg: Path, gui: bool, ssm: bool = False) -> list[str]:
     # sumo-gui would otherwise wait for the user to press "play" before the first step.
     gui_args = ["--start", "true", "--quit-on-end", "true"] if gui else []
-    return [str(binary("sumo-gui" if gui else "sumo")), *gui_args,
+    ssm_args = _ssm_args() if ssm else []
+    return [str(binary("sumo-gui" if gui else "sumo")), *gui_args, *ssm_args,
         "-c", str(sumocfg),
         "--step-length", repr(scenario.episode.step_length),
         # Contact only (not a violated minGap) counts, also inside the junction; the env ends the
@@ -110,10 +123,32 @@ def _sumo_command(scenario: Scenario, sumocfg: Path, gui: bool) -> list[str]:
     ]  # fmt: skip
 
 
-class SumoBackend:
-    """One libsumo simulation of a junction network, driven one action period at a time."""
+@dataclass(frozen=True)
+class SafetyMeasures:
+    """The EV's surrogate safety measures over an episode, from SUMO's SSM device.
 
-    def __init__(self, scenario: Scenario, junction: JunctionSpec, gui: bool = False) -> None:
+    Each is the smallest value SUMO reported for any encounter of the EV in any simulation
+    step (NaN: no encounter that gives the measure). SUMO computes TTC only while a collision
+    course exists, and PET only once both vehicles have crossed a shared conflict point.
+    """
+
+    min_ttc: float
+    """Minimum time-to-collision, s."""
+    min_pet: float
+    """Minimum post-encroachment time, s."""
+
+
+class SumoBackend:
+    """One libsumo simulation of a junction network, driven one action period at a time.
+
+    With ``ssm`` the EV carries SUMO's SSM device (it only observes: trajectories are the
+    same with and without it) and :meth:`safety_measures` reports its minima per episode; it
+    is off by default because polling it each simulation step costs time.
+    """
+
+    def __init__(
+        self, scenario: Scenario, junction: JunctionSpec, gui: bool = False, ssm: bool = False
+    ) -> None:
         global _owner
         if _owner is not None:
             raise RuntimeError(
@@ -136,7 +171,7 @@ class SumoBackend:
                 "set; use render_mode='rgb_array' for headless frames"
             )
         try:
-            libsumo.start(_sumo_command(scenario, files.sumocfg, gui))
+            libsumo.start(_sumo_command(scenario, files.sumocfg, gui, ssm))
         except libsumo.TraCIException as err:
             raise SimulationError(f"SUMO could not start on {files.sumocfg}: {err}") from None
         _owner = self
@@ -160,6 +195,9 @@ class SumoBackend:
         self._last_ego = np.zeros(4)
         #: SV placements SUMO refused and that were drawn again, over the backend's life.
         self.insertion_retries = 0
+        self.ssm = ssm
+        self._min_ttc = math.inf
+        self._min_pet = math.inf
 
     # -- set-up ---------------------------------------------------------------------------
 
@@ -288,6 +326,7 @@ class SumoBackend:
         libsumo.vehicle.setSpeed(EGO_ID, ego_cfg.target_speeds[self._speed_index])
         self._sim_steps = 0
         self._ego_gone = False
+        self._min_ttc = self._min_pet = math.inf
 
     # -- step -----------------------------------------------------------------------------
 
@@ -336,11 +375,15 @@ class SumoBackend:
                 simulation.getCollidingVehiclesIDList()
             ):
                 outcome = "collision"
+                if self.ssm:
+                    self._poll_ssm()
                 break
             if simulation.getArrivedNumber() and EGO_ID in simulation.getArrivedIDList():
                 outcome = "success"
                 self._ego_gone = True
                 break
+            if self.ssm:  # the EV is still in the simulation
+                self._poll_ssm()
         if not self._ego_gone:
             speed = vehicle.getSpeed(EGO_ID)
         return StepEvents(
@@ -349,6 +392,26 @@ class SumoBackend:
             ego_speed=speed,
             elapsed=self._sim_steps * self.scenario.episode.step_length,
         )
+
+    def _poll_ssm(self) -> None:
+        # The device reports only its open encounters, which close (and are forgotten) as the
+        # vehicles part: poll every simulation step and keep the minimum.
+        ttc = libsumo.vehicle.getParameter(EGO_ID, "device.ssm.minTTC")
+        pet = libsumo.vehicle.getParameter(EGO_ID, "device.ssm.minPET")
+        if ttc:
+            self._min_ttc = min(self._min_ttc, float(ttc))
+        if pet:
+            self._min_pet = min(self._min_pet, float(pet))
+
+    def safety_measures(self) -> SafetyMeasures:
+        """The EV's SSM minima since the reset (needs ``ssm=True``)."""
+        if not self.ssm:
+            raise RuntimeError("safety measures need the SSM device: create the env with ssm=True")
+
+        def nan_if_none(value: float) -> float:
+            return value if math.isfinite(value) else math.nan
+
+        return SafetyMeasures(nan_if_none(self._min_ttc), nan_if_none(self._min_pet))
 
     # -- state ----------------------------------------------------------------------------
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any, SupportsFloat
 
 import numpy as np
 
@@ -74,28 +75,48 @@ class SumoIntersectionEnv(IntersectionEnv):
     arm) or ``"collision"`` (any contact involving the EV, inside the junction included,
     detected in the SUMO step it happens). Truncated on ``"timeout"`` at ``episode.t_max``.
     ``info["outcome"]`` names it on the final step. ``"offroad"`` cannot happen on SUMO:
-    vehicles are always on a lane.
+    vehicles are always on a lane. With ``ssm=True`` the final step's info also has
+    ``info["ssm"]``, a :class:`~sumo_acl.backends.sumo.SafetyMeasures` (the EV's minimum
+    time-to-collision and post-encroachment time over the episode, NaN where SUMO measured none).
 
     ## Arguments
-    ``gymnasium.make("sumo_acl/SumoIntersection-v0", scenario=None, render_mode=None)``:
-    ``scenario`` a :class:`~sumo_acl.scenario.Scenario` or a TOML path (default
+    ``gymnasium.make("sumo_acl/SumoIntersection-v0", scenario=None, render_mode=None,
+    ssm=False)``: ``scenario`` a :class:`~sumo_acl.scenario.Scenario` or a TOML path (default
     ``scenarios/paper.toml``); ``render_mode`` ``"rgb_array"`` (headless top-down frames) or
-    ``"human"`` (sumo-gui; needs a display).
+    ``"human"`` (sumo-gui; needs a display); ``ssm`` gives the EV SUMO's SSM device (surrogate
+    safety measures for evaluation; it does not change the simulation, but costs time per step).
 
     ## Version History
     * v0: initial version.
     """
 
     def __init__(
-        self, scenario: Scenario | str | Path | None = None, render_mode: str | None = None
+        self,
+        scenario: Scenario | str | Path | None = None,
+        render_mode: str | None = None,
+        ssm: bool = False,
     ) -> None:
         self._renderer: TopDownRenderer | None = None
+        self._ssm = ssm
         super().__init__(scenario, render_mode)
 
     def _make_backend(self) -> Backend:
         from sumo_acl.backends.sumo import SumoBackend  # libsumo is imported only here
 
-        return SumoBackend(self.scenario, self.junction, gui=self.render_mode == "human")
+        return SumoBackend(
+            self.scenario, self.junction, gui=self.render_mode == "human", ssm=self._ssm
+        )
+
+    def step(self, action: Any) -> tuple[np.ndarray, SupportsFloat, bool, bool, dict[str, Any]]:
+        """Apply one action for the action period; ``info["ssm"]`` at the end with ``ssm``."""
+        obs, reward, terminated, truncated, info = super().step(action)
+        if self._ssm and (terminated or truncated):
+            from sumo_acl.backends.sumo import SumoBackend
+
+            backend = self.backend
+            assert isinstance(backend, SumoBackend)
+            info["ssm"] = backend.safety_measures()
+        return obs, reward, terminated, truncated, info
 
     def render(self) -> np.ndarray | None:
         """An RGB top-down frame in ``rgb_array`` mode; sumo-gui draws itself in ``human``."""
