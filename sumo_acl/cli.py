@@ -125,6 +125,76 @@ def _train(args: argparse.Namespace) -> int:
     return 0
 
 
+def parse_n_sv(text: str) -> tuple[int, ...]:
+    """``--n-sv``: a range ``"0-6"``, a list ``"0,3,6"`` or one value, each in 0..6."""
+    from sumo_acl.scenario import MAX_SV
+
+    values: list[int] = []
+    try:
+        for part in text.split(","):
+            low, sep, high = part.strip().partition("-")
+            first = int(low)
+            last = int(high) if sep else first
+            if first > last:
+                raise ValueError
+            values.extend(range(first, last + 1))
+    except ValueError:
+        raise UsageError(
+            f"--n-sv {text!r}: give a range like 0-6, a list like 0,3,6, or one number"
+        ) from None
+    bad = [v for v in values if not 0 <= v <= MAX_SV]
+    if bad:
+        raise UsageError(f"--n-sv {text!r}: {bad[0]} is not in 0..{MAX_SV}")
+    return tuple(sorted(set(values)))
+
+
+def _evaluate(args: argparse.Namespace) -> int:
+    import time
+
+    from tqdm import tqdm
+
+    from sumo_acl.envs import ENV_IDS
+    from sumo_acl.envs.intersection import ACTIONS
+    from sumo_acl.envs.observation import N_COLS, N_ROWS
+    from sumo_acl.evaluation import evaluate, format_table, output, summarize
+    from sumo_acl.ppo import load_policy
+    from sumo_acl.ppo.policy import PolicyShape
+    from sumo_acl.scenario import load_scenario
+
+    n_sv = parse_n_sv(args.n_sv)
+    scenario = load_scenario(args.scenario)
+    actor = load_policy(args.policy, expect=PolicyShape((N_ROWS, N_COLS), len(ACTIONS), 0, ""))
+    ssm = args.backend == "sumo" and not args.no_ssm
+    info = output.run_info(args.policy.resolve().parent)
+    print(f"evaluating {args.policy} on {args.backend}: N_sv {','.join(map(str, n_sv))}, "
+          f"{args.episodes} episodes each, seed {args.seed}"
+          f"{', with SUMO safety measures' if ssm else ''} -> {args.out}")  # fmt: skip
+    start = time.perf_counter()
+    with tqdm(total=len(n_sv) * args.episodes, unit="ep", disable=args.no_progress,
+              dynamic_ncols=True, file=sys.stderr) as bar:  # fmt: skip
+        records = evaluate(
+            actor, ENV_IDS[args.backend], scenario, n_sv, args.episodes, args.seed,
+            on_episode=lambda _: bar.update(1), ssm=ssm,
+        )  # fmt: skip
+    wall = time.perf_counter() - start
+    summaries = summarize(records, ssm=ssm)
+    out: Path = args.out
+    output.write_episodes(out / output.EPISODES_FILE, records)
+    output.write_summary(out / output.SUMMARY_FILE, summaries)
+    settings = output.EvalSettings(
+        policy=str(args.policy.resolve()), backend=args.backend, episodes=args.episodes,
+        n_sv=n_sv, seed=args.seed, ssm=ssm,
+        scenario=str(args.scenario.resolve()) if args.scenario else "scenarios/paper.toml",
+        method=info.method, train_seed=info.seed, train_backend=info.backend, wall_s=wall,
+    )  # fmt: skip
+    output.write_settings(out / output.SETTINGS_FILE, settings)
+    print(f"{len(records)} episodes in {wall:.0f} s; rates in % with Wilson 95% intervals")
+    print(format_table(summaries))
+    names = (output.EPISODES_FILE, output.SUMMARY_FILE, output.SETTINGS_FILE)
+    print(f"written to {out}: {', '.join(names)}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``sumo-acl``."""
     parser = argparse.ArgumentParser(
@@ -177,6 +247,19 @@ def build_parser() -> argparse.ArgumentParser:
                        help="test episodes per N_sv after training (0: none)")  # fmt: skip
     train.add_argument("--no-progress", action="store_true", help="no progress bar")
     train.set_defaults(func=_train)
+
+    ev = sub.add_parser("evaluate", help="test a policy: outcome rates per N_sv, every episode")
+    ev.add_argument("--policy", type=Path, required=True, help="policy file (policy.pt)")
+    ev.add_argument("--backend", choices=sorted(ENV_IDS), default="sumo", help="simulator")
+    ev.add_argument("--episodes", type=_positive, default=200, help="test episodes per N_sv")
+    ev.add_argument("--n-sv", default="0-6", help="N_sv values: a range 0-6 or a list 0,3,6")
+    ev.add_argument("--seed", type=_seed, default=0, help="evaluation seed")
+    ev.add_argument("--scenario", type=Path, help="scenario TOML (default scenarios/paper.toml)")
+    ev.add_argument("--no-ssm", action="store_true",
+                    help="SUMO: no surrogate safety measures (faster)")  # fmt: skip
+    ev.add_argument("--out", type=Path, required=True, help="output folder")
+    ev.add_argument("--no-progress", action="store_true", help="no progress bar")
+    ev.set_defaults(func=_evaluate)
     return parser
 
 

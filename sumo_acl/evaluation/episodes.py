@@ -2,26 +2,35 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+import math
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
+import gymnasium as gym
 import numpy as np
 
+from sumo_acl.envs import SUMO_ENV_ID, register_envs
 from sumo_acl.envs.intersection import TASKS
 from sumo_acl.envs.reward import OUTCOMES
 from sumo_acl.evaluation.stats import Rate, wilson
 from sumo_acl.ppo import Actor
 from sumo_acl.scenario import Scenario
-from sumo_acl.seeds import EVAL_SEED_LIMIT, TRAIN_SEED_LIMIT
-from sumo_acl.train.envpool import make_env
+from sumo_acl.seeds import EVAL_SEED_LIMIT, TRAIN_SEED_LIMIT, is_training_seed
 
 #: Separates the evaluation seed stream from every other use of the user's seed.
 _EVAL_STREAM = 0xE7A1
+#: An episode whose minimum time-to-collision is below this is a conflict, s (SUMO's default
+#: TTC threshold of its SSM device).
+TTC_CONFLICT_S = 3.0
+#: An episode whose minimum post-encroachment time is below this is a conflict, s (SUMO's
+#: default PET threshold).
+PET_CONFLICT_S = 2.0
 
 
 @dataclass(frozen=True)
 class EpisodeRecord:
-    """One test episode."""
+    """One test episode; the safety measures are NaN where none were measured (or on highway)."""
 
     n_sv: int
     task: str
@@ -29,12 +38,43 @@ class EpisodeRecord:
     outcome: str
     time: float
     ret: float
+    min_ttc: float = math.nan
+    """The EV's minimum time-to-collision in the episode, s (SUMO's SSM device)."""
+    min_pet: float = math.nan
+    """The EV's minimum post-encroachment time in the episode, s (SUMO's SSM device)."""
+
+
+def check_eval_seeds(seeds: Iterable[int]) -> None:
+    """Raise ``ValueError`` if any env seed could also be a training seed."""
+    bad = [int(s) for s in seeds if is_training_seed(int(s)) or not 0 <= int(s) < EVAL_SEED_LIMIT]
+    if bad:
+        raise ValueError(
+            f"evaluation seeds {bad[:5]}: in the training range [0, {TRAIN_SEED_LIMIT}) or out of "
+            f"range; evaluation seeds lie in [{TRAIN_SEED_LIMIT}, {EVAL_SEED_LIMIT})"
+        )
 
 
 def eval_seeds(seed: int, n_sv: int, episodes: int) -> np.ndarray:
     """Env seeds of the test episodes at ``n_sv``: all outside the training range."""
     rng = np.random.default_rng([_EVAL_STREAM, seed, n_sv])
-    return rng.integers(TRAIN_SEED_LIMIT, EVAL_SEED_LIMIT, size=episodes, dtype=np.int64)
+    seeds = rng.integers(TRAIN_SEED_LIMIT, EVAL_SEED_LIMIT, size=episodes, dtype=np.int64)
+    check_eval_seeds(seeds)
+    return seeds
+
+
+def make_eval_env(
+    env_id: str, scenario: Scenario, ssm: bool = False, render_mode: str | None = None
+) -> gym.Env[Any, Any]:
+    """The test env, without Gymnasium's wrappers; ``ssm`` (SUMO only) adds safety measures."""
+    register_envs()
+    kwargs: dict[str, Any] = {"scenario": scenario, "disable_env_checker": True}
+    if ssm:
+        if env_id != SUMO_ENV_ID:
+            raise ValueError(f"safety measures (ssm) need the SUMO env, not {env_id}")
+        kwargs["ssm"] = True
+    if render_mode is not None:
+        kwargs["render_mode"] = render_mode
+    return gym.make(env_id, **kwargs).unwrapped
 
 
 def evaluate(
@@ -45,9 +85,13 @@ def evaluate(
     episodes: int,
     seed: int,
     on_episode: Callable[[EpisodeRecord], None] | None = None,
+    ssm: bool = False,
 ) -> list[EpisodeRecord]:
-    """``episodes`` greedy-policy episodes at each N_sv; tasks left, straight, right in turn."""
-    env = make_env(env_id, scenario)
+    """``episodes`` greedy-policy episodes at each N_sv; tasks left, straight, right in turn.
+
+    With ``ssm`` (SUMO only) each record carries the EV's minimum TTC and PET.
+    """
+    env = make_eval_env(env_id, scenario, ssm=ssm)
     records: list[EpisodeRecord] = []
     try:
         for n_sv in n_sv_values:
@@ -61,15 +105,29 @@ def evaluate(
                     total += float(reward)
                     if terminated or truncated:
                         break
+                measures = info.get("ssm")
                 record = EpisodeRecord(
-                    n_sv, task, int(env_seed), info["outcome"], info["time"], total
-                )
+                    n_sv, task, int(env_seed), info["outcome"], info["time"], total,
+                    *((measures.min_ttc, measures.min_pet) if measures else (math.nan, math.nan)),
+                )  # fmt: skip
                 records.append(record)
                 if on_episode is not None:
                     on_episode(record)
     finally:
         env.close()
     return records
+
+
+@dataclass(frozen=True)
+class SafetySummary:
+    """Aggregates of one safety measure over the episodes at one N_sv."""
+
+    measured: int
+    """Episodes in which SUMO reported the measure at all."""
+    median: float | None
+    """Median of the per-episode minima over those episodes, s."""
+    conflicts: Rate
+    """Episodes (of all) whose minimum is below the conflict threshold, with Wilson 95%."""
 
 
 @dataclass(frozen=True)
@@ -80,28 +138,61 @@ class Summary:
     episodes: int
     rates: dict[str, Rate]
     mean_success_time: float | None
+    ttc: SafetySummary | None = None
+    """Minimum time-to-collision (threshold :data:`TTC_CONFLICT_S`); None without SSM."""
+    pet: SafetySummary | None = None
+    """Minimum post-encroachment time (threshold :data:`PET_CONFLICT_S`); None without SSM."""
 
 
-def summarize(records: Sequence[EpisodeRecord]) -> list[Summary]:
-    """Per-N_sv outcome rates (Wilson 95%) and the mean time of the successful episodes."""
+def _safety(values: Sequence[float], threshold: float) -> SafetySummary:
+    finite = [v for v in values if math.isfinite(v)]
+    median = float(np.median(finite)) if finite else None
+    return SafetySummary(
+        len(finite), median, wilson(sum(v < threshold for v in finite), len(values))
+    )
+
+
+def summarize(records: Sequence[EpisodeRecord], ssm: bool = False) -> list[Summary]:
+    """Per-N_sv outcome rates (Wilson 95%) and the mean time of the successful episodes.
+
+    With ``ssm`` also the safety-measure aggregates (records from an evaluation with SSM).
+    """
     out = []
     for n_sv in sorted({r.n_sv for r in records}):
         group = [r for r in records if r.n_sv == n_sv]
         rates = {o: wilson(sum(r.outcome == o for r in group), len(group)) for o in OUTCOMES}
         times = [r.time for r in group if r.outcome == "success"]
-        out.append(Summary(n_sv, len(group), rates, float(np.mean(times)) if times else None))
+        ttc = _safety([r.min_ttc for r in group], TTC_CONFLICT_S) if ssm else None
+        pet = _safety([r.min_pet for r in group], PET_CONFLICT_S) if ssm else None
+        mean_time = float(np.mean(times)) if times else None
+        out.append(Summary(n_sv, len(group), rates, mean_time, ttc, pet))
     return out
 
 
 def format_table(summaries: Sequence[Summary]) -> str:
-    """A plain-text table: one row per N_sv, rates in percent with their intervals."""
+    """A plain-text table: one row per N_sv, rates in percent with their intervals.
+
+    Summaries with safety measures get four more columns: the share of episodes with a TTC
+    and a PET conflict, and the median minimum TTC and PET.
+    """
+    with_ssm = any(s.ttc is not None for s in summaries)
     head = f"{'N_sv':>4} {'episodes':>8}  " + "  ".join(f"{o:>18}" for o in OUTCOMES)
-    lines = [head + f"  {'t_success/s':>11}"]
+    head += f"  {'t_success/s':>11}"
+    if with_ssm:
+        head += (f"  {f'TTC<{TTC_CONFLICT_S:g}s %':>10} {'med TTC/s':>9}"
+                 f"  {f'PET<{PET_CONFLICT_S:g}s %':>10} {'med PET/s':>9}")  # fmt: skip
+    lines = [head]
     for s in summaries:
         cells = "  ".join(
             f"{100 * r.value:5.1f} [{100 * r.low:4.1f},{100 * r.high:5.1f}]"
             for r in (s.rates[o] for o in OUTCOMES)
         )
         t = f"{s.mean_success_time:11.1f}" if s.mean_success_time is not None else f"{'-':>11}"
-        lines.append(f"{s.n_sv:>4} {s.episodes:>8}  {cells}  {t}")
+        line = f"{s.n_sv:>4} {s.episodes:>8}  {cells}  {t}"
+        if with_ssm:
+            for m in (s.ttc, s.pet):
+                share = f"{100 * m.conflicts.value:10.1f}" if m else f"{'-':>10}"
+                median = f"{m.median:9.2f}" if m and m.median is not None else f"{'-':>9}"
+                line += f"  {share} {median}"
+        lines.append(line)
     return "\n".join(lines)

@@ -1,0 +1,199 @@
+"""The files of an evaluation folder: every episode, the per-N_sv summary, the settings.
+
+``episodes.csv`` has one row per test episode (for reanalysis), ``summary.csv`` one row per
+N_sv, ``eval.toml`` the command's settings and where the policy came from. All are written
+atomically (a temporary file, then a rename).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import os
+import re
+import sys
+import tempfile
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from sumo_acl.curriculum import METHODS
+from sumo_acl.envs import ENV_IDS
+from sumo_acl.envs.reward import OUTCOMES
+from sumo_acl.evaluation.episodes import EpisodeRecord, SafetySummary, Summary
+from sumo_acl.typedconfig import dumps
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+EPISODES_FILE = "episodes.csv"
+SUMMARY_FILE = "summary.csv"
+SETTINGS_FILE = "eval.toml"
+EPISODE_COLUMNS = ("n_sv", "task", "seed", "outcome", "time", "return", "min_ttc", "min_pet")
+#: The training run's settings file and metrics (see ``sumo_acl.train``).
+RUN_CONFIG_FILE = "run.toml"
+RUN_METRICS_FILE = "metrics.csv"
+
+
+@dataclass(frozen=True)
+class EvalSettings:
+    """What an evaluation ran, written to ``eval.toml``."""
+
+    policy: str
+    backend: str
+    """The backend the policy was tested on."""
+    episodes: int
+    """Test episodes per N_sv."""
+    n_sv: tuple[int, ...]
+    seed: int
+    """Evaluation seed; the env seeds derive from it and lie outside the training range."""
+    ssm: bool
+    scenario: str
+    method: str | None = None
+    """The training method, if the policy sits in a run or results folder."""
+    train_seed: int | None = None
+    train_backend: str | None = None
+    wall_s: float | None = None
+    """Wall-clock time of the evaluation, s."""
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file in the same folder and a rename."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", newline="") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def _csv_text(header: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(header)
+    writer.writerows([[_cell(v) for v in row] for row in rows])
+    return buf.getvalue()
+
+
+def _cell(value: Any) -> str:
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return ""  # empty: not measured
+    if isinstance(value, float):
+        return repr(round(value, 6))
+    return str(value)
+
+
+def _float(text: str) -> float:
+    return float(text) if text else math.nan
+
+
+def write_episodes(path: Path, records: Sequence[EpisodeRecord]) -> None:
+    """One row per episode; empty safety-measure cells where none was measured."""
+    rows = [
+        (r.n_sv, r.task, r.seed, r.outcome, r.time, r.ret, r.min_ttc, r.min_pet) for r in records
+    ]
+    atomic_write_text(path, _csv_text(EPISODE_COLUMNS, rows))
+
+
+def read_episodes(path: Path) -> list[EpisodeRecord]:
+    """The records of an ``episodes.csv``."""
+    with open(path, newline="") as f:
+        reader = csv.DictReader(f)
+        if tuple(reader.fieldnames or ()) != EPISODE_COLUMNS:
+            raise ValueError(f"{path}: not an episodes file (columns {reader.fieldnames})")
+        return [_record(r) for r in reader]
+
+
+def _record(r: dict[str, str]) -> EpisodeRecord:
+    return EpisodeRecord(
+        int(r["n_sv"]), r["task"], int(r["seed"]), r["outcome"], float(r["time"]),
+        float(r["return"]), _float(r["min_ttc"]), _float(r["min_pet"]),
+    )  # fmt: skip
+
+
+def summary_columns() -> tuple[str, ...]:
+    """Columns of ``summary.csv``: rates as fractions with Wilson 95% bounds."""
+    cols = ["n_sv", "episodes"]
+    for o in OUTCOMES:
+        cols += [f"{o}_k", o, f"{o}_low", f"{o}_high"]
+    cols.append("mean_success_time")
+    for m in ("ttc", "pet"):
+        cols += [f"{m}_measured", f"{m}_median", f"{m}_conflict", f"{m}_conflict_low",
+                 f"{m}_conflict_high"]  # fmt: skip
+    return tuple(cols)
+
+
+def _safety_cells(m: SafetySummary | None) -> list[Any]:
+    if m is None:
+        return [None] * 5
+    c = m.conflicts
+    return [m.measured, m.median, c.value, c.low, c.high]
+
+
+def write_summary(path: Path, summaries: Sequence[Summary]) -> None:
+    """One row per N_sv (empty safety-measure cells without SSM)."""
+    rows = []
+    for s in summaries:
+        row: list[Any] = [s.n_sv, s.episodes]
+        for o in OUTCOMES:
+            r = s.rates[o]
+            row += [r.k, r.value, r.low, r.high]
+        row.append(s.mean_success_time)
+        row += _safety_cells(s.ttc) + _safety_cells(s.pet)
+        rows.append(row)
+    atomic_write_text(path, _csv_text(summary_columns(), rows))
+
+
+def write_settings(path: Path, settings: EvalSettings) -> None:
+    """``eval.toml``."""
+    atomic_write_text(path, "# sumo-acl evaluation\n" + dumps(settings))
+
+
+def read_settings(path: Path) -> EvalSettings:
+    """An ``eval.toml`` back as :class:`EvalSettings`."""
+    with open(path, "rb") as f:
+        data = tomllib.load(f)
+    try:
+        data["n_sv"] = tuple(data["n_sv"])
+        return EvalSettings(**data)
+    except (KeyError, TypeError) as err:
+        raise ValueError(f"{path}: not an evaluation settings file ({err})") from None
+
+
+@dataclass(frozen=True)
+class RunInfo:
+    """Where a policy came from, as far as its folder tells."""
+
+    method: str | None
+    seed: int | None
+    backend: str | None
+
+
+def run_info(folder: Path) -> RunInfo:
+    """Method, seed and backend of the run in ``folder``: from ``run.toml``, else the path.
+
+    ``results/`` keeps only ``metrics.csv`` and ``policy.pt`` of a run, under
+    ``BACKEND/METHOD/seedS/``, so the path is the fallback.
+    """
+    config = folder / RUN_CONFIG_FILE
+    if config.is_file():
+        with open(config, "rb") as f:
+            train = tomllib.load(f).get("train", {})
+        return RunInfo(train.get("method"), train.get("seed"), train.get("backend"))
+    match = re.fullmatch(r"seed(\d+)", folder.name)
+    method = folder.parent.name if folder.parent.name in METHODS else None
+    backend = folder.parent.parent.name if method else None
+    return RunInfo(
+        method,
+        int(match.group(1)) if match else None,
+        backend if backend in ENV_IDS else None,
+    )
