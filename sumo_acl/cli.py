@@ -195,6 +195,23 @@ def _evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _compare(args: argparse.Namespace) -> int:
+    import shlex
+
+    from sumo_acl.evaluation.report import CompareOptions, build_report
+
+    command = "sumo-acl compare " + " ".join(shlex.quote(a) for a in args.argv)
+    options = CompareOptions(
+        trace_policy=args.trace_policy, trace=not args.no_trace, scenario=args.scenario,
+        timings=args.timings, command=command,
+    )  # fmt: skip
+    if args.timings is not None and not args.timings.is_file():
+        raise FileNotFoundError(f"--timings {args.timings}: not found")
+    report = build_report(args.dirs, args.out, options)
+    print(f"report: {report}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``sumo-acl``."""
     parser = argparse.ArgumentParser(
@@ -260,6 +277,18 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--out", type=Path, required=True, help="output folder")
     ev.add_argument("--no-progress", action="store_true", help="no progress bar")
     ev.set_defaults(func=_evaluate)
+
+    cmp = sub.add_parser("compare", help="the paper's tables and figures from evaluations and runs")
+    cmp.add_argument("dirs", nargs="+", type=Path, metavar="RUN_OR_EVAL_DIR",
+                     help="evaluation folders (eval.toml) and training runs (metrics.csv), "
+                     "searched recursively")  # fmt: skip
+    cmp.add_argument("--out", type=Path, required=True, help="report folder")
+    cmp.add_argument("--trace-policy", type=Path,
+                     help="policy of the left-turn figure and GIF (default: RD-ACPPO Exp)")  # fmt: skip
+    cmp.add_argument("--no-trace", action="store_true", help="no left-turn figure and GIF")
+    cmp.add_argument("--scenario", type=Path, help="scenario of the left-turn episode")
+    cmp.add_argument("--timings", type=Path, help="wall-clock times to list (step: s lines)")
+    cmp.set_defaults(func=_compare)
     return parser
 
 
@@ -289,6 +318,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``sumo-acl``; returns the exit code."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    args.argv = list(sys.argv[2:] if argv is None else argv[1:])
     func: Callable[[argparse.Namespace], int] = args.func
     try:
         return func(args)

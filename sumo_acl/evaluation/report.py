@@ -1,0 +1,612 @@
+"""``sumo-acl compare``: the paper's tables and figures from evaluations and training runs.
+
+Inputs are folders searched recursively: evaluation folders (``eval.toml``, ``episodes.csv``
+from ``sumo-acl evaluate``) give the test tables, training runs (``metrics.csv``) the curves.
+Each evaluation counts as one training seed of its method; a table cell is the mean of the
+per-seed rates with a 95% t-interval across seeds, and the pooled episodes' Wilson interval is
+in ``tables.csv`` and the pooled table.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import os
+import platform
+import time
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from importlib import metadata
+from pathlib import Path
+
+import numpy as np
+
+from sumo_acl.curriculum import N_ARMS
+from sumo_acl.envs.reward import OUTCOMES
+from sumo_acl.evaluation import figures
+from sumo_acl.evaluation.episodes import PET_CONFLICT_S, TTC_CONFLICT_S, EpisodeRecord
+from sumo_acl.evaluation.output import (
+    EPISODES_FILE,
+    RUN_METRICS_FILE,
+    SETTINGS_FILE,
+    EvalSettings,
+    atomic_write_text,
+    read_episodes,
+    read_settings,
+    run_info,
+)
+from sumo_acl.evaluation.paper import PAPER_NAMES, paper_rates
+from sumo_acl.evaluation.stats import Rate, SeedInterval, t_interval, wilson
+
+REPORT_FILE = "report.md"
+TABLES_FILE = "tables.csv"
+POLICY_FILE = "policy.pt"
+#: The trajectory figure's episode: a left turn among this many SVs, as in the paper's Fig. 5.
+TRACE_N_SV = 4
+TRACE_TASK = "left"
+#: Backends in the order the report lists them; the first is the main one.
+BACKEND_ORDER = ("sumo", "highway")
+BACKEND_NAMES = {"sumo": "SUMO", "highway": "highway-env"}
+
+
+@dataclass(frozen=True)
+class EvalResult:
+    """One evaluation folder."""
+
+    folder: Path
+    settings: EvalSettings
+    records: list[EpisodeRecord]
+
+    @property
+    def method(self) -> str:
+        """The training method (or the policy's file name if unknown)."""
+        return self.settings.method or Path(self.settings.policy).name
+
+    @property
+    def train_backend(self) -> str:
+        """The backend the policy was trained on ("?" if unknown)."""
+        return self.settings.train_backend or "?"
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """One training run's curves."""
+
+    folder: Path
+    method: str
+    seed: int | None
+    backend: str
+    returns: np.ndarray
+    probs: np.ndarray
+    """(episodes, 7) arm probabilities after each episode."""
+    wall_s: float
+
+    @property
+    def policy(self) -> Path | None:
+        """The run's policy file, if there."""
+        path = self.folder / POLICY_FILE
+        return path if path.is_file() else None
+
+
+def _read_run(folder: Path) -> RunResult:
+    with open(folder / RUN_METRICS_FILE, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        raise ValueError(f"{folder / RUN_METRICS_FILE}: no episodes")
+    info = run_info(folder)
+    try:
+        returns = np.array([float(r["return"]) for r in rows])
+        probs = np.array([[float(r[f"prob_{i}"]) for i in range(N_ARMS)] for r in rows])
+        wall = float(rows[-1]["wall_s"])
+    except (KeyError, ValueError) as err:
+        raise ValueError(
+            f"{folder / RUN_METRICS_FILE}: not a training metrics file ({err})"
+        ) from None
+    return RunResult(
+        folder, info.method or folder.name, info.seed, info.backend or "?", returns, probs, wall
+    )
+
+
+def discover(paths: Iterable[Path]) -> tuple[list[EvalResult], list[RunResult]]:
+    """Evaluation folders and training runs under ``paths`` (searched recursively)."""
+    evals: dict[Path, EvalResult] = {}
+    runs: dict[Path, RunResult] = {}
+    for path in paths:
+        if not path.is_dir():
+            raise FileNotFoundError(f"{path}: no such folder")
+        for settings in sorted(path.rglob(SETTINGS_FILE)):
+            folder = settings.parent.resolve()
+            if folder not in evals:
+                evals[folder] = EvalResult(
+                    folder, read_settings(settings), read_episodes(folder / EPISODES_FILE)
+                )
+        for metrics in sorted(path.rglob(RUN_METRICS_FILE)):
+            folder = metrics.parent.resolve()
+            runs.setdefault(folder, _read_run(folder))
+    if not evals and not runs:
+        raise ValueError(
+            "no evaluation (eval.toml from sumo-acl evaluate) or training run (metrics.csv) in "
+            + ", ".join(str(p) for p in paths)
+        )
+    return list(evals.values()), list(runs.values())
+
+
+# -- statistics -------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Cell:
+    """A rate over the seeds of one method at one N_sv."""
+
+    seeds: SeedInterval
+    """Mean of the per-seed rates, with a 95% t-interval."""
+    pooled: Rate
+    """All seeds' episodes together, with the Wilson 95% interval."""
+
+
+def _rate(records: Sequence[EpisodeRecord], outcome: str) -> Rate:
+    return wilson(sum(r.outcome == outcome for r in records), len(records))
+
+
+def cell(evals: Sequence[EvalResult], n_sv: int, outcome: str) -> Cell | None:
+    """The rate of ``outcome`` at ``n_sv`` over the evaluations (None if none tested it)."""
+    groups = [[r for r in e.records if r.n_sv == n_sv] for e in evals]
+    groups = [g for g in groups if g]
+    if not groups:
+        return None
+    pooled = [r for g in groups for r in g]
+    return Cell(t_interval([_rate(g, outcome).value for g in groups]), _rate(pooled, outcome))
+
+
+@dataclass
+class Group:
+    """The evaluations of one method trained on one backend and tested on another."""
+
+    train_backend: str
+    test_backend: str
+    method: str
+    evals: list[EvalResult] = field(default_factory=list)
+
+    @property
+    def n_sv(self) -> list[int]:
+        """The N_sv values tested."""
+        return sorted({r.n_sv for e in self.evals for r in e.records})
+
+
+def _method_order(methods: Iterable[str]) -> list[str]:
+    methods = set(methods)
+    return [m for m in PAPER_NAMES if m in methods] + sorted(methods - set(PAPER_NAMES))
+
+
+def _backend_order(backends: Iterable[str]) -> list[str]:
+    backends = set(backends)
+    return [b for b in BACKEND_ORDER if b in backends] + sorted(backends - set(BACKEND_ORDER))
+
+
+def group(evals: Sequence[EvalResult]) -> dict[tuple[str, str], list[Group]]:
+    """Evaluations by (trained on, tested on), then by method in the paper's order."""
+    by: dict[tuple[str, str, str], Group] = {}
+    for e in evals:
+        key = (e.train_backend, e.settings.backend, e.method)
+        by.setdefault(key, Group(*key)).evals.append(e)
+    out: dict[tuple[str, str], list[Group]] = {}
+    combos = sorted({k[:2] for k in by}, key=lambda c: (_backend_order(b for b, _ in by)
+                    .index(c[0]), _backend_order(t for _, t in by).index(c[1])))  # fmt: skip
+    for combo in combos:
+        methods = _method_order(m for (tb, sb, m) in by if (tb, sb) == combo)
+        out[combo] = [by[(*combo, m)] for m in methods]
+    return out
+
+
+# -- tables -------------------------------------------------------------------------------------
+
+
+def _pct(x: float | None, digits: int = 1) -> str:
+    return "–" if x is None else f"{100 * x:.{digits}f}"
+
+
+def _interval(s: SeedInterval) -> str:
+    if s.low is None or s.high is None:
+        return _pct(s.mean)
+    return f"{_pct(s.mean)} [{_pct(max(0.0, s.low))}, {_pct(min(1.0, s.high))}]"
+
+
+def _name(method: str) -> str:
+    return PAPER_NAMES.get(method, method)
+
+
+def _markdown(header: Sequence[str], rows: Sequence[Sequence[str]], right_from: int = 1) -> str:
+    align = ["---" if i < right_from else "---:" for i in range(len(header))]
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join(align) + "|"]
+    lines += ["| " + " | ".join(row) + " |" for row in rows]
+    return "\n".join(lines)
+
+
+def _seeds_label(g: Group) -> str:
+    n = len(g.evals)
+    return f"{n} seed{'s' if n != 1 else ''}"
+
+
+def success_table(groups: Sequence[Group], with_paper: bool) -> str:
+    """Success % per method and N_sv: mean over seeds [95% t-interval]; the paper's below."""
+    n_svs = sorted({n for g in groups for n in g.n_sv})
+    rows = []
+    for g in groups:
+        cells = [cell(g.evals, n, "success") for n in n_svs]
+        rows.append([f"{_name(g.method)} ({_seeds_label(g)})"]
+                    + [_interval(c.seeds) if c else "–" for c in cells])  # fmt: skip
+        if with_paper and g.method in PAPER_NAMES:
+            paper = [paper_rates(g.method, "success", n) for n in n_svs]
+            rows.append([f"*{_name(g.method)}, paper*"]
+                        + [f"*{p:g}*" if p is not None else "–" for p in paper])  # fmt: skip
+    return _markdown(["method"] + [f"N_sv={n}" for n in n_svs], rows)
+
+
+def collision_timeout_table(groups: Sequence[Group], with_paper: bool) -> str:
+    """Collision / time-out % per method and N_sv (means over seeds); the paper's below."""
+    n_svs = sorted({n for g in groups for n in g.n_sv})
+    rows = []
+    for g in groups:
+        row = [f"{_name(g.method)} ({_seeds_label(g)})"]
+        for n in n_svs:
+            c, t = cell(g.evals, n, "collision"), cell(g.evals, n, "timeout")
+            row.append(f"{_pct(c.seeds.mean)} / {_pct(t.seeds.mean)}" if c and t else "–")
+        rows.append(row)
+        if with_paper and g.method in PAPER_NAMES:
+            paper = [
+                (paper_rates(g.method, "collision", n), paper_rates(g.method, "timeout", n))
+                for n in n_svs
+            ]
+            rows.append([f"*{_name(g.method)}, paper*"]
+                        + [f"*{c:g} / {t:g}*" if c is not None and t is not None else "–"
+                           for c, t in paper])  # fmt: skip
+    return _markdown(["method"] + [f"N_sv={n}" for n in n_svs], rows)
+
+
+def pooled_table(groups: Sequence[Group]) -> str:
+    """Success % of all seeds' episodes together, with the Wilson 95% interval."""
+    n_svs = sorted({n for g in groups for n in g.n_sv})
+    rows = []
+    for g in groups:
+        row = [f"{_name(g.method)} ({_seeds_label(g)})"]
+        for n in n_svs:
+            c = cell(g.evals, n, "success")
+            row.append(
+                "–"
+                if c is None
+                else f"{_pct(c.pooled.value)} [{_pct(c.pooled.low)}, "
+                f"{_pct(c.pooled.high)}] of {c.pooled.n}"
+            )
+        rows.append(row)
+    return _markdown(["method"] + [f"N_sv={n}" for n in n_svs], rows)
+
+
+def time_table(groups: Sequence[Group]) -> str:
+    """Mean completion time of the successful episodes, s (mean over seeds)."""
+    n_svs = sorted({n for g in groups for n in g.n_sv})
+    rows = []
+    for g in groups:
+        row = [f"{_name(g.method)} ({_seeds_label(g)})"]
+        for n in n_svs:
+            per_seed = []
+            for e in g.evals:
+                times = [r.time for r in e.records if r.n_sv == n and r.outcome == "success"]
+                if times:
+                    per_seed.append(float(np.mean(times)))
+            row.append(f"{np.mean(per_seed):.1f}" if per_seed else "–")
+        rows.append(row)
+    return _markdown(["method"] + [f"N_sv={n}" for n in n_svs], rows)
+
+
+def safety_table(groups: Sequence[Group]) -> str:
+    """SSM: share of episodes with a TTC / PET conflict, and the median minimum TTC / PET."""
+    n_svs = sorted({n for g in groups for n in g.n_sv})
+    rows = []
+    for g in groups:
+        row = [f"{_name(g.method)} ({_seeds_label(g)})"]
+        for n in n_svs:
+            recs = [r for e in g.evals for r in e.records if r.n_sv == n]
+            ttc = [r.min_ttc for r in recs if math.isfinite(r.min_ttc)]
+            pet = [r.min_pet for r in recs if math.isfinite(r.min_pet)]
+            share_ttc = sum(v < TTC_CONFLICT_S for v in ttc) / len(recs)
+            share_pet = sum(v < PET_CONFLICT_S for v in pet) / len(recs)
+            med_ttc = f"{np.median(ttc):.1f}" if ttc else "–"
+            med_pet = f"{np.median(pet):.1f}" if pet else "–"
+            row.append(f"{_pct(share_ttc, 0)} / {_pct(share_pet, 0)} ({med_ttc} / {med_pet})")
+        rows.append(row)
+    return _markdown(["method"] + [f"N_sv={n}" for n in n_svs], rows)
+
+
+def cross_backend_table(evals: Sequence[EvalResult]) -> str:
+    """Success % over all tested N_sv, by method and training backend (rows), test (columns)."""
+    tests = _backend_order(e.settings.backend for e in evals)
+    trains = _backend_order(e.train_backend for e in evals)
+    rows = []
+    for method in _method_order(e.method for e in evals):
+        for train in trains:
+            row = [f"{_name(method)}, trained on {BACKEND_NAMES.get(train, train)}"]
+            found = False
+            for test in tests:
+                chosen = [
+                    e for e in evals
+                    if (e.method, e.train_backend, e.settings.backend) == (method, train, test)
+                ]  # fmt: skip
+                if not chosen:
+                    row.append("–")
+                    continue
+                found = True
+                s = t_interval([_rate(e.records, "success").value for e in chosen])
+                n_sv = sorted({r.n_sv for e in chosen for r in e.records})
+                span = f"N_sv {n_sv[0]}-{n_sv[-1]}" if len(n_sv) > 1 else f"N_sv {n_sv[0]}"
+                episodes = min(len(e.records) // len(n_sv) for e in chosen)
+                row.append(f"{_interval(s)} ({len(chosen)} seeds, {span}, {episodes} ep. each)")
+            if found:
+                rows.append(row)
+    header = ["policy"] + [f"tested on {BACKEND_NAMES.get(t, t)}" for t in tests]
+    return _markdown(header, rows)
+
+
+def tables_csv(groups: dict[tuple[str, str], list[Group]]) -> str:
+    """Every cell of every table in long form, with both kinds of interval and the paper's."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["train_backend", "test_backend", "method", "n_sv", "outcome", "seeds",
+                "mean", "t_low", "t_high", "pooled_k", "pooled_n", "pooled", "wilson_low",
+                "wilson_high", "paper_highway_env"])  # fmt: skip
+    for (train, test), gs in groups.items():
+        for g in gs:
+            for n in g.n_sv:
+                for o in OUTCOMES:
+                    c = cell(g.evals, n, o)
+                    if c is None:
+                        continue
+                    s, p = c.seeds, c.pooled
+                    paper = paper_rates(g.method, o, n)
+                    w.writerow([train, test, g.method, n, o, s.n, _f(s.mean), _f(s.low),
+                                _f(s.high), p.k, p.n, _f(p.value), _f(p.low), _f(p.high),
+                                "" if paper is None else paper / 100])  # fmt: skip
+    return buf.getvalue()
+
+
+def _f(x: float | None) -> str:
+    return "" if x is None else repr(round(x, 6))
+
+
+# -- the report ---------------------------------------------------------------------------------
+
+
+def machine() -> str:
+    """The machine and the versions that matter, one line."""
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as f:
+            models = [ln.split(":", 1)[1].strip() for ln in f if ln.startswith("model name")]
+        cpu = models[0] if models else cpu
+    except OSError:
+        pass  # not Linux: platform.processor() is the best there is
+    versions = []
+    for dist in ("eclipse-sumo", "highway-env", "torch"):
+        try:
+            versions.append(f"{dist} {metadata.version(dist)}")
+        except metadata.PackageNotFoundError:
+            continue
+    return (f"{cpu}, {os.cpu_count()} cores, {platform.system()} {platform.release()}, "
+            f"Python {platform.python_version()}, {', '.join(versions)}")  # fmt: skip
+
+
+@dataclass(frozen=True)
+class CompareOptions:
+    """What ``sumo-acl compare`` makes besides the tables."""
+
+    trace_policy: Path | None = None
+    """Policy for the trajectory figure and the GIF (default: an RD-ACPPO (Exp) SUMO run's)."""
+    trace: bool = True
+    scenario: Path | None = None
+    timings: Path | None = None
+    """A text file of wall-clock times (``step: seconds`` lines) to list in the report."""
+    command: str = ""
+
+
+def _trace_policy(evals: Sequence[EvalResult], runs: Sequence[RunResult]) -> Path | None:
+    candidates = sorted(
+        (r for r in runs if r.policy is not None and r.backend == "sumo"),
+        key=lambda r: (r.method != "rd-acppo-exp", r.seed if r.seed is not None else 1 << 40),
+    )
+    if candidates:
+        return candidates[0].policy
+    from_evals = [Path(e.settings.policy) for e in evals if e.method == "rd-acppo-exp"]
+    return next((p for p in from_evals if p.is_file()), None)
+
+
+def _combo_name(train: str, test: str) -> str:
+    return (
+        f"trained on {BACKEND_NAMES.get(train, train)}, tested on {BACKEND_NAMES.get(test, test)}"
+    )
+
+
+def build_report(paths: Sequence[Path], out: Path, options: CompareOptions) -> Path:
+    """Write ``report.md``, ``tables.csv`` and the figures into ``out``; returns the report."""
+    start = time.perf_counter()
+    evals, runs = discover(paths)
+    groups = group(evals)
+    out.mkdir(parents=True, exist_ok=True)
+    md: list[str] = ["# sumo-acl results report", ""]
+    md += [f"Machine: {machine()}.", ""]
+    if options.command:
+        md += ["Built by:", "", "```bash", options.command, "```", ""]
+
+    main_combo = next(iter(groups), None)
+    if main_combo is not None:
+        train, test = main_combo
+        name = _combo_name(train, test)
+        md += [
+            f"## Success rate (%), {name}",
+            "",
+            "Mean over training seeds of each seed's success rate, with the 95% t-interval "
+            "across seeds in brackets; in italics the paper's Tables I-II (highway-env, one "
+            "policy per method, 200 episodes per N_sv).",
+            "",
+            success_table(groups[main_combo], with_paper=True),
+            "",
+            f"## Collision / time-out rate (%), {name}",
+            "",
+            "Means over seeds. The paper prints no time-out rate for N_sv ≥ 1; its value here "
+            "is 100 − success − collision.",
+            "",
+            collision_timeout_table(groups[main_combo], with_paper=True),
+            "",
+            f"## Success rate (%), all seeds' episodes pooled, {name}",
+            "",
+            "With the Wilson 95% interval and the number of episodes.",
+            "",
+            pooled_table(groups[main_combo]),
+            "",
+            f"## Mean completion time of the successful episodes (s), {name}",
+            "",
+            time_table(groups[main_combo]),
+            "",
+        ]
+        ssm_groups = [g for g in groups[main_combo] if all(e.settings.ssm for e in g.evals)]
+        if ssm_groups:
+            md += [
+                f"## Surrogate safety measures (SUMO's SSM device), {name}",
+                "",
+                f"Per cell: % of episodes whose minimum time-to-collision is below "
+                f"{TTC_CONFLICT_S:g} s / % whose minimum post-encroachment time is below "
+                f"{PET_CONFLICT_S:g} s (SUMO's default conflict thresholds), and in brackets "
+                "the median minimum TTC / PET over the episodes where SUMO measured one, s. "
+                "All seeds pooled.",
+                "",
+                safety_table(ssm_groups),
+                "",
+            ]
+        for combo in list(groups)[1:]:
+            tb, sb = combo
+            other = _combo_name(tb, sb)
+            md += [
+                f"## Success rate (%), {other}",
+                "",
+                success_table(groups[combo], with_paper=sb == "highway"),
+                "",
+                f"## Collision / time-out rate (%), {other}",
+                "",
+                collision_timeout_table(groups[combo], with_paper=sb == "highway"),
+                "",
+            ]
+        md += [
+            "## Cross-backend matrix",
+            "",
+            "Success rate (%) over the tested N_sv, mean over seeds [95% t-interval].",
+            "",
+            cross_backend_table(evals),
+            "",
+        ]
+        atomic_write_text(out / TABLES_FILE, tables_csv(groups))
+
+    md += _figures(evals, runs, out, options)
+    md += _timings(evals, runs, options, time.perf_counter() - start)
+    report = out / REPORT_FILE
+    atomic_write_text(report, "\n".join(md).rstrip("\n") + "\n")
+    return report
+
+
+def _figures(
+    evals: Sequence[EvalResult], runs: Sequence[RunResult], out: Path, options: CompareOptions
+) -> list[str]:
+    md: list[str] = []
+    for backend in _backend_order(r.backend for r in runs):
+        chosen = [r for r in runs if r.backend == backend]
+        returns: dict[str, list[np.ndarray]] = {}
+        for r in chosen:
+            returns.setdefault(r.method, []).append(r.returns)
+        path = out / f"fig2_rewards_{backend}.png"
+        label = BACKEND_NAMES.get(backend, backend)
+        figures.reward_curves(returns, path, f"Episode return during training on {label}")
+        md += [f"## Reward curves, training on {label} (paper Fig. 2)", "",
+               f"Savitzky-Golay smoothed (window {figures.SMOOTH_WINDOW} episodes, order "
+               f"{figures.SMOOTH_ORDER}), mean over seeds; the band spans the seeds.", "",
+               f"![reward curves]({path.name})", ""]  # fmt: skip
+        for number, method in ((3, "rd-acppo-exp"), (4, "rd-acppo-equal")):
+            probs = [r.probs for r in chosen if r.method == method]
+            if not probs:
+                continue
+            path = out / f"fig{number}_probs_{method.removeprefix('rd-acppo-')}_{backend}.png"
+            title = f"{_name(method)}: arm probabilities, training on {label}"
+            figures.arm_probabilities(probs, path, title)
+            md += [f"## {title} (paper Fig. {number})", "", f"![arm probabilities]({path.name})",
+                   ""]  # fmt: skip
+    if options.trace:
+        policy = options.trace_policy or _trace_policy(evals, runs)
+        if policy is None:
+            md += ["(No policy found for the trajectory figure: pass --trace-policy.)", ""]
+        else:
+            md += _trace(policy, out, options)
+    return md
+
+
+def _trace(policy: Path, out: Path, options: CompareOptions) -> list[str]:
+    from sumo_acl.envs import SUMO_ENV_ID
+    from sumo_acl.envs.intersection import ACTIONS
+    from sumo_acl.envs.observation import N_COLS, N_ROWS
+    from sumo_acl.evaluation.trace import find_episode
+    from sumo_acl.netgen import load_spec, network_files
+    from sumo_acl.ppo import load_policy
+    from sumo_acl.ppo.policy import PolicyShape
+    from sumo_acl.scenario import load_scenario
+
+    actor = load_policy(policy, expect=PolicyShape((N_ROWS, N_COLS), len(ACTIONS), 0, ""))
+    scenario = load_scenario(options.scenario)
+    extent = load_spec(network_files(scenario.network.dir).spec).arm_length
+    trace = find_episode(actor, SUMO_ENV_ID, scenario, TRACE_N_SV, TRACE_TASK)
+    what = (f"{TRACE_TASK} turn among {TRACE_N_SV} SVs on SUMO, env seed {trace.seed}: "
+            f"{trace.outcome} after {trace.times[-1]:.1f} s")  # fmt: skip
+    figures.trajectory(trace, extent, out / "fig5_left_turn.png", f"Greedy policy, {what}")
+    figures.animation(trace.frames, out / "episode.gif")
+    return [
+        "## A left-turn episode (paper Fig. 5)",
+        "",
+        f"Policy `{_short(policy)}`, {what}. The EV's centre each second (circles, red "
+        "line) and the SVs' (squares), coloured by time; underneath, the starting scene "
+        "(EV red, SVs blue). The first test episode of that kind (evaluation seeds) that the "
+        "policy completes.",
+        "",
+        "![left turn](fig5_left_turn.png)",
+        "",
+        "The same episode, animated (one frame per 1 s action, played at 2x):",
+        "",
+        "![episode](episode.gif)",
+        "",
+    ]
+
+
+def _short(path: Path) -> str:
+    """A path relative to the working folder when inside it (reports stay machine-neutral)."""
+    try:
+        return str(path.resolve().relative_to(Path.cwd()))
+    except ValueError:
+        return str(path)
+
+
+def _timings(
+    evals: Sequence[EvalResult], runs: Sequence[RunResult], options: CompareOptions, wall: float
+) -> list[str]:
+    md = ["## Wall-clock times", ""]
+    if options.timings is not None:
+        md += [f"- {line.strip()}" for line in options.timings.read_text().splitlines()
+               if line.strip()]  # fmt: skip
+    for backend in _backend_order(r.backend for r in runs):
+        walls = [r.wall_s for r in runs if r.backend == backend]
+        md.append(f"- training on {BACKEND_NAMES.get(backend, backend)}: {len(walls)} runs, "
+                  f"{sum(walls) / 60:.1f} min in all, median {np.median(walls):.0f} s per run "
+                  "(metrics.csv wall_s)")  # fmt: skip
+    for backend in _backend_order(e.settings.backend for e in evals):
+        chosen = [e for e in evals if e.settings.backend == backend]
+        walls = [e.settings.wall_s or 0.0 for e in chosen]
+        episodes = sum(len(e.records) for e in chosen)
+        md.append(f"- evaluation on {BACKEND_NAMES.get(backend, backend)}: {len(chosen)} "
+                  f"policies, {episodes} episodes, {sum(walls) / 60:.1f} min in all "
+                  "(eval.toml wall_s)")  # fmt: skip
+    md.append(f"- this report (sumo-acl compare, including the trajectory episode): {wall:.0f} s")
+    md.append(f"- built {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}")
+    return [*md, ""]
