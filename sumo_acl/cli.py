@@ -284,7 +284,7 @@ def build_parser() -> argparse.ArgumentParser:
                      "searched recursively")  # fmt: skip
     cmp.add_argument("--out", type=Path, required=True, help="report folder")
     cmp.add_argument("--trace-policy", type=Path,
-                     help="policy of the left-turn figure and GIF (default: RD-ACPPO Exp)")  # fmt: skip
+                     help="policy of the left-turn figure and GIF")  # fmt: skip
     cmp.add_argument("--no-trace", action="store_true", help="no left-turn figure and GIF")
     cmp.add_argument("--scenario", type=Path, help="scenario of the left-turn episode")
     cmp.add_argument("--timings", type=Path, help="wall-clock times to list (step: s lines)")

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -11,6 +9,7 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from sumo_acl.evaluation.output import atomic_write
 from sumo_acl.evaluation.paper import PAPER_NAMES
 from sumo_acl.evaluation.stats import savgol
 from sumo_acl.evaluation.trace import Trace
@@ -31,15 +30,7 @@ GIF_FRAME_MS = 500
 def _save(fig: Figure, path: Path) -> None:
     """Render and write atomically."""
     FigureCanvasAgg(fig)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".png", dir=path.parent)
-    os.close(fd)
-    try:
-        fig.savefig(tmp, dpi=DPI, format="png")
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=DPI, format="png"))
 
 
 def _label(method: str) -> str:
@@ -64,10 +55,12 @@ def reward_curves(returns: Mapping[str, Sequence[np.ndarray]], path: Path, title
         set(returns) - set(PAPER_NAMES)
     ):
         rows = _stack(returns[method])
-        smooth = np.stack([savgol(r, SMOOTH_WINDOW, SMOOTH_ORDER) for r in rows])
+        # Short runs (tests, smoke runs) get a window of a quarter of the run.
+        window = min(SMOOTH_WINDOW, (rows.shape[1] // 4) | 1)
+        smooth = np.stack([savgol(r, window, SMOOTH_ORDER) for r in rows])
         x = np.arange(1, rows.shape[1] + 1)
-        line = ax.plot(x, smooth.mean(axis=0), lw=1.5,
-                       label=f"{_label(method)} ({len(rows)} seeds)")[0]  # fmt: skip
+        seeds = f"{len(rows)} seed{'s' if len(rows) > 1 else ''}"
+        line = ax.plot(x, smooth.mean(axis=0), lw=1.5, label=f"{_label(method)} ({seeds})")[0]
         if len(rows) > 1:
             ax.fill_between(x, smooth.min(axis=0), smooth.max(axis=0), color=line.get_color(),
                             alpha=0.15, lw=0)  # fmt: skip
@@ -148,13 +141,6 @@ def animation(frames: Sequence[np.ndarray], path: Path) -> None:
     if not frames:
         raise ValueError("animation: no frames")
     images = [Image.fromarray(f) for f in frames]
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".gif", dir=path.parent)
-    os.close(fd)
-    try:
-        images[0].save(tmp, save_all=True, append_images=images[1:], duration=GIF_FRAME_MS,
-                       loop=0)  # fmt: skip
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    atomic_write(path, lambda tmp: images[0].save(
+        tmp, format="GIF", save_all=True, append_images=images[1:], duration=GIF_FRAME_MS, loop=0
+    ))  # fmt: skip

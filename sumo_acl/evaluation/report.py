@@ -191,8 +191,12 @@ def group(evals: Sequence[EvalResult]) -> dict[tuple[str, str], list[Group]]:
         key = (e.train_backend, e.settings.backend, e.method)
         by.setdefault(key, Group(*key)).evals.append(e)
     out: dict[tuple[str, str], list[Group]] = {}
-    combos = sorted({k[:2] for k in by}, key=lambda c: (_backend_order(b for b, _ in by)
-                    .index(c[0]), _backend_order(t for _, t in by).index(c[1])))  # fmt: skip
+    trains = _backend_order(k[0] for k in by)
+    tests = _backend_order(k[1] for k in by)
+    # Same-backend results first (the main one, then the other), then the crossed ones.
+    combos = sorted(
+        {k[:2] for k in by}, key=lambda c: (c[0] != c[1], trains.index(c[0]), tests.index(c[1]))
+    )
     for combo in combos:
         methods = _method_order(m for (tb, sb, m) in by if (tb, sb) == combo)
         out[combo] = [by[(*combo, m)] for m in methods]
@@ -340,7 +344,8 @@ def cross_backend_table(evals: Sequence[EvalResult]) -> str:
                 n_sv = sorted({r.n_sv for e in chosen for r in e.records})
                 span = f"N_sv {n_sv[0]}-{n_sv[-1]}" if len(n_sv) > 1 else f"N_sv {n_sv[0]}"
                 episodes = min(len(e.records) // len(n_sv) for e in chosen)
-                row.append(f"{_interval(s)} ({len(chosen)} seeds, {span}, {episodes} ep. each)")
+                seeds = f"{len(chosen)} seed{'s' if len(chosen) != 1 else ''}"
+                row.append(f"{_interval(s)} ({seeds}, {span}, {episodes} ep. each)")
             if found:
                 rows.append(row)
     header = ["policy"] + [f"tested on {BACKEND_NAMES.get(t, t)}" for t in tests]
