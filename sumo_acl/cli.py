@@ -325,7 +325,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (ConfigError, FileNotFoundError, UsageError, ValueError, RuntimeError) as err:
         # RuntimeError covers SumoNotFoundError and NetworkBuildError: input or install problems
         # with a message that says what to do.
-        print(f"sumo-acl: error: {err}", file=sys.stderr)
+        # One line even when a library's message (torch.load's, say) spans several.
+        print(f"sumo-acl: error: {' '.join(str(err).split())}", file=sys.stderr)
         return EXIT_USAGE
     except KeyboardInterrupt:
         print("sumo-acl: interrupted", file=sys.stderr)

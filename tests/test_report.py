@@ -1,0 +1,137 @@
+"""``sumo-acl compare`` on a tiny fixture: 2 methods x 2 seeds trained briefly, then evaluated."""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from sumo_acl.cli import main
+from sumo_acl.evaluation import trace
+from sumo_acl.scenario import load_scenario
+from sumo_acl.train import TrainConfig, Trainer
+
+METHODS = ("rd-acppo-exp", "fixed-ppo")
+SEEDS = (0, 1)
+N_SV = "0,3"
+
+
+@pytest.fixture(scope="module")
+def fixture_dirs(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
+    """results/sumo/METHOD/seedS training runs and evals/BACKEND/METHOD/seedS evaluations."""
+    root = tmp_path_factory.mktemp("fixture")
+    base = load_scenario()
+    scenario = dataclasses.replace(
+        base, ppo=dataclasses.replace(base.ppo, rollout_steps=64, minibatch_size=32, epochs=1)
+    )
+    for method in METHODS:
+        for seed in SEEDS:
+            run = root / "results" / "sumo" / method / f"seed{seed}"
+            Trainer(
+                TrainConfig(method, episodes=12, seed=seed), scenario, run, progress=False
+            ).run()
+            for backend in ("sumo", "highway") if (method, seed) == (METHODS[0], 0) else ("sumo",):
+                out = root / "evals" / backend / method / f"seed{seed}"
+                argv = ["evaluate", "--policy", str(run / "policy.pt"), "--backend", backend]
+                argv += ["--episodes", "2", "--n-sv", N_SV, "--out", str(out), "--no-progress"]
+                assert main(argv) == 0
+    return root / "results", root / "evals"
+
+
+@pytest.fixture(scope="module")
+def report(fixture_dirs: tuple[Path, Path], tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("report")
+    timings = out.parent / "timings.txt"
+    timings.write_text("training: 12 s\n")
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(trace, "MAX_TRIES", 2)  # an untrained policy: do not hunt long for a success
+        argv = ["compare", *map(str, fixture_dirs), "--out", str(out), "--timings", str(timings)]
+        assert main(argv) == 0
+    return out
+
+
+def table_after(text: str, heading: str) -> list[list[str]]:
+    """The markdown table that follows a heading, as rows of cells (the rule line dropped)."""
+    block = text.split(heading, 1)[1].split("\n## ", 1)[0]
+    lines = [ln for ln in block.splitlines() if ln.startswith("|")]
+    return [[c.strip() for c in ln.strip("|").split("|")] for ln in lines if "---" not in ln]
+
+
+def test_paper_tables_have_methods_seeds_and_the_papers_numbers(report: Path) -> None:
+    text = (report / "report.md").read_text()
+    success = table_after(text, "## Success rate (%), trained on SUMO, tested on SUMO")
+    assert success[0] == ["method", "N_sv=0", "N_sv=3"]
+    assert [row[0] for row in success[1:]] == [
+        "Fixed PPO (2 seeds)", "*Fixed PPO, paper*", "RD-ACPPO (Exp) (2 seeds)",
+        "*RD-ACPPO (Exp), paper*",
+    ]  # fmt: skip
+    assert success[2][1:] == ["*77.5*", "*75.5*"]
+    assert success[4][1:] == ["*100*", "*86.5*"]
+    collision = table_after(
+        text, "## Collision / time-out rate (%), trained on SUMO, tested on SUMO"
+    )
+    assert collision[2][1:] == ["*0 / 22.5*", "*24.5 / 0*"]
+    assert all(" / " in c for row in collision[1:] for c in row[1:])
+    matrix = table_after(text, "## Cross-backend matrix")
+    assert matrix[0] == ["policy", "tested on SUMO", "tested on highway-env"]
+    exp = next(row for row in matrix if row[0] == "RD-ACPPO (Exp), trained on SUMO")
+    assert "(2 seeds, N_sv 0-3, 2 ep. each)" in exp[1] and "(1 seed," in exp[2]
+    safety = table_after(text, "## Surrogate safety measures")
+    assert len(safety) == 3 and safety[0] == ["method", "N_sv=0", "N_sv=3"]
+    assert safety[1][1] == "0 / 0 (– / –)"  # no SV, no encounter
+    assert "- training: 12 s" in text and "Machine: " in text
+
+
+def test_tables_csv_has_every_cell_with_both_intervals(report: Path) -> None:
+    with open(report / "tables.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    # (sumo, sumo) x 2 methods + (sumo, highway) x 1 method; 2 N_sv; 4 outcomes.
+    assert len(rows) == (2 + 1) * 2 * 4
+    main_rows = [r for r in rows if (r["train_backend"], r["test_backend"]) == ("sumo", "sumo")]
+    assert all(r["seeds"] == "2" and r["pooled_n"] == "4" for r in main_rows)
+    for r in main_rows:
+        assert float(r["t_low"]) <= float(r["mean"]) <= float(r["t_high"])
+        assert float(r["wilson_low"]) <= float(r["pooled"]) <= float(r["wilson_high"])
+    fixed0 = next(r for r in main_rows if (r["method"], r["n_sv"], r["outcome"]) ==
+                  ("fixed-ppo", "0", "timeout"))  # fmt: skip
+    assert float(fixed0["paper_highway_env"]) == pytest.approx(0.225)
+
+
+@pytest.mark.parametrize(
+    ("name", "size"),
+    [
+        ("fig2_rewards_sumo.png", (800, 450)),
+        ("fig3_probs_exp_sumo.png", (800, 450)),
+        ("fig5_left_turn.png", (700, 700)),
+    ],
+)
+def test_figures_are_images_of_the_expected_size(report: Path, name: str, size: tuple) -> None:
+    with Image.open(report / name) as img:
+        assert img.format == "PNG" and img.size == size
+        pixels = np.asarray(img.convert("RGB"))
+    assert pixels.std() > 5  # something is drawn
+    assert f"]({name})" in (report / "report.md").read_text()
+
+
+def test_no_equal_init_runs_no_fig4(report: Path) -> None:
+    assert not list(report.glob("fig4_*"))
+
+
+def test_animation_is_a_gif_of_the_episode(report: Path) -> None:
+    with Image.open(report / "episode.gif") as gif:
+        assert gif.format == "GIF" and gif.size == (480, 480)
+        assert gif.n_frames >= 2
+
+
+def test_compare_errors_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["compare", str(tmp_path / "nope"), "--out", str(tmp_path / "r")]) == 2
+    err = capsys.readouterr().err
+    assert err == f"sumo-acl: error: {tmp_path / 'nope'}: no such folder\n"
+    (tmp_path / "empty").mkdir()
+    assert main(["compare", str(tmp_path / "empty"), "--out", str(tmp_path / "r")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("sumo-acl: error: no evaluation") and err.count("\n") == 1
