@@ -1,0 +1,100 @@
+#!/usr/bin/env bash
+# From nothing to the results report (reports/report.md, its tables and figures):
+#   1. train the five methods on SUMO, seeds 0-4 (scripts/train_sumo_results.sh; about 2.5 min
+#      per run on the 2-core development machine, 2 runs at a time: about 30 min);
+#   2. train on highway-env what is affordable: by default RD-ACPPO (Exp) and Fixed PPO, seed 0,
+#      8000 episodes each (highway-env steps cost about 25 ms: about 1 h per run);
+#   3. test every policy on SUMO (200 episodes per N_sv, with SUMO's safety measures; about
+#      15 s per policy) and on highway-env (HIGHWAY_EPISODES per N_sv of the HIGHWAY_SEEDS
+#      policies; about 1 min per policy at 30 episodes);
+#   4. build the report (sumo-acl compare).
+#
+#   bash scripts/reproduce_paper.sh                       # everything
+#   SKIP_TRAIN=1 bash scripts/reproduce_paper.sh          # results/ has the runs already
+#   SEEDS="0 1" HIGHWAY_TRAIN_METHODS="" HIGHWAY_EPISODES=20 bash scripts/reproduce_paper.sh
+#
+# A stopped run is resumed; an evaluation folder with eval.toml is kept (delete it to redo).
+# Wall-clock times of the steps go to $OUT/timings.txt and into the report.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BIN=${BIN:-.venv/bin/sumo-acl}
+SEEDS=${SEEDS:-"0 1 2 3 4"}
+JOBS=${JOBS:-2}
+SKIP_TRAIN=${SKIP_TRAIN:-0}
+EPISODES=${EPISODES:-200}                      # SUMO test episodes per N_sv
+HIGHWAY_EPISODES=${HIGHWAY_EPISODES:-30}       # highway-env test episodes per N_sv
+HIGHWAY_SEEDS=${HIGHWAY_SEEDS:-"0"}            # training seeds whose policies are tested there
+HIGHWAY_TRAIN_METHODS=${HIGHWAY_TRAIN_METHODS-"rd-acppo-exp fixed-ppo"}
+HIGHWAY_TRAIN_EPISODES=${HIGHWAY_TRAIN_EPISODES:-8000}
+RESULTS=${RESULTS:-results}
+EVALS=${EVALS:-runs/eval}
+OUT=${OUT:-reports}
+export OMP_NUM_THREADS=1 BIN EPISODES HIGHWAY_EPISODES EVALS
+
+mkdir -p "$OUT"
+TIMINGS="$OUT/timings.txt"
+: > "$TIMINGS"
+timed() {  # timed "what" command...: run it and note its wall-clock time
+  local what=$1 start
+  shift
+  start=$(date +%s)
+  "$@"
+  echo "$what: $(( $(date +%s) - start )) s" | tee -a "$TIMINGS"
+}
+
+train_highway() {
+  local m run keep resume
+  for m in $HIGHWAY_TRAIN_METHODS; do
+    run="runs/highway/$m/seed0" keep="$RESULTS/highway/$m/seed0" resume=()
+    mkdir -p "runs/highway/$m"
+    [[ -f "$run/checkpoint.pt" ]] && resume=(--resume)
+    "$BIN" train --backend highway --method "$m" --seed 0 --episodes "$HIGHWAY_TRAIN_EPISODES" \
+      --eval-episodes 0 --no-progress --out "$run" "${resume[@]}" > "$run.log" 2>&1
+    mkdir -p "$keep"
+    cp "$run/metrics.csv" "$run/policy.pt" "$keep/"
+  done
+}
+
+if [[ "$SKIP_TRAIN" != 1 ]]; then
+  timed "training on SUMO (5 methods x seeds $SEEDS, $JOBS at a time)" \
+    env SEEDS="$SEEDS" JOBS="$JOBS" bash scripts/train_sumo_results.sh
+  if [[ -n "$HIGHWAY_TRAIN_METHODS" ]]; then
+    timed "training on highway-env ($HIGHWAY_TRAIN_METHODS, seed 0, $HIGHWAY_TRAIN_EPISODES episodes)" \
+      train_highway
+  fi
+fi
+
+# One line per evaluation: policy, trained-on backend, method, seed, tested-on backend.
+one_eval() {
+  local policy=$1 train=$2 method=$3 seed=$4 test=$5 episodes=$EPISODES
+  local out="$EVALS/$train/$test/$method/$seed"
+  [[ "$test" == highway ]] && episodes=$HIGHWAY_EPISODES
+  [[ -f "$out/eval.toml" ]] && return 0
+  mkdir -p "$out"
+  "$BIN" evaluate --policy "$policy" --backend "$test" --episodes "$episodes" --no-progress \
+    --out "$out" > "$out.log" 2>&1 || { echo "FAILED: evaluate $policy on $test (see $out.log)"; return 1; }
+}
+export -f one_eval
+
+evaluations() {
+  local policy rest train method seed
+  for policy in "$RESULTS"/*/*/seed*/policy.pt; do
+    [[ -f "$policy" ]] || continue
+    rest=${policy#"$RESULTS"/}
+    IFS=/ read -r train method seed _ <<< "$rest"
+    echo "$policy $train $method $seed sumo"
+    if [[ " $HIGHWAY_SEEDS " == *" ${seed#seed} "* || "$train" == highway ]]; then
+      echo "$policy $train $method $seed highway"
+    fi
+  done
+}
+
+mkdir -p "$EVALS"
+evaluations > "$EVALS/list.txt"
+n=$(wc -l < "$EVALS/list.txt")
+[[ "$n" -gt 0 ]] || { echo "no policies under $RESULTS/*/*/seed*/: train first"; exit 1; }
+timed "evaluation ($n policy x backend pairs; SUMO $EPISODES, highway-env $HIGHWAY_EPISODES episodes per N_sv, $JOBS at a time)" \
+  xargs -P "$JOBS" -L 1 bash -c 'one_eval "$@"' _ < "$EVALS/list.txt"
+timed "report (sumo-acl compare)" \
+  "$BIN" compare "$RESULTS" "$EVALS" --out "$OUT" --timings "$TIMINGS"
+echo "report: $OUT/report.md"
