@@ -17,7 +17,7 @@ import sumo_acl
 from sumo_acl.cli import main, parse_n_sv
 from sumo_acl.evaluation import EpisodeRecord, eval_seeds, summarize, wilson
 from sumo_acl.evaluation.episodes import check_eval_seeds
-from sumo_acl.evaluation.output import read_episodes, run_info
+from sumo_acl.evaluation.output import read_episodes, read_settings, run_info
 from sumo_acl.evaluation.stats import savgol, t_interval
 from sumo_acl.ppo import save_policy
 from sumo_acl.ppo.policy import Actor, PolicyShape
@@ -200,10 +200,10 @@ def test_evaluate_writes_every_episode_the_summary_and_settings(tmp_path: Path, 
     summary = (out / "summary.csv").read_text().splitlines()
     assert summary[0].startswith("n_sv,episodes,success_k,success,success_low,success_high")
     assert [line.split(",")[:2] for line in summary[1:]] == [["0", "3"], ["5", "3"]]
-    settings_ = tomllib.loads((out / "eval.toml").read_text())
-    assert settings_["method"] == "fixed-ppo" and settings_["train_seed"] == 3
-    assert settings_["train_backend"] == "sumo" and settings_["backend"] == "sumo"
-    assert settings_["n_sv"] == [0, 5] and settings_["ssm"] is True
+    saved = read_settings(out / "eval.toml")
+    assert (saved.method, saved.train_seed, saved.train_backend) == ("fixed-ppo", 3, "sumo")
+    assert (saved.backend, saved.n_sv, saved.seed, saved.ssm) == ("sumo", (0, 5), 4, True)
+    assert saved.policy == str(policy.resolve())
     assert not [p for p in out.iterdir() if p.name.startswith(".")]  # no temporary left
 
 

@@ -160,7 +160,9 @@ def summarize(records: Sequence[EpisodeRecord], ssm: bool = False) -> list[Summa
     out = []
     for n_sv in sorted({r.n_sv for r in records}):
         group = [r for r in records if r.n_sv == n_sv]
-        rates = {o: wilson(sum(r.outcome == o for r in group), len(group)) for o in OUTCOMES}
+        rates: dict[str, Rate] = {
+            o: wilson(sum(r.outcome == o for r in group), len(group)) for o in OUTCOMES
+        }
         times = [r.time for r in group if r.outcome == "success"]
         ttc = _safety([r.min_ttc for r in group], TTC_CONFLICT_S) if ssm else None
         pet = _safety([r.min_pet for r in group], PET_CONFLICT_S) if ssm else None

@@ -199,7 +199,7 @@ def group(evals: Sequence[EvalResult]) -> dict[tuple[str, str], list[Group]]:
     )
     for combo in combos:
         methods = _method_order(m for (tb, sb, m) in by if (tb, sb) == combo)
-        out[combo] = [by[(*combo, m)] for m in methods]
+        out[combo] = [by[(combo[0], combo[1], m)] for m in methods]
     return out
 
 

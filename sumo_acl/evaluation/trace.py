@@ -44,7 +44,7 @@ def _run(
         trace.svs.append(env.backend.sv_states().copy())
         if frames:
             frame = env.render()
-            assert frame is not None
+            assert isinstance(frame, np.ndarray)
             trace.frames.append(frame)
 
     obs, _ = env.reset(seed=seed, options={"n_sv": n_sv, "task": task})
