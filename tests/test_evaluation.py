@@ -8,7 +8,6 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 import pytest
-import tomllib
 import torch
 from hypothesis import given, settings
 from hypothesis import strategies as st
