@@ -255,7 +255,12 @@ def collision_timeout_table(groups: Sequence[Group], with_paper: bool) -> str:
         row = [f"{_name(g.method)} ({_seeds_label(g)})"]
         for n in n_svs:
             c, t = cell(g.evals, n, "collision"), cell(g.evals, n, "timeout")
-            row.append(f"{_pct(c.seeds.mean)} / {_pct(t.seeds.mean)}" if c and t else "–")
+            off = cell(g.evals, n, "offroad")
+            text = f"{_pct(c.seeds.mean)} / {_pct(t.seeds.mean)}" if c and t else "–"
+            # Off-road (highway-env only; SUMO keeps vehicles on lanes) when it happened.
+            if off and off.pooled.k:
+                text += f" (off-road {_pct(off.seeds.mean)})"
+            row.append(text)
         rows.append(row)
         if with_paper and g.method in PAPER_NAMES:
             paper = [
@@ -457,7 +462,7 @@ def build_report(paths: Sequence[Path], out: Path, options: CompareOptions) -> P
             f"## Collision / time-out rate (%), {name}",
             "",
             "Means over seeds. The paper prints no time-out rate for N_sv ≥ 1; its value here "
-            "is 100 − success − collision.",
+            "is 100 − success − collision. Off-road rates, where any, in brackets.",
             "",
             collision_timeout_table(groups[main_combo], with_paper=True),
             "",
