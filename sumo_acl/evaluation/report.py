@@ -578,8 +578,9 @@ def _trace(policy: Path, out: Path, options: CompareOptions) -> list[str]:
         "",
         f"Policy `{_short(policy)}`, {what}. The EV's centre each second (circles, red "
         "line) and the SVs' (squares), coloured by time; underneath, the starting scene "
-        "(EV red, SVs blue). The first test episode of that kind (evaluation seeds) that the "
-        "policy completes.",
+        "(EV red, SVs blue). Of the first ten such test episodes (evaluation seeds) that the "
+        f"policy completes, the one where the EV comes closest to an SV "
+        f"({trace.closest_approach():.1f} m between centres).",
         "",
         "![left turn](fig5_left_turn.png)",
         "",

@@ -11,8 +11,11 @@ from sumo_acl.evaluation.episodes import eval_seeds, make_eval_env
 from sumo_acl.ppo import Actor
 from sumo_acl.scenario import Scenario
 
-#: Test episodes tried, at most, to find one that ends as wanted.
+#: Test episodes tried, at most, to find ones that end as wanted.
 MAX_TRIES = 200
+#: Of the episodes that end as wanted, the first this many are candidates; the one with the
+#: closest approach between the EV and an SV is shown (the most interaction).
+CANDIDATES = 10
 #: Separates the trace's evaluation seeds from those of ``evaluate`` with the same seed.
 _TRACE_STREAM = 7
 
@@ -31,6 +34,15 @@ class Trace:
     """Per time, an (n, 4) array of the SVs still in the simulation."""
     frames: list[np.ndarray] = field(default_factory=list)
     """RGB top-down frames (only when recorded with ``frames=True``)."""
+
+    def closest_approach(self) -> float:
+        """The smallest EV-SV centre distance over the recorded times, m (inf without SVs)."""
+        gaps = [
+            float(np.hypot(*(svs[:, :2] - ego[:2]).T).min())
+            for ego, svs in zip(self.ego, self.svs, strict=True)
+            if len(svs)
+        ]
+        return min(gaps, default=float("inf"))
 
 
 def _run(
@@ -67,19 +79,23 @@ def find_episode(
     seed: int = 0,
     frames: bool = True,
 ) -> Trace:
-    """The first test episode (evaluation seeds) at ``n_sv`` and ``task`` that ends in ``outcome``.
+    """A test episode (evaluation seeds) at ``n_sv`` and ``task`` that ends in ``outcome``.
 
-    Falls back to the last one tried if none of :data:`MAX_TRIES` does.
+    Of the first :data:`CANDIDATES` such episodes, the one where the EV comes closest to an
+    SV; the last one tried if none of :data:`MAX_TRIES` ends so.
     """
     env = make_eval_env(env_id, scenario, render_mode="rgb_array" if frames else None)
     assert isinstance(env, IntersectionEnv)
     try:
         seeds = eval_seeds(seed + _TRACE_STREAM, n_sv, MAX_TRIES)
-        chosen = int(seeds[-1])
+        found: list[Trace] = []
         for s in seeds:
-            if _run(env, actor, int(s), n_sv, task, frames=False).outcome == outcome:
-                chosen = int(s)
-                break
+            tried = _run(env, actor, int(s), n_sv, task, frames=False)
+            if tried.outcome == outcome:
+                found.append(tried)
+                if len(found) == CANDIDATES:
+                    break
+        chosen = min(found, key=Trace.closest_approach).seed if found else int(seeds[-1])
         # Again with frames: the env is deterministic, so it is the same episode.
         return _run(env, actor, chosen, n_sv, task, frames=frames)
     finally:
