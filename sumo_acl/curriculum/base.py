@@ -34,7 +34,10 @@ class Curriculum(abc.ABC):
 
     def sample(self) -> int:
         """Draw the arm (N_sv) of the next episode."""
-        return int(self.rng.choice(N_ARMS, p=self.probabilities()))
+        # Inverse-CDF sampling: Generator.choice(p=...) validates p on every call, which cost
+        # more than a whole env step. The min() guards against a cumulative sum just below 1.
+        cdf = np.cumsum(self.probabilities())
+        return min(int(np.searchsorted(cdf, self.rng.random(), side="right")), N_ARMS - 1)
 
     def update(self, arm: int, episode_return: float) -> None:
         """Report a finished episode's arm and undiscounted return."""

@@ -33,7 +33,7 @@ class PPO:
     """PPO with the paper's settings; every random draw from generators seeded by ``seed``.
 
     Action selection is batched over envs and skips ``torch.distributions`` (its per-call
-    argument validation costs more than the tiny networks).
+    argument validation costs more than the tiny networks) and torch itself (see :meth:`act`).
     """
 
     def __init__(
@@ -50,17 +50,36 @@ class PPO:
         self.actor_optim = torch.optim.Adam(self.actor.parameters(), lr=settings.actor_lr)
         self.critic_optim = torch.optim.Adam(self.critic.parameters(), lr=settings.critic_lr)
         # Separate streams: sampling actions and shuffling minibatches do not disturb each other.
-        self.sample_gen = torch.Generator().manual_seed(seed + 1)
-        self.shuffle_rng = np.random.default_rng(seed + 2)
+        self.sample_rng = np.random.default_rng([seed, 1])
+        self.shuffle_rng = np.random.default_rng([seed, 2])
         self.updates = 0
+        self._sync_actor()
 
-    @torch.no_grad()
     def act(self, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Sample an action for each observation of a batch; returns (actions, log-probs)."""
-        logits = self.actor(torch.as_tensor(obs, dtype=torch.float32))
-        log_p = torch.log_softmax(logits, dim=1)
-        actions = torch.multinomial(log_p.exp(), 1, generator=self.sample_gen).squeeze(1)
-        return actions.numpy(), log_p.gather(1, actions[:, None]).squeeze(1).numpy()
+        """Sample an action for each observation of a batch; returns (actions, log-probs).
+
+        Runs the actor in numpy on a copy of its weights taken after each update: for a batch
+        of a few observations this is about 20x cheaper than torch's per-call overhead.
+        """
+        w1, b1, w2, b2 = self._actor_np
+        hidden = obs.reshape(len(obs), -1) @ w1.T + b1
+        hidden = np.tanh(hidden) if self.settings.activation == "tanh" else np.maximum(hidden, 0)
+        logits = hidden @ w2.T + b2
+        shifted = logits - logits.max(axis=1, keepdims=True)
+        log_p = shifted - np.log(np.exp(shifted).sum(axis=1, keepdims=True))
+        # Inverse-CDF sampling; the clip guards against a cumulative sum just below 1.
+        u = self.sample_rng.random(len(obs))
+        cdf = np.exp(log_p).cumsum(axis=1)
+        actions = np.minimum((cdf < u[:, None]).sum(axis=1), logits.shape[1] - 1)
+        return actions.astype(np.int64), log_p[np.arange(len(obs)), actions].astype(np.float32)
+
+    def _sync_actor(self) -> None:
+        first, last = self.actor.net[0], self.actor.net[2]
+        assert isinstance(first, torch.nn.Linear) and isinstance(last, torch.nn.Linear)
+        self._actor_np = tuple(
+            t.detach().numpy().astype(np.float64)
+            for t in (first.weight, first.bias, last.weight, last.bias)
+        )
 
     @torch.no_grad()
     def values(self, obs: np.ndarray) -> np.ndarray:
@@ -105,6 +124,7 @@ class PPO:
                 sums += self._step(b_obs[idx], b_actions[idx], b_logp[idx], b_adv[idx], b_ret[idx])
                 count += 1
         self.updates += 1
+        self._sync_actor()
         m = sums / max(count, 1)
         return UpdateStats(
             float(m[0]),
@@ -167,7 +187,7 @@ class PPO:
                 "critic": self.critic.state_dict(),
                 "actor_optim": self.actor_optim.state_dict(),
                 "critic_optim": self.critic_optim.state_dict(),
-                "sample_gen": self.sample_gen.get_state(),
+                "sample_rng": self.sample_rng.bit_generator.state,
                 "shuffle_rng": self.shuffle_rng.bit_generator.state,
                 "updates": self.updates,
             }
@@ -179,6 +199,7 @@ class PPO:
         self.critic.load_state_dict(state["critic"])
         self.actor_optim.load_state_dict(state["actor_optim"])
         self.critic_optim.load_state_dict(state["critic_optim"])
-        self.sample_gen.set_state(state["sample_gen"])
+        self.sample_rng.bit_generator.state = state["sample_rng"]
         self.shuffle_rng.bit_generator.state = state["shuffle_rng"]
         self.updates = int(state["updates"])
+        self._sync_actor()
