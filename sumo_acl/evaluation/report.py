@@ -607,8 +607,12 @@ def _timings(
         md += [f"- {line.strip()}" for line in options.timings.read_text().splitlines()
                if line.strip()]  # fmt: skip
     for backend in _backend_order(r.backend for r in runs):
-        walls = [r.wall_s for r in runs if r.backend == backend]
-        md.append(f"- training on {BACKEND_NAMES.get(backend, backend)}: {len(walls)} runs, "
+        chosen = [r for r in runs if r.backend == backend]
+        walls = [r.wall_s for r in chosen]
+        methods = ", ".join(_name(m) for m in _method_order(r.method for r in chosen))
+        lengths = "/".join(str(n) for n in sorted({len(r.returns) for r in chosen}))
+        md.append(f"- training on {BACKEND_NAMES.get(backend, backend)}: {len(walls)} "
+                  f"run{'s' if len(walls) != 1 else ''} of {lengths} episodes ({methods}), "
                   f"{sum(walls) / 60:.1f} min in all, median {np.median(walls):.0f} s per run "
                   "(metrics.csv wall_s)")  # fmt: skip
     for backend in _backend_order(e.settings.backend for e in evals):
