@@ -7,6 +7,7 @@ import dataclasses
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import NoReturn
 
 from sumo_acl.typedconfig import ConfigError, load
 
@@ -17,6 +18,14 @@ DEMO_SAFETY_GAP_M = 12.0
 
 class UsageError(Exception):
     """A user error to report in one line with exit code 2."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with a one-line error (argparse's default also prints the usage block)."""
+
+    def error(self, message: str) -> NoReturn:
+        """Print ``prog: error: message`` and exit with code 2."""
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see: {self.prog} --help)\n")
 
 
 def _network_generate(args: argparse.Namespace) -> int:
@@ -127,7 +136,7 @@ def _train(args: argparse.Namespace) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``sumo-acl``."""
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="sumo-acl",
         description="RD-ACPPO curriculum RL at unsignalized intersections (SUMO, highway-env).",
     )

@@ -664,6 +664,10 @@ class HighwayBackend:
         self._viewer.display()
         self._viewer.handle_events()
 
+    def restart(self) -> None:
+        """Drop the vehicles; the next reset rebuilds the scene (the road itself is static)."""
+        self.road.vehicles = []
+
     def close(self) -> None:
         """Release the viewer, if any; safe to call more than once."""
         if self._closed:

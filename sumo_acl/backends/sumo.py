@@ -29,6 +29,7 @@ import contextlib
 import math
 import os
 import sys
+import tempfile
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -36,6 +37,7 @@ from pathlib import Path
 import libsumo
 import numpy as np
 
+from sumo_acl.envs.intersection import SimulatorFault
 from sumo_acl.envs.placement import EGO_ID, Placement, PlacementDrawer
 from sumo_acl.envs.reward import StepEvents
 from sumo_acl.netgen import JunctionSpec, Movement, movements, network_files
@@ -77,8 +79,48 @@ def _quiet_stderr() -> Iterator[None]:
         os.close(devnull)
 
 
-class SimulationError(RuntimeError):
+@contextlib.contextmanager
+def _captured_stderr() -> Iterator[list[str]]:
+    """Capture SUMO's C++ stderr; the yielded list holds the text once the block is left.
+
+    A failed start prints SUMO's reason there; it goes into our one-line error instead.
+    """
+    sys.stderr.flush()
+    saved = os.dup(2)
+    captured: list[str] = []
+    with tempfile.TemporaryFile() as sink:
+        try:
+            os.dup2(sink.fileno(), 2)
+            yield captured
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            sink.seek(0)
+            captured.append(sink.read().decode(errors="replace"))
+
+
+def _sumo_reason(stderr: str) -> str:
+    """SUMO's error message, from its first "Error:" line on, as one line."""
+    text = stderr[stderr.find("Error:") :] if "Error:" in stderr else stderr
+    return " ".join(text.split()) or "no message"
+
+
+class SimulationError(SimulatorFault):
     """libsumo failed; the message says in which call and why."""
+
+
+#: Everything libsumo raises: a rejected command (TraCIException) and a simulation that is
+#: gone (FatalTraCIError, e.g. closed underneath).
+_LIBSUMO_ERRORS = (libsumo.TraCIException, libsumo.FatalTraCIError)
+
+
+@contextlib.contextmanager
+def _faults(during: str) -> Iterator[None]:
+    """Turn any libsumo error into a :class:`SimulationError` naming what was being done."""
+    try:
+        yield
+    except _LIBSUMO_ERRORS as err:
+        raise SimulationError(f"SUMO failed during {during}: {err}") from None
 
 
 @dataclass(frozen=True)
@@ -135,13 +177,11 @@ class SumoBackend:
                 "render_mode='human' opens sumo-gui, which needs a display, and DISPLAY is not "
                 "set; use render_mode='rgb_array' for headless frames"
             )
-        try:
-            libsumo.start(_sumo_command(scenario, files.sumocfg, gui))
-        except libsumo.TraCIException as err:
-            raise SimulationError(f"SUMO could not start on {files.sumocfg}: {err}") from None
+        self._command = _sumo_command(scenario, files.sumocfg, gui)
+        self._sumocfg = files.sumocfg
+        self._start()
         _owner = self
         self._closed = False
-        self._configure_types()
         self._moves = movements(self.spec)
         self._lane_count = {e: libsumo.edge.getLaneNumber(e) for e in self._edge_ids()}
         self._edge_length = {e: libsumo.lane.getLength(f"{e}_0") for e in self._edge_ids()}
@@ -162,6 +202,23 @@ class SumoBackend:
         self.insertion_retries = 0
 
     # -- set-up ---------------------------------------------------------------------------
+
+    def _start(self) -> None:
+        try:
+            with _captured_stderr() as stderr:
+                libsumo.start(self._command)
+            self._configure_types()
+        except _LIBSUMO_ERRORS:
+            raise SimulationError(
+                f"SUMO could not start on {self._sumocfg}: {_sumo_reason(''.join(stderr))}"
+            ) from None
+
+    def restart(self) -> None:
+        """Close whatever is left of the simulation and start it again (after a fault)."""
+        with contextlib.suppress(*_LIBSUMO_ERRORS):
+            libsumo.close()
+        self._start()
+        self._svs, self._ego_gone = [], False
 
     def _edge_ids(self) -> list[str]:
         return [f(a.name) for a in self.spec.arms for f in (in_edge, out_edge)]
@@ -213,10 +270,8 @@ class SumoBackend:
 
     def reset(self, rng: np.random.Generator, n_sv: int, task: str) -> None:
         """Start an episode: the EV on its arm with ``task``, and exactly ``n_sv`` SVs."""
-        try:
+        with _faults("reset"):
             self._reset(rng, n_sv, task)
-        except libsumo.TraCIException as err:
-            raise SimulationError(f"SUMO failed during reset: {err}") from None
 
     def _reset(self, rng: np.random.Generator, n_sv: int, task: str) -> None:
         for vehicle in libsumo.vehicle.getIDList():
@@ -293,10 +348,8 @@ class SumoBackend:
 
     def step(self, action: int) -> StepEvents:
         """Apply ``action`` (0 left, 1 keep, 2 right, 3 slower, 4 faster) for one period."""
-        try:
+        with _faults("a step"):
             return self._step(action)
-        except libsumo.TraCIException as err:
-            raise SimulationError(f"SUMO failed during a step: {err}") from None
 
     def _lane_change(self, direction: int) -> bool:
         road = libsumo.vehicle.getRoadID(EGO_ID)
@@ -367,14 +420,16 @@ class SumoBackend:
     def ego_state(self) -> np.ndarray:
         """The EV's centre x, y [m], speed [m/s], heading psi [rad] in the world frame."""
         if not self._ego_gone:  # after arrival SUMO has removed it: report its last state
-            self._last_ego = self._centre_states([EGO_ID], self.scenario.ego.length)[0]
+            with _faults("reading the EV's state"):
+                self._last_ego = self._centre_states([EGO_ID], self.scenario.ego.length)[0]
         return self._last_ego
 
     def sv_states(self) -> np.ndarray:
         """(n, 4) states of the SVs still in the simulation, in SV id order."""
-        present = set(libsumo.vehicle.getIDList())
-        self._svs = [v for v in self._svs if v in present]
-        return self._centre_states(self._svs, self.scenario.traffic.length)
+        with _faults("reading the SVs' states"):
+            present = set(libsumo.vehicle.getIDList())
+            self._svs = [v for v in self._svs if v in present]
+            return self._centre_states(self._svs, self.scenario.traffic.length)
 
     @property
     def placements(self) -> list[Placement]:
@@ -408,4 +463,5 @@ class SumoBackend:
         self._closed = True
         if _owner is self:
             _owner = None
-        libsumo.close()
+        with contextlib.suppress(*_LIBSUMO_ERRORS):  # already gone after a fault
+            libsumo.close()

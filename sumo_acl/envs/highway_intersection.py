@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sumo_acl.envs.intersection import Backend, IntersectionEnv
+from sumo_acl.envs.intersection import Backend, IntersectionEnv, import_backend
 from sumo_acl.envs.render import TopDownRenderer
 from sumo_acl.scenario import Scenario
 
@@ -101,9 +101,11 @@ class HighwayIntersectionEnv(IntersectionEnv):
         super().__init__(scenario, render_mode)
 
     def _make_backend(self) -> Backend:
-        from sumo_acl.backends.highway import HighwayBackend  # highway_env is imported only here
-
-        return HighwayBackend(self.scenario, self.junction, human=self.render_mode == "human")
+        # highway_env is imported only there, and only now.
+        backend = import_backend("sumo_acl.backends.highway", "highway-env", "highway-env>=1.10")
+        return backend.HighwayBackend(
+            self.scenario, self.junction, human=self.render_mode == "human"
+        )
 
     def render(self) -> np.ndarray | None:
         """An RGB top-down frame in ``rgb_array`` mode; highway-env's window in ``human``."""

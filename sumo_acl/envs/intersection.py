@@ -14,7 +14,7 @@ import numpy as np
 
 from sumo_acl.envs.observation import N_ROWS, build_observation
 from sumo_acl.envs.reward import StepEvents, reward_terms
-from sumo_acl.netgen import JunctionSpec, load_spec, network_files
+from sumo_acl.netgen import JunctionSpec, check_network_files, load_spec, network_files
 from sumo_acl.scenario import MAX_SV, Scenario, load_scenario
 
 TASKS = ("left", "straight", "right")
@@ -22,8 +22,32 @@ ACTIONS = ("lane_left", "keep", "lane_right", "slower", "faster")
 OPTION_KEYS = ("n_sv", "task")
 
 
+class SimulatorFault(RuntimeError):
+    """The simulator failed inside an episode (a rejected command, a simulation gone).
+
+    The episode is lost; the env restarts its simulator at the next ``reset``.
+    """
+
+
+class BackendMissingError(RuntimeError):
+    """A backend's simulator package is not installed; the message says what to install."""
+
+
+def import_backend(module: str, package: str, requirement: str) -> Any:
+    """Import a backend module, or say which package to install if its simulator is missing."""
+    import importlib
+
+    try:
+        return importlib.import_module(module)
+    except ImportError as err:
+        raise BackendMissingError(
+            f"this backend needs {package}, which is not installed ({err}); "
+            f"install it with: pip install '{requirement}'"
+        ) from None
+
+
 class Backend(Protocol):
-    """What the env needs of a simulator."""
+    """What the env needs of a simulator; failures raise :class:`SimulatorFault`."""
 
     def reset(self, rng: np.random.Generator, n_sv: int, task: str) -> None:
         """Place the EV with ``task`` and exactly ``n_sv`` SVs."""
@@ -36,6 +60,9 @@ class Backend(Protocol):
 
     def sv_states(self) -> np.ndarray:
         """(n, 4) SV centre x, y, speed, psi."""
+
+    def restart(self) -> None:
+        """Start the simulator afresh after a fault."""
 
     def close(self) -> None:
         """Release the simulator."""
@@ -81,7 +108,9 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         self.scenario = resolve_scenario(scenario)
         self.render_mode = render_mode
         self.action_space = gym.spaces.Discrete(len(ACTIONS))
-        self.junction = load_spec(network_files(self.scenario.network.dir).spec)
+        files = network_files(self.scenario.network.dir)
+        self.junction = load_spec(files.spec)
+        check_network_files(files, self.junction)
         self.observation_space = observation_space(self.scenario, self.junction)
         self._backend: Backend | None = None
         self._backend = self._make_backend()
@@ -89,6 +118,9 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         self._task = TASKS[0]
         self._done = True
         self._return = 0.0
+        self._needs_restart = False
+        self.faults = 0
+        """Simulator faults met over the env's life (each lost one episode)."""
 
     def _make_backend(self) -> Backend:
         raise NotImplementedError
@@ -132,7 +164,18 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         """Start an episode; ``options`` may set ``n_sv`` (0..6) and ``task``."""
         super().reset(seed=seed)
         self._n_sv, self._task = self._parse_options(options)
-        self.backend.reset(self.np_random, self._n_sv, self._task)
+        draws = self.np_random.bit_generator.state
+        if self._needs_restart:
+            self.backend.restart()
+            self._needs_restart = False
+        try:
+            self.backend.reset(self.np_random, self._n_sv, self._task)
+        except SimulatorFault:
+            # Once more on a fresh simulator, with the same draws; a second fault is raised.
+            self.faults += 1
+            self.backend.restart()
+            self.np_random.bit_generator.state = draws
+            self.backend.reset(self.np_random, self._n_sv, self._task)
         self._done = False
         self._return = 0.0
         obs = self._observe()
@@ -152,7 +195,14 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
                 + ", ".join(f"{i} {name}" for i, name in enumerate(ACTIONS))
             )
         episode = self.scenario.episode
-        events = self.backend.step(int(action))
+        try:
+            events = self.backend.step(int(action))
+            obs = self._observe()
+        except SimulatorFault:
+            self._done = True
+            self._needs_restart = True
+            self.faults += 1
+            raise
         if events.outcome is None and events.elapsed >= episode.t_max - 1e-9:
             events = dataclasses.replace(events, outcome="timeout")
         terms = reward_terms(events, self._n_sv, episode.t_max, self.scenario.reward)
@@ -171,7 +221,6 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
             self._done = True
             info["outcome"] = events.outcome
             info["episode_return"] = self._return
-        obs = self._observe()
         if self.render_mode == "human":
             self.render()
         return obs, reward, terminated, truncated, info

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sumo_acl.envs.intersection import Backend, IntersectionEnv
+from sumo_acl.envs.intersection import Backend, IntersectionEnv, import_backend
 from sumo_acl.envs.render import TopDownRenderer
 from sumo_acl.scenario import Scenario
 
@@ -93,9 +93,9 @@ class SumoIntersectionEnv(IntersectionEnv):
         super().__init__(scenario, render_mode)
 
     def _make_backend(self) -> Backend:
-        from sumo_acl.backends.sumo import SumoBackend  # libsumo is imported only here
-
-        return SumoBackend(self.scenario, self.junction, gui=self.render_mode == "human")
+        # libsumo is imported only there, and only now.
+        backend = import_backend("sumo_acl.backends.sumo", "libsumo", "libsumo~=1.28.0")
+        return backend.SumoBackend(self.scenario, self.junction, gui=self.render_mode == "human")
 
     def render(self) -> np.ndarray | None:
         """An RGB top-down frame in ``rgb_array`` mode; sumo-gui draws itself in ``human``."""

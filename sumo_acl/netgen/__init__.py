@@ -1,6 +1,6 @@
 """Programmatic junction networks: a spec, SUMO plain XML, netconvert, routes and config."""
 
-from sumo_acl.netgen.build import NetworkFiles, generate, network_files
+from sumo_acl.netgen.build import NetworkFiles, check_network_files, generate, network_files
 from sumo_acl.netgen.spec import ArmSpec, JunctionSpec, Movement, load_spec, movements
 
 __all__ = [
@@ -8,6 +8,7 @@ __all__ = [
     "JunctionSpec",
     "Movement",
     "NetworkFiles",
+    "check_network_files",
     "generate",
     "load_spec",
     "movements",

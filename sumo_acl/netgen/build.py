@@ -85,6 +85,46 @@ def network_files(folder: str | Path) -> NetworkFiles:
     return files
 
 
+#: Root element of each XML file SUMO reads at start.
+_XML_ROOTS = {"net": "net", "routes": "routes", "sumocfg": "configuration"}
+
+
+def check_network_files(files: NetworkFiles, spec: JunctionSpec) -> None:
+    """Check the XML files SUMO will read; a clear ``ValueError`` if one is broken.
+
+    SUMO's reader crashes the whole process (a segmentation fault, SUMO 1.28) on some broken
+    networks, for example an edge without lanes, so the files are checked before SUMO sees
+    them: well-formed XML with the right root, and in the network every edge of ``spec`` with
+    lanes that have shapes, and the centre junction.
+    """
+    trees = {}
+    for attr, root in _XML_ROOTS.items():
+        path = getattr(files, attr)
+        try:
+            trees[attr] = etree.parse(str(path)).getroot()
+        except etree.XMLSyntaxError as err:
+            raise ValueError(f"network file {path}: not valid XML ({err})") from None
+        if trees[attr].tag != root:
+            raise ValueError(
+                f"network file {path}: root element <{trees[attr].tag}>, expected <{root}>"
+            )
+    net = trees["net"]
+    lanes = {
+        e.get("id"): [lane for lane in e.iter("lane") if lane.get("shape")]
+        for e in net.iter("edge")
+    }
+    expected = [f(a.name) for a in spec.arms for f in (in_edge, out_edge)]
+    broken = [e for e in expected if len(lanes.get(e, [])) != spec.lanes]
+    if broken:
+        raise ValueError(
+            f"network file {files.net}: does not match {files.spec.name}: edges "
+            f"{', '.join(broken)} missing or without {spec.lanes} lanes with shapes; "
+            "regenerate it with: sumo-acl network generate --spec SPEC --out DIR"
+        )
+    if net.find(f"junction[@id='{CENTRE_NODE}']") is None:
+        raise ValueError(f"network file {files.net}: no centre junction {CENTRE_NODE!r}")
+
+
 class NetworkBuildError(RuntimeError):
     """netconvert failed or built a network that lacks a movement."""
 

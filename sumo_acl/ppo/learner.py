@@ -91,28 +91,31 @@ class PPO:
         start = time.perf_counter()
         s = self.settings
         n = rollout.size
-        if n == 0:
-            raise ValueError("update on an empty rollout")
+        if n == 0 or not rollout.valid[:n].any():
+            raise ValueError("update on a rollout without transitions")
         obs_shape = rollout.obs.shape[2:]
         obs = rollout.obs[:n]
         steps_envs = obs.shape[:2]
         values = self.values(obs.reshape(-1, *obs_shape)).reshape(steps_envs)
         next_values = self.values(rollout.next_obs[:n].reshape(-1, *obs_shape)).reshape(steps_envs)
+        valid = rollout.valid[:n]
+        # An invalid slot is a boundary: nothing flows through it in either direction.
         adv, returns = gae(
-            rollout.rewards[:n],
+            rollout.rewards[:n] * valid,
             values,
             next_values,
-            rollout.terminated[:n],
+            np.maximum(rollout.terminated[:n], ~valid),
             rollout.truncated[:n],
             s.gamma,
             s.gae_lambda,
             s.bootstrap_timeouts,
         )
-        b_obs = torch.as_tensor(obs.reshape(-1, *obs_shape))
-        b_actions = torch.as_tensor(rollout.actions[:n].reshape(-1))
-        b_logp = torch.as_tensor(rollout.log_probs[:n].reshape(-1))
-        b_adv = torch.as_tensor(adv.reshape(-1), dtype=torch.float32)
-        b_ret = torch.as_tensor(returns.reshape(-1), dtype=torch.float32)
+        keep = valid.reshape(-1)
+        b_obs = torch.as_tensor(obs.reshape(-1, *obs_shape)[keep])
+        b_actions = torch.as_tensor(rollout.actions[:n].reshape(-1)[keep])
+        b_logp = torch.as_tensor(rollout.log_probs[:n].reshape(-1)[keep])
+        b_adv = torch.as_tensor(adv.reshape(-1)[keep], dtype=torch.float32)
+        b_ret = torch.as_tensor(returns.reshape(-1)[keep], dtype=torch.float32)
         total = b_obs.shape[0]
         mb = min(s.minibatch_size, total)
         sums = np.zeros(5)

@@ -115,6 +115,12 @@ def atomic_torch_save(payload: Any, path: Path) -> None:
         raise
 
 
+def first_line(err: BaseException) -> str:
+    """An exception's message cut to its first line (torch's load errors run to many)."""
+    lines = str(err).strip().splitlines()
+    return lines[0].rstrip(". ") if lines else type(err).__name__
+
+
 def load_policy(path: str | Path, expect: PolicyShape | None = None) -> Actor:
     """Read a policy file; a clear ``ValueError`` if it is not one, or of another shape."""
     path = Path(path)
@@ -123,7 +129,9 @@ def load_policy(path: str | Path, expect: PolicyShape | None = None) -> Actor:
     try:
         payload = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as err:
-        raise ValueError(f"policy file {path}: not a readable torch file ({err})") from None
+        raise ValueError(
+            f"policy file {path}: not a readable torch file ({first_line(err)})"
+        ) from None
     if not isinstance(payload, dict) or payload.get("format") != POLICY_FORMAT:
         raise ValueError(f"policy file {path}: not a sumo-acl policy")
     if payload.get("version") != POLICY_VERSION:

@@ -9,7 +9,8 @@ class Rollout:
     """Preallocated arrays of shape (steps, n_envs, ...), filled one env step at a time.
 
     ``next_obs`` keeps the observation each step led to, before any reset, so that the value
-    of a time-out's final state can be bootstrapped.
+    of a time-out's final state can be bootstrapped. ``valid`` is 0 for a slot with no real
+    transition (an env step lost to a simulator fault): the update skips it.
     """
 
     def __init__(self, steps: int, n_envs: int, obs_shape: tuple[int, ...]) -> None:
@@ -22,6 +23,7 @@ class Rollout:
         self.rewards = np.zeros((steps, n_envs), dtype=np.float64)
         self.terminated = np.zeros((steps, n_envs), dtype=np.float64)
         self.truncated = np.zeros((steps, n_envs), dtype=np.float64)
+        self.valid = np.ones((steps, n_envs), dtype=bool)
         self.size = 0
 
     @property
@@ -38,8 +40,9 @@ class Rollout:
         terminated: np.ndarray,
         truncated: np.ndarray,
         next_obs: np.ndarray,
+        valid: np.ndarray | None = None,
     ) -> None:
-        """Store one step of every env."""
+        """Store one step of every env (``valid`` False where an env has no transition)."""
         if self.full:
             raise RuntimeError("rollout is full; update and clear it first")
         t = self.size
@@ -50,7 +53,13 @@ class Rollout:
         self.terminated[t] = terminated
         self.truncated[t] = truncated
         self.next_obs[t] = next_obs
+        self.valid[t] = True if valid is None else valid
         self.size += 1
+
+    def cut(self, env: int) -> None:
+        """End env ``env``'s episode at its latest stored step, as a truncation (it was lost)."""
+        if self.size:
+            self.truncated[self.size - 1, env] = 1.0
 
     def clear(self) -> None:
         """Forget the stored steps (the arrays are reused)."""

@@ -32,6 +32,13 @@ class StepResult:
     time: float
 
 
+@dataclass(frozen=True)
+class Fault:
+    """An env step that failed inside the simulator; the env restarts at its next reset."""
+
+    message: str
+
+
 def make_env(env_id: str, scenario: Scenario) -> gym.Env[Any, Any]:
     """The training env, without Gymnasium's wrappers (the loop respects the API itself)."""
     from sumo_acl.envs import register_envs
@@ -40,8 +47,13 @@ def make_env(env_id: str, scenario: Scenario) -> gym.Env[Any, Any]:
     return gym.make(env_id, scenario=scenario, disable_env_checker=True).unwrapped
 
 
-def _step(env: gym.Env[Any, Any], action: int) -> StepResult:
-    obs, reward, terminated, truncated, info = env.step(action)
+def _step(env: gym.Env[Any, Any], action: int) -> StepResult | Fault:
+    from sumo_acl.envs.intersection import SimulatorFault
+
+    try:
+        obs, reward, terminated, truncated, info = env.step(action)
+    except SimulatorFault as err:
+        return Fault(str(err))
     return StepResult(
         obs, float(reward), bool(terminated), bool(truncated), info.get("outcome"), info["time"]
     )
@@ -133,7 +145,7 @@ class EnvPool:
         self._conns[i].send(("reset", data))
         return self._receive(self._conns[i])
 
-    def step(self, actions: np.ndarray) -> list[StepResult]:
+    def step(self, actions: np.ndarray) -> list[StepResult | Fault]:
         """Step every env with its action; the envs run in parallel."""
         if self._local is not None:
             return [_step(self._local, int(actions[0]))]

@@ -23,7 +23,8 @@ COLUMNS = (
 WALL_COLUMNS = ("wall_s",)
 
 
-def _atomic_write_text(path: Path, text: str) -> None:
+def atomic_write_text(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file and a rename (never half-written)."""
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
     try:
         with os.fdopen(fd, "w", newline="") as f:
@@ -54,7 +55,7 @@ class MetricsCsv:
         if keep_rows is None or not self.path.exists():
             if keep_rows:
                 raise RuntimeError(f"{self.path}: missing, but the checkpoint counts {keep_rows}")
-            _atomic_write_text(self.path, ",".join(COLUMNS) + "\n")
+            atomic_write_text(self.path, ",".join(COLUMNS) + "\n")
         else:
             with open(self.path, newline="") as f:
                 lines = f.read().splitlines(keepends=True)
@@ -62,7 +63,7 @@ class MetricsCsv:
                 raise RuntimeError(
                     f"{self.path}: has {len(lines) - 1} rows, the checkpoint counts {keep_rows}"
                 )
-            _atomic_write_text(self.path, "".join(lines[: keep_rows + 1]))
+            atomic_write_text(self.path, "".join(lines[: keep_rows + 1]))
         self._file = open(self.path, "a", newline="")  # noqa: SIM115 -- open for the run
         self._writer = csv.writer(self._file)
 
@@ -106,6 +107,10 @@ class TensorBoard:
         w.add_scalar("episode/success", float(row["outcome"] == "success"), step)
         for i in range(N_ARMS):
             w.add_scalar(f"curriculum/prob_{i}", row[f"prob_{i}"], step)
+
+    def fault(self, episode: int, faults: int) -> None:
+        """A simulator fault cost an episode; ``faults`` so far."""
+        self._writer.add_scalar("faults/discarded_episodes", faults, episode)
 
     def update(self, episode: int, stats: dict[str, float]) -> None:
         """One PPO update, indexed by the episodes finished when it ran."""

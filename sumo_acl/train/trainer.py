@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import sys
 import time
 from collections import deque
 from dataclasses import dataclass, field
@@ -26,11 +27,18 @@ from sumo_acl.envs import ENV_IDS
 from sumo_acl.envs.intersection import ACTIONS, TASKS
 from sumo_acl.envs.observation import N_COLS, N_ROWS
 from sumo_acl.ppo import PPO, Rollout, save_policy
-from sumo_acl.ppo.policy import atomic_torch_save
+from sumo_acl.ppo.policy import atomic_torch_save, first_line
 from sumo_acl.scenario import Scenario
 from sumo_acl.seeds import TRAIN_SEED_LIMIT
-from sumo_acl.train.envpool import EnvPool
-from sumo_acl.train.records import METRICS_FILE, MetricsCsv, Progress, TensorBoard, read_metrics
+from sumo_acl.train.envpool import EnvPool, Fault, StepResult
+from sumo_acl.train.records import (
+    METRICS_FILE,
+    MetricsCsv,
+    Progress,
+    TensorBoard,
+    atomic_write_text,
+    read_metrics,
+)
 from sumo_acl.typedconfig import dumps
 
 CHECKPOINT_FILE = "checkpoint.pt"
@@ -88,6 +96,8 @@ class TrainSummary:
     wall_s: float
     success_rate_last: float
     """Success rate over the last :data:`TAIL_EPISODES` episodes (or all, if fewer)."""
+    faults: int
+    """Episodes lost to simulator faults (discarded: not in the metrics, not in the curriculum)."""
     folder: Path
 
 
@@ -129,9 +139,8 @@ class Trainer:
                 f"run folder {self.folder}: not empty; pass --resume to continue it, or another "
                 "--out"
             )
-        self.folder.mkdir(parents=True, exist_ok=True)
-        if not resume:
-            (self.folder / CONFIG_FILE).write_text(config_text)
+        # Nothing is written until the envs are up: bad input leaves no folder behind.
+        self._config_text = config_text
         self._resume_state = self._load_checkpoint(checkpoint) if resume else None
 
     @staticmethod
@@ -139,7 +148,9 @@ class Trainer:
         try:
             state = torch.load(path, map_location="cpu", weights_only=True)
         except Exception as err:
-            raise ValueError(f"checkpoint {path}: unreadable ({err})") from None
+            raise ValueError(
+                f"checkpoint {path}: unreadable, torn or not a checkpoint ({first_line(err)})"
+            ) from None
         if state.get("version") != CHECKPOINT_VERSION:
             raise ValueError(f"checkpoint {path}: version {state.get('version')!r} unknown")
         return state
@@ -155,7 +166,7 @@ class Trainer:
         state = self._resume_state
         obs_shape = (N_ROWS, N_COLS)
         ppo = PPO(s, obs_shape, len(ACTIONS), ppo_seed)
-        done = steps = 0
+        done = steps = faults = 0
         wall_before = 0.0
         episodes: list[_Episode] = []
         if state is not None:
@@ -163,17 +174,26 @@ class Trainer:
             curriculum.load_state_dict(state["curriculum"])
             rng.bit_generator.state = state["rng"]
             done, steps, wall_before = state["episodes"], state["steps"], state["wall_s"]
+            faults = state["faults"]
             episodes = [_Episode(**e) for e in state["running"]]
         outcomes: deque[bool] = deque(maxlen=TAIL_EPISODES)
         if state is not None:
             rows = read_metrics(self.folder / METRICS_FILE)[:done]
             outcomes.extend(r["outcome"] == "success" for r in rows)
             if state["complete"]:
-                return TrainSummary(done, steps, wall_before, _rate(outcomes), self.folder)
+                return TrainSummary(done, steps, wall_before, _rate(outcomes), faults, self.folder)
 
-        metrics = MetricsCsv(self.folder, done if state is not None else None)
-        board = TensorBoard(self.folder, done)
-        bar = Progress(cfg.episodes, done, self.progress_enabled)
+        pool = EnvPool(ENV_IDS[cfg.backend], scenario, cfg.envs, subprocess=self.subprocess)
+        try:
+            if state is None:
+                self.folder.mkdir(parents=True, exist_ok=True)
+                atomic_write_text(self.folder / CONFIG_FILE, self._config_text)
+            metrics = MetricsCsv(self.folder, done if state is not None else None)
+            board = TensorBoard(self.folder, done)
+            bar = Progress(cfg.episodes, done, self.progress_enabled)
+        except BaseException:
+            pool.close()
+            raise
         start = time.perf_counter()
 
         def new_episode() -> _Episode:
@@ -181,7 +201,6 @@ class Trainer:
             task = TASKS[int(rng.integers(len(TASKS)))]
             return _Episode(int(rng.integers(TRAIN_SEED_LIMIT)), n_sv, task)
 
-        pool = EnvPool(ENV_IDS[cfg.backend], scenario, cfg.envs, subprocess=self.subprocess)
         try:
             if not episodes:
                 episodes = [new_episode() for _ in range(cfg.envs)]
@@ -199,17 +218,37 @@ class Trainer:
             while not finished:
                 actions, log_probs = ppo.act(obs)
                 results = pool.step(actions)
-                next_obs = np.stack([r.obs for r in results])
+                ok = np.array([isinstance(r, StepResult) for r in results])
+                steps_ok = [r if isinstance(r, StepResult) else None for r in results]
+                next_obs = np.stack(
+                    [r.obs if r is not None else obs[i] for i, r in enumerate(steps_ok)]
+                )
+                for i in np.flatnonzero(~ok):
+                    if episodes[i].actions:  # its last stored step ends the lost episode
+                        rollout.cut(i)
                 rollout.add(
                     obs, actions, log_probs,
-                    np.array([r.reward for r in results]),
-                    np.array([r.terminated for r in results], dtype=np.float64),
-                    np.array([r.truncated for r in results], dtype=np.float64),
-                    next_obs,
+                    np.array([r.reward if r else 0.0 for r in steps_ok]),
+                    np.array([r.terminated if r else True for r in steps_ok], dtype=np.float64),
+                    np.array([r.truncated if r else False for r in steps_ok], dtype=np.float64),
+                    next_obs, ok,
                 )  # fmt: skip
-                steps += cfg.envs
+                steps += int(ok.sum())
                 obs = next_obs.copy()
-                for i, (ep, r) in enumerate(zip(episodes, results, strict=True)):
+                for i, (ep, r) in enumerate(zip(episodes, steps_ok, strict=True)):
+                    if r is None:
+                        faults += 1
+                        fault = results[i]
+                        assert isinstance(fault, Fault)
+                        print(
+                            f"sumo-acl: env {i}: simulator fault, episode discarded "
+                            f"({faults} so far): {fault.message}",
+                            file=sys.stderr,
+                        )
+                        board.fault(done, faults)
+                        episodes[i] = new_episode()
+                        obs[i] = pool.reset(i, episodes[i].seed, episodes[i].options())
+                        continue
                     ep.actions.append(int(actions[i]))
                     ep.ret += r.reward
                     if not (r.terminated or r.truncated):
@@ -251,7 +290,7 @@ class Trainer:
                         save_policy(ppo.actor, self.folder / POLICY_FILE)
                         self._save_checkpoint(
                             ppo, curriculum.state_dict(), rng, done, steps, wall, episodes, obs,
-                            finished,
+                            finished, faults,
                         )  # fmt: skip
                         last_checkpoint = done
         finally:
@@ -260,7 +299,7 @@ class Trainer:
             board.close()
             metrics.close()
         wall = wall_before + time.perf_counter() - start
-        return TrainSummary(done, steps, wall, _rate(outcomes), self.folder)
+        return TrainSummary(done, steps, wall, _rate(outcomes), faults, self.folder)
 
     def _save_checkpoint(
         self,
@@ -273,6 +312,7 @@ class Trainer:
         episodes: list[_Episode],
         obs: np.ndarray,
         complete: bool,
+        faults: int,
     ) -> None:
         atomic_torch_save(
             {
@@ -286,6 +326,7 @@ class Trainer:
                 "running": [dataclasses.asdict(e) for e in episodes],
                 "obs": torch.as_tensor(obs),
                 "complete": complete,
+                "faults": faults,
             },
             self.folder / CHECKPOINT_FILE,
         )
