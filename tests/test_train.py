@@ -108,30 +108,40 @@ def run_cli(folder: Path, scenario_file: Path, *extra: str) -> subprocess.Popen[
     return subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.DEVNULL)
 
 
-def test_killed_run_resumes_to_the_uninterrupted_end(scenario: Scenario, tmp_path: Path) -> None:
+def checkpointed_episodes(folder: Path) -> int:
+    try:
+        return int(torch.load(folder / "checkpoint.pt", weights_only=True)["episodes"])
+    except (FileNotFoundError, RuntimeError, EOFError):
+        return -1  # not there yet (a checkpoint appears by rename, never half-written)
+
+
+@pytest.mark.slow
+def test_run_killed_at_several_points_resumes_to_the_uninterrupted_end(
+    scenario: Scenario, tmp_path: Path
+) -> None:
     scenario_file = tmp_path / "tiny.toml"
     scenario_file.write_text(dumps(scenario))
     whole = run_cli(tmp_path / "whole", scenario_file)
     cut = tmp_path / "cut"
-    killed = run_cli(cut, scenario_file)
-    # Kill the run some time after its second checkpoint, mid-rollout.
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline:
-        if (cut / "checkpoint.pt").exists():
-            state = torch.load(cut / "checkpoint.pt", weights_only=True)
-            if state["episodes"] >= 80:
-                break
-        time.sleep(0.05)
-    time.sleep(0.3)
-    os.kill(killed.pid, signal.SIGKILL)
-    killed.wait()
-    state = torch.load(cut / "checkpoint.pt", weights_only=True)
-    assert not state["complete"], "the run finished before it was killed"
+    # Kill at three points: right at a checkpoint, a little after, well into a rollout.
+    for after_episodes, delay in ((40, 0.0), (160, 0.15), (280, 0.4)):
+        proc = run_cli(cut, scenario_file, *(["--resume"] if cut.exists() else []))
+        deadline = time.monotonic() + 120
+        while checkpointed_episodes(cut) < after_episodes and time.monotonic() < deadline:
+            assert proc.poll() is None, "the run ended before it was killed"
+            time.sleep(0.02)
+        time.sleep(delay)
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait()
+        state = torch.load(cut / "checkpoint.pt", weights_only=True)
+        assert not state["complete"], "the run finished before it was killed"
+        # The CSV holds at least every row the checkpoint counts (rows past it are redone).
+        assert len(read_metrics(cut / "metrics.csv")) >= state["episodes"]
     assert whole.wait() == 0
-    resumed = run_cli(cut, scenario_file, "--resume")
-    assert resumed.wait() == 0
+    assert run_cli(cut, scenario_file, "--resume").wait() == 0
     a, b = read_metrics(tmp_path / "whole" / "metrics.csv"), read_metrics(cut / "metrics.csv")
-    assert len(a) == len(b) == 400
+    assert [int(r["episode"]) for r in b] == list(range(400))  # no torn or duplicated row
+    assert all(None not in r.values() and len(r) == len(COLUMNS) for r in b)
     assert seed_columns(a) == seed_columns(b)
     torch.testing.assert_close(
         load_policy(tmp_path / "whole" / "policy.pt").state_dict(),
@@ -165,8 +175,10 @@ def test_cli_train_smoke(
     # The same command again: the folder is taken.
     assert main(argv) == 2
     assert "not empty; pass --resume" in capsys.readouterr().err
-    # Resuming a finished run does nothing more.
+    # Resuming a finished run does nothing more, apart from clearing a killed write's leftover.
+    (out / ".checkpoint.pt.x1y2").write_bytes(b"half")
     assert main([*argv, "--resume"]) == 0
+    assert not (out / ".checkpoint.pt.x1y2").exists()
     assert len(read_metrics(out / "metrics.csv")) == 6
 
 

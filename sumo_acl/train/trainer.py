@@ -142,6 +142,14 @@ class Trainer:
         # Nothing is written until the envs are up: bad input leaves no folder behind.
         self._config_text = config_text
         self._resume_state = self._load_checkpoint(checkpoint) if resume else None
+        if resume:
+            self._remove_temporaries()
+
+    def _remove_temporaries(self) -> None:
+        """Delete what atomic writes left when the run was killed mid-write."""
+        for name in (CHECKPOINT_FILE, POLICY_FILE, METRICS_FILE, CONFIG_FILE):
+            for tmp in self.folder.glob(f".{name}.*"):
+                tmp.unlink(missing_ok=True)
 
     @staticmethod
     def _load_checkpoint(path: Path) -> dict[str, Any]:
@@ -188,6 +196,7 @@ class Trainer:
             if state is None:
                 self.folder.mkdir(parents=True, exist_ok=True)
                 atomic_write_text(self.folder / CONFIG_FILE, self._config_text)
+
             metrics = MetricsCsv(self.folder, done if state is not None else None)
             board = TensorBoard(self.folder, done)
             bar = Progress(cfg.episodes, done, self.progress_enabled)
