@@ -1,0 +1,82 @@
+"""The sweep file: which runs to train and which evaluations to make of them."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
+
+from sumo_acl.curriculum import METHODS
+from sumo_acl.typedconfig import ConfigError, load_file, setting
+
+Method = Literal["rd-acppo-exp", "rd-acppo-equal", "random-cppo", "manual-cppo", "fixed-ppo"]
+BackendName = Literal["sumo", "highway"]
+assert set(METHODS) == set(Method.__args__)  # type: ignore[attr-defined]
+
+
+@dataclass(frozen=True)
+class TrainSweep:
+    """Training runs: every method x seed x backend x scenario."""
+
+    methods: tuple[Method, ...] = METHODS  # type: ignore[assignment]
+    seeds: tuple[int, ...] = setting((0, 1, 2), ge=0, le=2**32 - 1)
+    backends: tuple[BackendName, ...] = ("sumo",)
+    episodes: int = setting(8000, ge=1)
+    checkpoint_every: int = setting(500, ge=1)
+
+
+@dataclass(frozen=True)
+class EvalSweep:
+    """Evaluations of every trained run on each backend, one shard per N_sv."""
+
+    backends: tuple[BackendName, ...] = ("sumo",)
+    """Backends to test on; empty: no evaluation."""
+    episodes: int = setting(200, ge=1)
+    """Test episodes per N_sv."""
+    n_sv: tuple[int, ...] = setting((0, 1, 2, 3, 4, 5, 6), ge=0, le=6)
+    seed: int = setting(0, ge=0, le=2**32 - 1)
+    """Evaluation seed, as ``sumo-acl evaluate --seed``."""
+    ssm: bool = True
+    """SUMO's safety measures in SUMO evaluations, as ``sumo-acl evaluate`` without --no-ssm."""
+
+
+@dataclass(frozen=True)
+class SweepConfig:
+    """A whole sweep; the output folders are those of the sequential commands."""
+
+    out: str = "runs/sweep"
+    """Root folder: runs in OUT/SCENARIO/BACKEND/METHOD/seedS, evaluations in .../eval/BACKEND."""
+    scenarios: tuple[str, ...] = ("scenarios/paper.toml",)
+    """Scenario files, relative to the sweep file."""
+    retries: int = setting(2, ge=0, le=100)
+    """Attempts after the first for a failed task (a crashed worker or simulator)."""
+    train: TrainSweep = TrainSweep()
+    evaluate: EvalSweep = EvalSweep()
+
+    def __post_init__(self) -> None:
+        for name, values in (
+            ("train.methods", self.train.methods),
+            ("train.seeds", self.train.seeds),
+            ("scenarios", self.scenarios),
+        ):
+            if not values:
+                raise ConfigError(f"{name}: empty; name at least one")
+        stems = [Path(s).stem for s in self.scenarios]
+        if len(set(stems)) != len(stems):
+            raise ConfigError(f"scenarios {list(self.scenarios)}: file names must differ")
+
+
+def load_sweep(path: str | Path) -> SweepConfig:
+    """Read a sweep file; scenario paths and ``out`` are taken relative to it."""
+    path = Path(path)
+    config = load_file(SweepConfig, path)
+    base = path.resolve().parent
+
+    def resolve(p: str) -> str:
+        return str(Path(p) if Path(p).is_absolute() else base / p)
+
+    from dataclasses import replace
+
+    return replace(
+        config, out=resolve(config.out), scenarios=tuple(resolve(s) for s in config.scenarios)
+    )

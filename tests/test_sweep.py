@@ -1,0 +1,157 @@
+"""Sweeps on local Ray: the same outputs as the sequential commands, retries, skipping."""
+
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+from dataclasses import astuple
+from pathlib import Path
+from typing import Any
+
+import pytest
+from test_train import seed_columns, tiny
+
+from sumo_acl.envs import SUMO_ENV_ID
+from sumo_acl.evaluation import evaluate
+from sumo_acl.evaluation.output import read_episodes
+from sumo_acl.ppo import load_policy
+from sumo_acl.scenario import load_scenario
+from sumo_acl.sweep.config import load_sweep
+from sumo_acl.sweep.plan import EvalShard, TrainJob
+from sumo_acl.sweep.tasks import eval_task, train_task
+from sumo_acl.train import TrainConfig, Trainer
+from sumo_acl.train.records import read_metrics
+from sumo_acl.typedconfig import dumps
+
+ray = pytest.importorskip("ray")
+from sumo_acl.sweep.driver import run_sweep  # noqa: E402
+
+def comparable(records: list[Any]) -> list[tuple[Any, ...]]:
+    """NaN (no safety measure) as None, so that equal records compare equal."""
+    return [
+        tuple(None if isinstance(v, float) and math.isnan(v) else v for v in astuple(r))
+        for r in records
+    ]
+
+
+SWEEP = """
+out = "sweep"
+scenarios = ["tiny.toml"]
+retries = 2
+
+[train]
+methods = ["fixed-ppo", "random-cppo"]
+seeds = [4]
+backends = ["sumo"]
+episodes = 12
+checkpoint_every = 6
+
+[evaluate]
+backends = ["sumo"]
+episodes = 3
+n_sv = [0, 5]
+seed = 7
+ssm = false
+"""
+
+
+@pytest.fixture(scope="module")
+def local_ray() -> Any:
+    # Two workers, as on this machine.
+    ray.init(num_cpus=2, include_dashboard=False, logging_level="ERROR")
+    yield ray
+    ray.shutdown()
+
+
+@pytest.fixture
+def sweep_file(tmp_path: Path) -> Path:
+    (tmp_path / "tiny.toml").write_text(dumps(tiny(load_scenario())))
+    path = tmp_path / "sweep.toml"
+    path.write_text(SWEEP)
+    return path
+
+
+def test_sweep_equals_the_sequential_commands_and_skips_when_done(
+    local_ray: Any, sweep_file: Path, tmp_path: Path
+) -> None:
+    config = load_sweep(sweep_file)
+    report = run_sweep(config, progress=False)
+    assert not report.failed and not report.retried
+    assert len(report.trained) == 2 and len(report.evaluated) == 2
+    scenario = load_scenario(tmp_path / "tiny.toml")
+    for method in ("fixed-ppo", "random-cppo"):
+        swept = tmp_path / "sweep" / "tiny" / "sumo" / method / "seed4"
+        alone = tmp_path / "alone" / method
+        Trainer(TrainConfig(method, episodes=12, seed=4, checkpoint_every=6), scenario, alone,
+                progress=False).run()  # fmt: skip
+        assert seed_columns(read_metrics(swept / "metrics.csv")) == seed_columns(
+            read_metrics(alone / "metrics.csv")
+        )
+        records = evaluate(load_policy(alone / "policy.pt"), SUMO_ENV_ID, scenario, [0, 5], 3, 7)
+        evaluated = tmp_path / "sweep" / "tiny" / "eval" / "sumo" / "sumo" / method / "seed4"
+        assert comparable(read_episodes(evaluated / "episodes.csv")) == comparable(records)
+    again = run_sweep(config, progress=False)
+    assert again.work_done == 0 and again.episodes == 0
+    assert len(again.skipped) == 4
+
+
+# The flaky tasks fail on their first attempt only: a marker file beside the sweep folder
+# (tmp/sweep/tiny/sumo/METHOD/seed4 -> tmp/marks) remembers the attempt.
+
+
+def flaky_train(job: TrainJob) -> dict[str, Any]:
+    mark = Path(job.folder).parents[4] / "marks" / f"train-{job.method}"
+    if not mark.exists():
+        mark.write_text("failed once")
+        raise RuntimeError("injected failure")
+    return train_task(job)
+
+
+def crashing_eval(shard: EvalShard) -> list[Any]:
+    mark = Path(shard.job.folder).parents[6] / "marks" / f"eval-{shard.job.run.method}-{shard.n_sv}"
+    if not mark.exists():
+        mark.write_text("crashed once")
+        os._exit(1)  # the worker process dies, as on a SUMO segfault
+    return eval_task(shard)
+
+
+def test_failed_tasks_are_retried_and_reported(
+    local_ray: Any, sweep_file: Path, tmp_path: Path
+) -> None:
+    marks = tmp_path / "marks"
+    marks.mkdir()
+    # Ray's workers do not see this test module: ship these functions by value.
+    ray.cloudpickle.register_pickle_by_value(sys.modules[__name__])
+    config = load_sweep(sweep_file)
+    report = run_sweep(config, progress=False, train_fn=flaky_train, eval_fn=crashing_eval)
+    assert not report.failed
+    assert len(report.trained) == 2 and len(report.evaluated) == 2
+    assert sum("injected failure" in r for r in report.retried) == 2
+    assert sum(r.startswith("evaluate") for r in report.retried) == 4  # 2 runs x 2 shards
+    # No retries left: the failure is reported, the other run's results are kept.
+    for mark in marks.iterdir():
+        mark.unlink()
+    out = tmp_path / "sweep2"
+    sweep_file.write_text(SWEEP.replace('out = "sweep"', 'out = "sweep2"').replace(
+        "retries = 2", "retries = 0"))  # fmt: skip
+    report = run_sweep(load_sweep(sweep_file), progress=False, train_fn=flaky_train)
+    assert len(report.failed) == 4  # two runs, and their two evaluations not run
+    assert not list(out.glob("tiny/sumo/*/seed4/policy.pt"))
+
+
+def test_without_ray_sweep_says_how_to_install(tmp_path: Path) -> None:
+    code = (
+        "import sys; sys.modules['ray'] = None; from sumo_acl.cli import main; "
+        "sys.exit(main(sys.argv[1:]))"
+    )
+    proc = subprocess.run(
+        [sys.executable, "-c", code, "sweep", "--config", str(tmp_path / "none.toml")],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert proc.returncode == 2
+    assert proc.stderr.strip().splitlines() == [
+        "sumo-acl: error: sweeps run on Ray, which is not installed; install it with: "
+        "pip install 'sumo-acl[ray]'"
+    ]
