@@ -165,7 +165,7 @@ def _evaluate(args: argparse.Namespace) -> int:
     from sumo_acl.envs import ENV_IDS
     from sumo_acl.envs.intersection import ACTIONS
     from sumo_acl.envs.observation import N_COLS, N_ROWS
-    from sumo_acl.evaluation import evaluate, format_table, output, summarize
+    from sumo_acl.evaluation import evaluate, format_table, output
     from sumo_acl.ppo import load_policy
     from sumo_acl.ppo.policy import PolicyShape
     from sumo_acl.scenario import load_scenario
@@ -186,17 +186,14 @@ def _evaluate(args: argparse.Namespace) -> int:
             on_episode=lambda _: bar.update(1), ssm=ssm,
         )  # fmt: skip
     wall = time.perf_counter() - start
-    summaries = summarize(records, ssm=ssm)
-    out: Path = args.out
-    output.write_episodes(out / output.EPISODES_FILE, records)
-    output.write_summary(out / output.SUMMARY_FILE, summaries)
     settings = output.EvalSettings(
         policy=str(args.policy.resolve()), backend=args.backend, episodes=args.episodes,
         n_sv=n_sv, seed=args.seed, ssm=ssm,
         scenario=str(args.scenario.resolve()) if args.scenario else "scenarios/paper.toml",
         method=info.method, train_seed=info.seed, train_backend=info.backend, wall_s=wall,
     )  # fmt: skip
-    output.write_settings(out / output.SETTINGS_FILE, settings)
+    out: Path = args.out
+    summaries = output.write_evaluation(out, records, settings)
     print(f"{len(records)} episodes in {wall:.0f} s; rates in % with Wilson 95% intervals")
     print(format_table(summaries))
     names = (output.EPISODES_FILE, output.SUMMARY_FILE, output.SETTINGS_FILE)
@@ -219,6 +216,20 @@ def _compare(args: argparse.Namespace) -> int:
     report = build_report(args.dirs, args.out, options)
     print(f"report: {report}")
     return 0
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from sumo_acl.sweep.config import load_sweep
+    from sumo_acl.sweep.driver import import_ray, run_sweep, summary_lines
+
+    import_ray()  # first: without Ray, say how to install it before reading anything
+    config = load_sweep(args.config)
+    where = args.ray_address or "local Ray on this machine"
+    print(f"sweep {args.config} on {where} -> {config.out}")
+    report = run_sweep(config, args.ray_address, progress=not args.no_progress)
+    for line in summary_lines(report, config.out):
+        print(line)
+    return 1 if report.failed else 0
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -298,6 +309,12 @@ def build_parser() -> argparse.ArgumentParser:
     cmp.add_argument("--scenario", type=Path, help="scenario of the left-turn episode")
     cmp.add_argument("--timings", type=Path, help="wall-clock times to list (step: s lines)")
     cmp.set_defaults(func=_compare)
+
+    sweep = sub.add_parser("sweep", help="train and evaluate many runs as Ray tasks")
+    sweep.add_argument("--config", type=Path, required=True, help="sweep file (TOML)")
+    sweep.add_argument("--ray-address", help="Ray cluster address (default: start Ray here)")
+    sweep.add_argument("--no-progress", action="store_true", help="no progress bar")
+    sweep.set_defaults(func=_sweep)
     return parser
 
 

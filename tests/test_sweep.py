@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import math
 import os
 import subprocess
 import sys
-from dataclasses import astuple
 from pathlib import Path
 from typing import Any
 
@@ -14,8 +12,7 @@ import pytest
 from test_train import seed_columns, tiny
 
 from sumo_acl.envs import SUMO_ENV_ID
-from sumo_acl.evaluation import evaluate
-from sumo_acl.evaluation.output import read_episodes
+from sumo_acl.evaluation import evaluate, output
 from sumo_acl.ppo import load_policy
 from sumo_acl.scenario import load_scenario
 from sumo_acl.sweep.config import load_sweep
@@ -27,14 +24,6 @@ from sumo_acl.typedconfig import dumps
 
 ray = pytest.importorskip("ray")
 from sumo_acl.sweep.driver import run_sweep  # noqa: E402
-
-def comparable(records: list[Any]) -> list[tuple[Any, ...]]:
-    """NaN (no safety measure) as None, so that equal records compare equal."""
-    return [
-        tuple(None if isinstance(v, float) and math.isnan(v) else v for v in astuple(r))
-        for r in records
-    ]
-
 
 SWEEP = """
 out = "sweep"
@@ -89,9 +78,14 @@ def test_sweep_equals_the_sequential_commands_and_skips_when_done(
         assert seed_columns(read_metrics(swept / "metrics.csv")) == seed_columns(
             read_metrics(alone / "metrics.csv")
         )
+        # As `sumo-acl evaluate --episodes 3 --n-sv 0,5 --seed 7 --no-ssm` writes it.
         records = evaluate(load_policy(alone / "policy.pt"), SUMO_ENV_ID, scenario, [0, 5], 3, 7)
+        settings = output.EvalSettings(str(alone), "sumo", 3, (0, 5), 7, False, "tiny.toml")
+        output.write_evaluation(alone / "eval", records, settings)
         evaluated = tmp_path / "sweep" / "tiny" / "eval" / "sumo" / "sumo" / method / "seed4"
-        assert comparable(read_episodes(evaluated / "episodes.csv")) == comparable(records)
+        for name in (output.EPISODES_FILE, output.SUMMARY_FILE):
+            assert (evaluated / name).read_bytes() == (alone / "eval" / name).read_bytes()
+        assert output.read_settings(evaluated / output.SETTINGS_FILE).method == method
     again = run_sweep(config, progress=False)
     assert again.work_done == 0 and again.episodes == 0
     assert len(again.skipped) == 4

@@ -22,7 +22,7 @@ from typing import Any
 from sumo_acl.curriculum import METHODS
 from sumo_acl.envs import ENV_IDS
 from sumo_acl.envs.reward import OUTCOMES
-from sumo_acl.evaluation.episodes import EpisodeRecord, SafetySummary, Summary
+from sumo_acl.evaluation.episodes import EpisodeRecord, SafetySummary, Summary, summarize
 from sumo_acl.typedconfig import dumps
 
 if sys.version_info >= (3, 11):
@@ -166,6 +166,17 @@ def write_summary(path: Path, summaries: Sequence[Summary]) -> None:
 def write_settings(path: Path, settings: EvalSettings) -> None:
     """``eval.toml``."""
     atomic_write_text(path, "# sumo-acl evaluation\n" + dumps(settings))
+
+
+def write_evaluation(
+    folder: Path, records: Sequence[EpisodeRecord], settings: EvalSettings
+) -> list[Summary]:
+    """The three files of an evaluation folder; ``eval.toml`` last, so it marks completion."""
+    summaries = summarize(records, ssm=settings.ssm)
+    write_episodes(folder / EPISODES_FILE, records)
+    write_summary(folder / SUMMARY_FILE, summaries)
+    write_settings(folder / SETTINGS_FILE, settings)
+    return summaries
 
 
 def read_settings(path: Path) -> EvalSettings:

@@ -26,7 +26,9 @@ from sumo_acl.sweep.plan import (
 )
 from sumo_acl.sweep.tasks import eval_task, train_task
 
-RAY_MISSING = "sweeps run on Ray, which is not installed; install it with: pip install 'sumo-acl[ray]'"
+RAY_MISSING = (
+    "sweeps run on Ray, which is not installed; install it with: pip install 'sumo-acl[ray]'"
+)
 
 
 def import_ray() -> Any:
@@ -93,7 +95,6 @@ def run_sweep(
 ) -> SweepReport:
     """Run every incomplete job of the sweep on Ray; local Ray when no address is given."""
     ray = import_ray()
-    from sumo_acl.evaluation.sweep_output import write_evaluation
 
     if not ray.is_initialized():
         ray.init(address=ray_address, include_dashboard=False, logging_level="ERROR")
@@ -164,16 +165,30 @@ def run_sweep(
             shards_in[job][item.n_sv] = result
             report.episodes += len(result)
             if len(shards_in[job]) == len(job.n_sv):
-                records = [r for n in job.n_sv for r in shards_in.pop(job)[n]]
-                write_evaluation(job, records)
+                by_n_sv = shards_in.pop(job)
+                records = [r for n in job.n_sv for r in by_n_sv[n]]
+                _write(job, records)
                 report.evaluated.append(job.name)
     bar.bar.close()
+    done = set(report.evaluated) | set(report.skipped)
     for job in evals:
-        if job.name not in report.evaluated and job.name not in report.skipped:
-            if not any(job.name in f for f in report.failed):
-                report.failed.append(f"{job.name}: not run, its training failed")
+        if job.name not in done and not any(f.startswith(job.name) for f in report.failed):
+            report.failed.append(f"{job.name}: not run, its training failed")
     report.wall_s = time.perf_counter() - start
     return report
+
+
+def _write(job: EvalJob, records: list[Any]) -> None:
+    """The evaluation folder, exactly as ``sumo-acl evaluate`` writes it."""
+    from sumo_acl.evaluation import output
+
+    settings = output.EvalSettings(
+        policy=str(Path(job.run.folder, "policy.pt").resolve()), backend=job.backend,
+        episodes=job.episodes, n_sv=job.n_sv, seed=job.seed, ssm=job.ssm,
+        scenario=job.run.scenario, method=job.run.method, train_seed=job.run.seed,
+        train_backend=job.run.backend,
+    )  # fmt: skip
+    output.write_evaluation(Path(job.folder), records, settings)
 
 
 def summary_lines(report: SweepReport, out: str | Path) -> list[str]:

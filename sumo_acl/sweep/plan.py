@@ -82,9 +82,14 @@ def plan(config: SweepConfig) -> tuple[list[TrainJob], list[EvalJob]]:
                         out = root / stem / "eval" / eval_backend / backend / method / f"seed{seed}"
                         evals.append(
                             EvalJob(
-                                run, eval_backend, e.n_sv, e.episodes, e.seed,
-                                e.ssm and eval_backend == "sumo", str(out),
-                            )  # fmt: skip
+                                run,
+                                eval_backend,
+                                e.n_sv,
+                                e.episodes,
+                                e.seed,
+                                e.ssm and eval_backend == "sumo",
+                                str(out),
+                            )
                         )
     return runs, evals
 
