@@ -149,3 +149,28 @@ def test_without_ray_sweep_says_how_to_install(tmp_path: Path) -> None:
         "sumo-acl: error: sweeps run on Ray, which is not installed; install it with: "
         "pip install 'sumo-acl[ray]'"
     ]
+
+
+@pytest.mark.parametrize(
+    ("change", "expected"),
+    [
+        (('methods = ["fixed-ppo", "random-cppo"]', 'methods = ["ppo"]'), "train.methods[0]"),
+        (("seeds = [4]", "seeds = []"), "train.seeds: empty"),
+        (
+            ('backends = ["sumo"]\nepisodes = 12', 'backends = ["carla"]\nepisodes = 12'),
+            "train.backends[0] = 'carla'",
+        ),
+        (("episodes = 3", "episodes = 0"), "evaluate.episodes = 0"),
+        (("retries = 2", "retry = 2"), "retry"),
+    ],
+)
+def test_bad_sweep_files_get_one_line(
+    sweep_file: Path, change: tuple[str, str], expected: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from sumo_acl.cli import main
+
+    assert change[0] in SWEEP
+    sweep_file.write_text(SWEEP.replace(*change))
+    assert main(["sweep", "--config", str(sweep_file)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("sumo-acl: error: ") and expected in err and "\n" not in err

@@ -73,7 +73,7 @@ def load_sweep(path: str | Path) -> SweepConfig:
     base = path.resolve().parent
 
     def resolve(p: str) -> str:
-        return str(Path(p) if Path(p).is_absolute() else base / p)
+        return str((base / p).resolve())
 
     from dataclasses import replace
 
