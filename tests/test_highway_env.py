@@ -448,52 +448,6 @@ def test_step_before_reset_and_after_the_end(env: gym.Env) -> None:
         env.unwrapped.step(KEEP)
 
 
-def test_rgb_array_render_headless() -> None:
-    env = gym.make(ENV_ID, render_mode="rgb_array")
-    try:
-        env.reset(seed=5, options={"n_sv": 4})
-        frame = env.render()
-        assert frame.shape == (480, 480, 3) and frame.dtype == np.uint8
-        red = np.all(frame == (220, 40, 40), axis=-1).sum()
-        blue = np.all(frame == (50, 110, 230), axis=-1).sum()
-        assert red > 20 and blue > 4 * 20
-    finally:
-        env.close()
-
-
-def test_human_render_without_display_is_clear(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.delenv("DISPLAY", raising=False)
-    with pytest.raises(RuntimeError, match="needs a display"):
-        gym.make(ENV_ID, render_mode="human")
-
-
-def test_scenario_path_and_object(repo) -> None:  # type: ignore[no-untyped-def]
-    s = load_scenario(repo / "scenarios" / "paper.toml")
-    env = gym.make(ENV_ID, scenario=s)
-    assert env.unwrapped.scenario == s
-    env.close()
-    with pytest.raises(FileNotFoundError):
-        gym.make(ENV_ID, scenario=repo / "scenarios" / "missing.toml")
-
-
-@pytest.fixture
-def virtual_display(monkeypatch: pytest.MonkeyPatch) -> Iterator[str]:
-    import shutil
-    import time
-
-    xvfb = shutil.which("Xvfb")
-    if xvfb is None:
-        pytest.fail("Xvfb is needed for this test; .ci/run installs it (apt-get install xvfb)")
-    display = ":88"
-    proc = subprocess.Popen([xvfb, display, "-nolisten", "tcp"], stderr=subprocess.DEVNULL)
-    time.sleep(1.0)
-    monkeypatch.setenv("DISPLAY", display)
-    monkeypatch.delenv("SDL_VIDEODRIVER", raising=False)
-    yield display
-    proc.terminate()
-    proc.wait(timeout=10)
-
-
 def test_human_render_opens_highway_env_viewer(virtual_display: str) -> None:
     import pygame
 

@@ -5,6 +5,7 @@ import subprocess
 import sys
 import warnings
 from collections.abc import Iterator
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -252,8 +253,9 @@ def test_one_simulation_per_process_and_double_close() -> None:
     second.close()
 
 
-def test_rgb_array_render_headless() -> None:
-    env = gym.make(ENV_ID, render_mode="rgb_array")
+@pytest.mark.parametrize("env_id", [ENV_ID, sumo_acl.HIGHWAY_ENV_ID])
+def test_rgb_array_render_headless(env_id: str) -> None:
+    env = gym.make(env_id, render_mode="rgb_array")
     try:
         env.reset(seed=5, options={"n_sv": 4})
         frame = env.render()
@@ -265,38 +267,25 @@ def test_rgb_array_render_headless() -> None:
         env.close()
 
 
-def test_human_render_without_display_is_clear(monkeypatch: pytest.MonkeyPatch) -> None:
+@pytest.mark.parametrize("env_id", [ENV_ID, sumo_acl.HIGHWAY_ENV_ID])
+def test_human_render_without_display_is_clear(
+    monkeypatch: pytest.MonkeyPatch, env_id: str
+) -> None:
     monkeypatch.delenv("DISPLAY", raising=False)
     with pytest.raises(RuntimeError, match="needs a display"):
-        gym.make(ENV_ID, render_mode="human")
-    env = gym.make(ENV_ID)  # the failed one left no simulation open
+        gym.make(env_id, render_mode="human")
+    env = gym.make(env_id)  # the failed one left no simulation open
     env.close()
 
 
-def test_scenario_path_and_object(repo) -> None:  # type: ignore[no-untyped-def]
+@pytest.mark.parametrize("env_id", [ENV_ID, sumo_acl.HIGHWAY_ENV_ID])
+def test_scenario_path_and_object(repo: Path, env_id: str) -> None:
     s = load_scenario(repo / "scenarios" / "paper.toml")
-    env = gym.make(ENV_ID, scenario=s)
+    env = gym.make(env_id, scenario=s)
     assert env.unwrapped.scenario == s
     env.close()
     with pytest.raises(FileNotFoundError):
-        gym.make(ENV_ID, scenario=repo / "scenarios" / "missing.toml")
-
-
-@pytest.fixture
-def virtual_display(monkeypatch: pytest.MonkeyPatch) -> Iterator[str]:
-    import shutil
-    import time
-
-    xvfb = shutil.which("Xvfb")
-    if xvfb is None:
-        pytest.fail("Xvfb is needed for this test; .ci/run installs it (apt-get install xvfb)")
-    display = ":87"
-    proc = subprocess.Popen([xvfb, display, "-nolisten", "tcp"], stderr=subprocess.DEVNULL)
-    time.sleep(1.0)
-    monkeypatch.setenv("DISPLAY", display)
-    yield display
-    proc.terminate()
-    proc.wait(timeout=10)
+        gym.make(env_id, scenario=repo / "scenarios" / "missing.toml")
 
 
 def test_human_render_opens_sumo_gui(virtual_display: str) -> None:
