@@ -9,7 +9,7 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from sumo_acl.evaluation.output import atomic_write
+from sumo_acl.atomic import atomic_write
 from sumo_acl.evaluation.paper import PAPER_NAMES
 from sumo_acl.evaluation.stats import savgol
 from sumo_acl.evaluation.trace import Trace

@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -12,6 +10,8 @@ from typing import Any
 import numpy as np
 import torch
 from torch import nn
+
+from sumo_acl.atomic import atomic_write
 
 #: Written into every policy file; a file of another format or version is refused.
 POLICY_FORMAT = "sumo-acl-policy"
@@ -102,17 +102,7 @@ def save_policy(actor: Actor, path: str | Path) -> None:
 
 def atomic_torch_save(payload: Any, path: Path) -> None:
     """``torch.save`` that never leaves a half-written file at ``path``."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            torch.save(payload, f)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    atomic_write(path, lambda tmp: torch.save(payload, tmp))
 
 
 def first_line(err: BaseException) -> str:

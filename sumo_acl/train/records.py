@@ -5,13 +5,13 @@ from __future__ import annotations
 import csv
 import os
 import sys
-import tempfile
 from collections import deque
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from sumo_acl.atomic import atomic_write_text
 from sumo_acl.curriculum import N_ARMS
 
 METRICS_FILE = "metrics.csv"
@@ -21,20 +21,6 @@ COLUMNS = (
 )  # fmt: skip
 #: Columns that depend on the machine's speed, not on the seed.
 WALL_COLUMNS = ("wall_s",)
-
-
-def atomic_write_text(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file and a rename (never half-written)."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", newline="") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def read_metrics(path: str | Path) -> list[dict[str, str]]:

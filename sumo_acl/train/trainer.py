@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 import torch
 
+from sumo_acl.atomic import atomic_write_text
 from sumo_acl.curriculum import METHODS, make_curriculum
 from sumo_acl.envs import ENV_IDS
 from sumo_acl.envs.intersection import ACTIONS, TASKS
@@ -36,7 +37,6 @@ from sumo_acl.train.records import (
     MetricsCsv,
     Progress,
     TensorBoard,
-    atomic_write_text,
     read_metrics,
 )
 from sumo_acl.typedconfig import dumps
