@@ -7,7 +7,7 @@ from typing import Any, SupportsFloat
 
 import numpy as np
 
-from sumo_acl.envs.intersection import Backend, IntersectionEnv
+from sumo_acl.envs.intersection import Backend, IntersectionEnv, import_backend
 from sumo_acl.envs.render import TopDownRenderer
 from sumo_acl.scenario import Scenario
 
@@ -101,9 +101,9 @@ class SumoIntersectionEnv(IntersectionEnv):
         super().__init__(scenario, render_mode)
 
     def _make_backend(self) -> Backend:
-        from sumo_acl.backends.sumo import SumoBackend  # libsumo is imported only here
-
-        return SumoBackend(
+        # libsumo is imported only there, and only now.
+        backend = import_backend("sumo_acl.backends.sumo", "libsumo", "libsumo~=1.28.0")
+        return backend.SumoBackend(
             self.scenario, self.junction, gui=self.render_mode == "human", ssm=self._ssm
         )
 
