@@ -93,7 +93,11 @@ mkdir -p "$EVALS"
 evaluations > "$EVALS/list.txt"
 n=$(wc -l < "$EVALS/list.txt")
 [[ "$n" -gt 0 ]] || { echo "no policies under $RESULTS/*/*/seed*/: train first"; exit 1; }
-timed "evaluation ($n policy x backend pairs; SUMO $EPISODES, highway-env $HIGHWAY_EPISODES episodes per N_sv, $JOBS at a time)" \
+done_before=0
+while read -r policy train method seed test; do
+  [[ -f "$EVALS/$train/$test/$method/$seed/eval.toml" ]] && done_before=$((done_before + 1))
+done < "$EVALS/list.txt"
+timed "evaluation ($n policy x backend pairs, $done_before of them done by an earlier run and skipped; SUMO $EPISODES, highway-env $HIGHWAY_EPISODES episodes per N_sv, $JOBS at a time)" \
   xargs -P "$JOBS" -L 1 bash -c 'one_eval "$@"' _ < "$EVALS/list.txt"
 timed "report (sumo-acl compare)" \
   "$BIN" compare "$RESULTS" "$EVALS" --out "$OUT" --timings "$TIMINGS"

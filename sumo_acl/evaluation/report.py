@@ -616,10 +616,10 @@ def _timings(
                   f"{sum(walls) / 60:.1f} min in all, median {np.median(walls):.0f} s per run "
                   "(metrics.csv wall_s)")  # fmt: skip
     for backend in _backend_order(e.settings.backend for e in evals):
-        chosen = [e for e in evals if e.settings.backend == backend]
-        walls = [e.settings.wall_s or 0.0 for e in chosen]
-        episodes = sum(len(e.records) for e in chosen)
-        md.append(f"- evaluation on {BACKEND_NAMES.get(backend, backend)}: {len(chosen)} "
+        tested = [e for e in evals if e.settings.backend == backend]
+        walls = [e.settings.wall_s or 0.0 for e in tested]
+        episodes = sum(len(e.records) for e in tested)
+        md.append(f"- evaluation on {BACKEND_NAMES.get(backend, backend)}: {len(tested)} "
                   f"policies, {episodes} episodes, {sum(walls) / 60:.1f} min in all "
                   "(eval.toml wall_s)")  # fmt: skip
     md.append(f"- this report (sumo-acl compare, including the trajectory episode): {wall:.0f} s")

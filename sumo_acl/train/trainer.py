@@ -232,9 +232,9 @@ class Trainer:
                 next_obs = np.stack(
                     [r.obs if r is not None else obs[i] for i, r in enumerate(steps_ok)]
                 )
-                for i in np.flatnonzero(~ok):
-                    if episodes[i].actions:  # its last stored step ends the lost episode
-                        rollout.cut(i)
+                for lost in np.flatnonzero(~ok):
+                    if episodes[lost].actions:  # its last stored step ends the lost episode
+                        rollout.cut(int(lost))
                 rollout.add(
                     obs, actions, log_probs,
                     np.array([r.reward if r else 0.0 for r in steps_ok]),
