@@ -3,7 +3,8 @@
 #   1. train the five methods on SUMO, seeds 0-4 (scripts/train_sumo_results.sh; about 2.5 min
 #      per run on the 2-core development machine, 2 runs at a time: about 30 min);
 #   2. train on highway-env what is affordable: by default RD-ACPPO (Exp) and Fixed PPO, seed 0,
-#      8000 episodes each (highway-env steps cost about 25 ms: about 1 h per run);
+#      8000 episodes each (highway-env steps cost 8-25 ms with the PPO updates: 15-40 min per
+#      run; 4000 episodes took 396 s on an otherwise idle machine);
 #   3. test every policy on SUMO (200 episodes per N_sv, with SUMO's safety measures; about
 #      15 s per policy) and on highway-env (HIGHWAY_EPISODES per N_sv of the HIGHWAY_SEEDS
 #      policies; about 1 min per policy at 30 episodes);
