@@ -13,6 +13,7 @@ from test_train import seed_columns, tiny
 
 from sumo_acl.envs import SUMO_ENV_ID
 from sumo_acl.evaluation import evaluate, output
+from sumo_acl.evaluation.report import discover
 from sumo_acl.ppo import load_policy
 from sumo_acl.scenario import load_scenario
 from sumo_acl.sweep.config import load_sweep
@@ -89,6 +90,10 @@ def test_sweep_equals_the_sequential_commands_and_skips_when_done(
     again = run_sweep(config, progress=False)
     assert again.work_done == 0 and again.episodes == 0
     assert len(again.skipped) == 4
+    # compare reads the sweep's folders as they are.
+    evals, runs = discover([tmp_path / "sweep"])
+    assert sorted(e.settings.method for e in evals) == ["fixed-ppo", "random-cppo"]
+    assert sorted(r.method for r in runs) == ["fixed-ppo", "random-cppo"]
 
 
 # The flaky tasks fail on their first attempt only: a marker file beside the sweep folder
@@ -127,12 +132,18 @@ def test_failed_tasks_are_retried_and_reported(
     # No retries left: the failure is reported, the other run's results are kept.
     for mark in marks.iterdir():
         mark.unlink()
+    (marks / "train-random-cppo").write_text("random-cppo will not fail")
     out = tmp_path / "sweep2"
     sweep_file.write_text(SWEEP.replace('out = "sweep"', 'out = "sweep2"').replace(
         "retries = 2", "retries = 0"))  # fmt: skip
     report = run_sweep(load_sweep(sweep_file), progress=False, train_fn=flaky_train)
-    assert len(report.failed) == 4  # two runs, and their two evaluations not run
-    assert not list(out.glob("tiny/sumo/*/seed4/policy.pt"))
+    assert report.failed == [
+        "train tiny/sumo/fixed-ppo/seed4: RuntimeError: injected failure",
+        "evaluate tiny/sumo/fixed-ppo/seed4 on sumo: not run, its training failed",
+    ]
+    assert report.trained == ["train tiny/sumo/random-cppo/seed4"]
+    assert [p.parts[-3] for p in out.glob("tiny/sumo/*/seed4/policy.pt")] == ["random-cppo"]
+    assert len(report.evaluated) == 1
 
 
 def test_without_ray_sweep_says_how_to_install(tmp_path: Path) -> None:
