@@ -12,10 +12,14 @@ from collections.abc import Callable
 from pathlib import Path
 
 
+def _prefix(path: Path) -> str:
+    return f".{path.name}."
+
+
 def atomic_write(path: Path, write: Callable[[Path], object]) -> None:
     """Call ``write`` on a temporary file next to ``path``, then rename it to ``path``."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=path.parent)
+    fd, name = tempfile.mkstemp(prefix=_prefix(path), suffix=path.suffix, dir=path.parent)
     os.close(fd)
     tmp = Path(name)
     try:
@@ -35,3 +39,9 @@ def atomic_write(path: Path, write: Callable[[Path], object]) -> None:
 def atomic_write_text(path: Path, text: str) -> None:
     """Write ``text`` to ``path`` atomically (newlines as given)."""
     atomic_write(path, lambda tmp: tmp.write_text(text, newline=""))
+
+
+def remove_leftovers(path: Path) -> None:
+    """Delete the temporaries a write of ``path`` left when its process was killed mid-write."""
+    for tmp in path.parent.glob(_prefix(path) + "*"):
+        tmp.unlink(missing_ok=True)

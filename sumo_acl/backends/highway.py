@@ -36,7 +36,7 @@ from highway_env.road.road import LaneIndex, RoadNetwork
 from highway_env.vehicle.behavior import IDMVehicle
 from highway_env.vehicle.controller import MDPVehicle
 
-from sumo_acl.envs.placement import EGO_ID, Placement, PlacementDrawer
+from sumo_acl.envs.placement import Placement, PlacementDrawer
 from sumo_acl.envs.reward import StepEvents
 from sumo_acl.netgen import JunctionSpec, Movement, movements, network_files
 from sumo_acl.netgen.layout import NetLayout, read_layout
@@ -227,20 +227,20 @@ def build_network(spec: JunctionSpec, layout: NetLayout) -> RoadNetwork:
     geo = _JunctionGeometry(spec, layout)
     net = RoadNetwork()
     w, v = spec.lane_width, spec.speed_limit
+    priority = {a.name: arm_priority(spec, a.name) for a in spec.arms}
+
+    def straight(arm: str, lane: int, ends: _LaneEnds) -> StraightLane:
+        return StraightLane(
+            _to_hw(ends.start), _to_hw(ends.end), width=w,
+            line_types=_lane_lines(lane, spec.lanes), speed_limit=v, priority=priority[arm],
+        )  # fmt: skip
+
     for arm in spec.arms:
         for lane in range(spec.lanes):
-            ends = geo.approach(arm.name, lane)
             net.add_lane(
                 _node_src(arm.name),
                 _node_stop(arm.name),
-                StraightLane(
-                    _to_hw(ends.start),
-                    _to_hw(ends.end),
-                    width=w,
-                    line_types=_lane_lines(lane, spec.lanes),
-                    speed_limit=v,
-                    priority=arm_priority(spec, arm.name),
-                ),
+                straight(arm.name, lane, geo.approach(arm.name, lane)),
             )
     kinds = {m.edges: m for m in movements(spec)}
     by_link = {(c.from_edge, c.to_edge, c.from_lane): c for c in layout.connections}
@@ -249,30 +249,21 @@ def build_network(spec: JunctionSpec, layout: NetLayout) -> RoadNetwork:
         connector_lanes(layout).items(), key=lambda kv: (kv[0][:2], kv[1][0])
     ):
         c, move = by_link[key], kinds[key[:2]]
-        priority = arm_priority(spec, move.origin) - (1 if move.kind == "left" else 0)
         lane = _connector(
             geo.approach(move.origin, c.from_lane),
             geo.exit(move.destination, to_lane),
             w,
             c.speed,
-            priority,
+            priority[move.origin] - (1 if move.kind == "left" else 0),
             f"{move.route_id} lane {c.from_lane}",
         )
         net.add_lane(_node_stop(move.origin), _node_exit(move.destination), lane)
     for arm in spec.arms:
         for lane in range(spec.lanes):
-            ends = geo.exit(arm.name, lane)
             net.add_lane(
                 _node_exit(arm.name),
                 _node_sink(arm.name),
-                StraightLane(
-                    _to_hw(ends.start),
-                    _to_hw(ends.end),
-                    width=w,
-                    line_types=_lane_lines(lane, spec.lanes),
-                    speed_limit=v,
-                    priority=arm_priority(spec, arm.name),
-                ),
+                straight(arm.name, lane, geo.exit(arm.name, lane)),
             )
     return net
 
@@ -462,36 +453,13 @@ class HighwayBackend:
 
     def reset(self, rng: np.random.Generator, n_sv: int, task: str) -> None:
         """Start an episode: the EV on its arm with ``task``, and exactly ``n_sv`` SVs."""
-        ego_arm = self.scenario.network.ego_arm
-        ego_moves = [m for m in self._moves if m.origin == ego_arm and m.kind == task]
-        if not ego_moves:
-            raise ValueError(f"task {task!r}: no such movement from arm {ego_arm} on this network")
-        ego_cfg, traffic = self.scenario.ego, self.scenario.traffic
         # The same draws, in the same order, as the SUMO backend's first insertion round.
-        ego = self._drawer.draw(
-            rng,
-            EGO_ID,
-            ego_moves,
-            ego_cfg.start_distance,
-            ego_cfg.target_speeds[ego_cfg.start_speed_index],
-            ego_cfg.length,
-            [],
-        )
-        sv_moves = [m for m in self._moves if m.origin != ego_arm]
+        ego = self._drawer.draw_ego(rng, self._moves, task)
         placed = [ego]
         for i in range(n_sv):
-            placed.append(
-                self._drawer.draw(
-                    rng,
-                    f"sv{i}",
-                    sv_moves,
-                    traffic.spawn_distance,
-                    traffic.spawn_speed,
-                    traffic.length,
-                    placed,
-                )
-            )
+            placed.append(self._drawer.draw_sv(rng, f"sv{i}", self._moves, placed))
         placed = self._drawer.cap_speeds(placed)
+        ego_cfg, traffic = self.scenario.ego, self.scenario.traffic
         # highway-env draws only where a vehicle has no route; seeded anyway, from the reset.
         self.road = RegulatedRoad(
             network=self.network,

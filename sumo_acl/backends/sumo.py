@@ -316,22 +316,8 @@ class SumoBackend:
             libsumo.vehicle.remove(vehicle)
         for vehicle in libsumo.simulation.getPendingVehicles():
             libsumo.vehicle.remove(vehicle)
-        ego_arm = self.scenario.network.ego_arm
-        ego_moves = [m for m in self._moves if m.origin == ego_arm and m.kind == task]
-        if not ego_moves:
-            raise ValueError(f"task {task!r}: no such movement from arm {ego_arm} on this network")
         ego_cfg = self.scenario.ego
-        traffic = self.scenario.traffic
-        ego = self._drawer.draw(
-            rng,
-            EGO_ID,
-            ego_moves,
-            ego_cfg.start_distance,
-            ego_cfg.target_speeds[ego_cfg.start_speed_index],
-            ego_cfg.length,
-            [],
-        )
-        sv_moves = [m for m in self._moves if m.origin != ego_arm]
+        ego = self._drawer.draw_ego(rng, self._moves, task)
         placed = [ego]
         pending: list[str] = [f"sv{i}" for i in range(n_sv)]
         # SUMO itself ends the EV's trip at the goal: arrival is then one cheap check a step.
@@ -339,16 +325,7 @@ class SumoBackend:
         self._add(ego, EGO_TYPE, arrival_pos=f"{self._goal_pos:.6f}")
         for _ in range(MAX_INSERTION_ROUNDS):
             for vehicle in pending:
-                p = self._drawer.draw(
-                    rng,
-                    vehicle,
-                    sv_moves,
-                    traffic.spawn_distance,
-                    traffic.spawn_speed,
-                    traffic.length,
-                    placed,
-                )
-                placed.append(p)
+                placed.append(self._drawer.draw_sv(rng, vehicle, self._moves, placed))
             placed = self._drawer.cap_speeds(placed)
             for p in placed:
                 if p.vehicle in pending:

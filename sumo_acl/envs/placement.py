@@ -85,6 +85,25 @@ class PlacementDrawer:
             "draws; lower traffic.min_spacing or widen traffic.spawn_distance"
         )
 
+    def draw_ego(self, rng: np.random.Generator, moves: list[Movement], task: str) -> Placement:
+        """The EV's placement on the scenario's ego arm, on a movement of kind ``task``."""
+        arm = self.scenario.network.ego_arm
+        ego_moves = [m for m in moves if m.origin == arm and m.kind == task]
+        if not ego_moves:
+            raise ValueError(f"task {task!r}: no such movement from arm {arm} on this network")
+        ego = self.scenario.ego
+        speed = ego.target_speeds[ego.start_speed_index]
+        return self.draw(rng, EGO_ID, ego_moves, ego.start_distance, speed, ego.length, [])
+
+    def draw_sv(
+        self, rng: np.random.Generator, vehicle: str, moves: list[Movement], taken: list[Placement]
+    ) -> Placement:
+        """An SV's placement on any movement not from the ego arm, clear of those ``taken``."""
+        arm = self.scenario.network.ego_arm
+        sv_moves = [m for m in moves if m.origin != arm]
+        t = self.scenario.traffic
+        return self.draw(rng, vehicle, sv_moves, t.spawn_distance, t.spawn_speed, t.length, taken)
+
     def length(self, p: Placement) -> float:
         """Length of the placed vehicle, m."""
         return self.scenario.ego.length if p.vehicle == EGO_ID else self.scenario.traffic.length

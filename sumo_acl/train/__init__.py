@@ -1,5 +1,22 @@
-"""Training: the loop shared by the five methods, its env pool, records and checkpoints."""
+"""Training: the loop shared by the five methods, its env pool, records and checkpoints.
 
-from sumo_acl.train.trainer import TrainConfig, Trainer, TrainSummary
+The names are loaded on first use, so that the env pool's subprocesses, which import
+``sumo_acl.train.envpool``, do not load torch.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from sumo_acl.train.trainer import TrainConfig, Trainer, TrainSummary
 
 __all__ = ["TrainConfig", "TrainSummary", "Trainer"]
+
+
+def __getattr__(name: str) -> Any:
+    if name in __all__:
+        from sumo_acl.train import trainer
+
+        return getattr(trainer, name)
+    raise AttributeError(f"module 'sumo_acl.train' has no attribute {name!r}")

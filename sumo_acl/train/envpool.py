@@ -17,6 +17,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from sumo_acl.envs.intersection import SimulatorFault
 from sumo_acl.scenario import Scenario
 
 
@@ -48,8 +49,6 @@ def make_env(env_id: str, scenario: Scenario) -> gym.Env[Any, Any]:
 
 
 def _step(env: gym.Env[Any, Any], action: int) -> StepResult | Fault:
-    from sumo_acl.envs.intersection import SimulatorFault
-
     try:
         obs, reward, terminated, truncated, info = env.step(action)
     except SimulatorFault as err:

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 import torch
 
-from sumo_acl.atomic import atomic_write_text
+from sumo_acl.atomic import atomic_write_text, remove_leftovers
 from sumo_acl.curriculum import METHODS, make_curriculum
 from sumo_acl.envs import ENV_IDS
 from sumo_acl.envs.intersection import ACTIONS, TASKS
@@ -148,8 +148,7 @@ class Trainer:
     def _remove_temporaries(self) -> None:
         """Delete what atomic writes left when the run was killed mid-write."""
         for name in (CHECKPOINT_FILE, POLICY_FILE, METRICS_FILE, CONFIG_FILE):
-            for tmp in self.folder.glob(f".{name}.*"):
-                tmp.unlink(missing_ok=True)
+            remove_leftovers(self.folder / name)
 
     @staticmethod
     def _load_checkpoint(path: Path) -> dict[str, Any]:
