@@ -151,3 +151,28 @@ def test_policy_file_round_trip_and_bad_files(tmp_path: Path) -> None:
         load_policy(other)
     with pytest.raises(FileNotFoundError, match="not found"):
         load_policy(tmp_path / "missing.pt")
+
+
+def test_an_invalid_slot_does_not_reach_the_update() -> None:
+    """A slot lost to a fault changes nothing, whatever it holds: it is not a transition."""
+    settings = PpoSettings(rollout_steps=24, minibatch_size=8, epochs=3)
+    rng = np.random.default_rng(2)
+    obs = rng.normal(size=(12, 2, *OBS)).astype(np.float32)
+    rewards = rng.normal(size=(12, 2))
+
+    def update(garbage: float) -> list[torch.Tensor]:
+        ppo = PPO(settings, OBS, 5, seed=4)
+        rollout = Rollout(12, 2, OBS)
+        for t in range(12):
+            actions, logp = ppo.act(obs[t])
+            valid = np.array([t != 6, True])
+            o, r = obs[t].copy(), rewards[t].copy()
+            if t == 6:  # env 0's slot 6: a lost step (no cut before it: the learner must cope)
+                o[0], r[0], logp[0] = garbage, 1e3 * garbage, garbage
+            ends = np.array([t == 11, t % 4 == 3], dtype=float)
+            rollout.add(o, actions, logp, r, ends, 0 * ends, obs[(t + 1) % 12], valid)
+        ppo.update(rollout)
+        return [p.detach().clone() for p in (*ppo.actor.parameters(), *ppo.critic.parameters())]
+
+    clean, dirty = update(0.0), update(7.0)
+    assert all(torch.equal(a, b) for a, b in zip(clean, dirty, strict=True))

@@ -11,6 +11,7 @@ import numpy as np
 import torch
 
 from sumo_acl.ppo.gae import gae
+from sumo_acl.ppo.loss import actor_loss, critic_loss
 from sumo_acl.ppo.policy import Actor, Critic, PolicyShape
 from sumo_acl.ppo.rollout import Rollout
 from sumo_acl.scenario.schema import PpoSettings
@@ -99,16 +100,16 @@ class PPO:
         values = self.values(obs.reshape(-1, *obs_shape)).reshape(steps_envs)
         next_values = self.values(rollout.next_obs[:n].reshape(-1, *obs_shape)).reshape(steps_envs)
         valid = rollout.valid[:n]
-        # An invalid slot is a boundary: nothing flows through it in either direction.
         adv, returns = gae(
-            rollout.rewards[:n] * valid,
+            rollout.rewards[:n],
             values,
             next_values,
-            np.maximum(rollout.terminated[:n], ~valid),
+            rollout.terminated[:n],
             rollout.truncated[:n],
             s.gamma,
             s.gae_lambda,
             s.bootstrap_timeouts,
+            valid,
         )
         keep = valid.reshape(-1)
         b_obs = torch.as_tensor(obs.reshape(-1, *obs_shape)[keep])
@@ -150,34 +151,27 @@ class PPO:
         s = self.settings
         if s.normalize_advantages and adv.numel() > 1:
             adv = (adv - adv.mean()) / (adv.std() + 1e-8)
-        log_p_all = torch.log_softmax(self.actor(obs), dim=1)
-        log_p = log_p_all.gather(1, actions[:, None]).squeeze(1)
-        entropy = -(log_p_all.exp() * log_p_all).sum(dim=1).mean()
-        log_ratio = log_p - old_logp
-        ratio = log_ratio.exp()
-        surrogate = torch.min(ratio * adv, ratio.clamp(1.0 - s.clip, 1.0 + s.clip) * adv)
-        actor_loss = -surrogate.mean() - s.entropy_coef * entropy
+        terms = actor_loss(
+            torch.log_softmax(self.actor(obs), dim=1), actions, old_logp, adv, s.clip,
+            s.entropy_coef,
+        )  # fmt: skip
         self.actor_optim.zero_grad(set_to_none=True)
-        actor_loss.backward()
+        terms.loss.backward()
         torch.nn.utils.clip_grad_norm_(self.actor.parameters(), s.max_grad_norm)
         self.actor_optim.step()
 
-        critic_loss = 0.5 * (self.critic(obs) - returns).pow(2).mean()
+        value_loss = critic_loss(self.critic(obs), returns)
         self.critic_optim.zero_grad(set_to_none=True)
-        critic_loss.backward()
+        value_loss.backward()
         torch.nn.utils.clip_grad_norm_(self.critic.parameters(), s.max_grad_norm)
         self.critic_optim.step()
-        with torch.no_grad():
-            # The low-variance KL estimator (Schulman): mean of (r - 1) - log r.
-            approx_kl = ((ratio - 1.0) - log_ratio).mean()
-            clipped = ((ratio - 1.0).abs() > s.clip).float().mean()
         return np.array(
             [
-                actor_loss.item(),
-                critic_loss.item(),
-                entropy.item(),
-                approx_kl.item(),
-                clipped.item(),
+                terms.loss.item(),
+                value_loss.item(),
+                terms.entropy.item(),
+                terms.approx_kl.item(),
+                terms.clip_fraction.item(),
             ]
         )
 
