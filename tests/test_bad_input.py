@@ -129,10 +129,13 @@ def test_corrupt_checkpoint_on_resume(tmp_path: Path, capsys: pytest.CaptureFixt
 def test_backend_not_installed(
     module: str, env_id: str, install: str, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    # None in sys.modules makes the import fail, as if the package were not installed.
-    monkeypatch.setitem(sys.modules, module, None)
-    backend = "sumo_acl.backends." + ("highway" if module == "highway_env" else "sumo")
-    monkeypatch.delitem(sys.modules, backend, raising=False)
+    # None in sys.modules makes the import fail, as if the package were not installed. Its
+    # submodules go too: an earlier test's import leaves them there, and `from pkg.sub import`
+    # finds a loaded submodule without importing the package.
+    for name in [m for m in sys.modules if m == module or m.startswith(module + ".")] + [module]:
+        monkeypatch.setitem(sys.modules, name, None)
+    for name in [m for m in sys.modules if m.startswith("sumo_acl.backends.")]:
+        monkeypatch.delitem(sys.modules, name)
     with pytest.raises(BackendMissingError, match=re.escape(install)):
         gym.make(env_id)
 

@@ -1,4 +1,4 @@
-"""Evaluation: rates and intervals, seed ranges, SUMO's safety measures, the evaluate command."""
+"""Evaluation on the envs: SUMO's safety measures and the evaluate command."""
 
 from __future__ import annotations
 
@@ -9,91 +9,18 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import torch
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
 import sumo_acl
 from sumo_acl.cli import main, parse_n_sv
-from sumo_acl.evaluation import EpisodeRecord, eval_seeds, summarize, wilson
-from sumo_acl.evaluation.episodes import check_eval_seeds
+from sumo_acl.evaluation import eval_seeds
 from sumo_acl.evaluation.output import read_episodes, read_settings, run_info
-from sumo_acl.evaluation.stats import savgol, t_interval
 from sumo_acl.ppo import save_policy
 from sumo_acl.ppo.policy import Actor, PolicyShape
-from sumo_acl.seeds import TRAIN_SEED_LIMIT, is_training_seed
+from sumo_acl.seeds import is_training_seed
 
 SLOWER, FASTER = 3, 4
 #: The scripted EV of the near-miss episode slows down when an SV is this close, m.
 NEAR_M = 15.0
-
-
-def rec(n_sv: int, outcome: str, time: float = 10.0, **kw: float) -> EpisodeRecord:
-    return EpisodeRecord(n_sv, "left", TRAIN_SEED_LIMIT, outcome, time, 1.0, **kw)
-
-
-def test_rates_and_wilson_against_hand_counts() -> None:
-    records = [rec(2, "success", 10.0)] * 7 + [rec(2, "collision")] * 2 + [rec(2, "timeout")]
-    records += [rec(0, "success", 12.0)] * 4
-    by_n = {s.n_sv: s for s in summarize(records)}
-    s2 = by_n[2]
-    assert s2.episodes == 10
-    assert [s2.rates[o].k for o in ("success", "collision", "offroad", "timeout")] == [7, 2, 0, 1]
-    assert s2.rates["success"].value == pytest.approx(0.7)
-    # Wilson 95% by hand: (p + z²/2n ± z sqrt(p(1-p)/n + z²/4n²)) / (1 + z²/n), z = 1.96.
-    assert (s2.rates["success"].low, s2.rates["success"].high) == pytest.approx(
-        (0.39677, 0.89220), abs=1e-4
-    )
-    assert (s2.rates["offroad"].low, s2.rates["offroad"].high) == pytest.approx(
-        (0.0, 0.27753), abs=1e-4
-    )
-    assert s2.mean_success_time == pytest.approx(10.0)
-    assert by_n[0].rates["success"].low == pytest.approx(0.51010, abs=1e-4)  # 4 of 4
-    assert wilson(0, 0).value == 0.0
-    with pytest.raises(ValueError, match="0 <= k <= n"):
-        wilson(3, 2)
-
-
-def test_safety_aggregates_count_conflicts_below_the_thresholds() -> None:
-    nan = math.nan
-    records = [
-        rec(1, "success", min_ttc=1.0, min_pet=0.5),
-        rec(1, "success", min_ttc=4.0, min_pet=3.0),
-        rec(1, "collision", min_ttc=0.0, min_pet=nan),
-        rec(1, "success"),
-    ]
-    (s,) = summarize(records, ssm=True)
-    assert s.ttc is not None and s.pet is not None
-    assert (s.ttc.measured, s.ttc.median, s.ttc.conflicts.k, s.ttc.conflicts.n) == (3, 1.0, 2, 4)
-    assert (s.pet.measured, s.pet.median, s.pet.conflicts.k) == (2, 1.75, 1)
-    assert summarize(records)[0].ttc is None
-
-
-def test_t_interval_and_savgol_by_hand() -> None:
-    s = t_interval([0.8, 0.9, 1.0])
-    assert s.mean == pytest.approx(0.9)
-    assert (s.low, s.high) == pytest.approx(
-        (0.9 - 4.303 * 0.1 / math.sqrt(3), 0.9 + 0.24844), abs=1e-4
-    )
-    assert t_interval([0.5]).low is None
-    x = np.arange(60.0)
-    cubic = 0.01 * x**3 - x**2 + 3
-    assert np.allclose(savgol(cubic, 11, 3), cubic)  # a cubic fits itself, ends included
-    noisy = np.random.default_rng(0).normal(size=500)
-    assert savgol(noisy, 51, 3).std() < 0.3 * noisy.std()
-
-
-@settings(max_examples=50, deadline=None)
-@given(seed=st.integers(0, 2**32 - 1), n_sv=st.integers(0, 6))
-def test_evaluation_seeds_never_training_seeds(seed: int, n_sv: int) -> None:
-    seeds = eval_seeds(seed, n_sv, 20)
-    assert not any(is_training_seed(int(s)) for s in seeds)
-    assert len(set(seeds.tolist())) == 20
-
-
-def test_a_training_seed_cannot_be_an_evaluation_seed() -> None:
-    with pytest.raises(ValueError, match="training range"):
-        check_eval_seeds([TRAIN_SEED_LIMIT + 3, 17])
-    check_eval_seeds([TRAIN_SEED_LIMIT, 2**32 - 1])
 
 
 def _scripted_episode(env: gym.Env, seed: int, n_sv: int) -> tuple[dict, list[np.ndarray]]:
@@ -195,6 +122,9 @@ def test_evaluate_writes_every_episode_the_summary_and_settings(tmp_path: Path, 
         (n, t) for n in (0, 5) for t in ("left", "straight", "right")
     ]
     assert [r.seed for r in records] == [*eval_seeds(4, 0, 3), *eval_seeds(4, 5, 3)]
+    # Each N_sv its own scenes, none of them a training scene.
+    assert not {r.seed for r in records[:3]} & {r.seed for r in records[3:]}
+    assert not any(is_training_seed(r.seed) for r in records)
     assert all(math.isnan(r.min_ttc) for r in records if r.n_sv == 0)
     summary = (out / "summary.csv").read_text().splitlines()
     assert summary[0].startswith("n_sv,episodes,success_k,success,success_low,success_high")

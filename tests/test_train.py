@@ -15,10 +15,12 @@ import pytest
 import torch
 
 from sumo_acl.cli import main
+from sumo_acl.curriculum import make_curriculum
 from sumo_acl.envs import ENV_IDS
 from sumo_acl.ppo import load_policy
 from sumo_acl.scenario import Scenario, load_scenario
-from sumo_acl.train import TrainConfig, Trainer
+from sumo_acl.seeds import TRAIN_SEED_LIMIT
+from sumo_acl.train import TrainConfig, Trainer, envpool
 from sumo_acl.train.records import COLUMNS, WALL_COLUMNS, read_metrics
 from sumo_acl.typedconfig import dumps
 
@@ -72,6 +74,74 @@ def test_same_seed_same_run_and_the_curriculum_in_the_loop(
         rtol=0,
         atol=0,
     )
+
+
+class RecordingPool(envpool.EnvPool):
+    """The real env pool, recording every reset's seed and every step's reward per env."""
+
+    def __init__(self, *args: object, **kw: object) -> None:
+        super().__init__(*args, **kw)  # type: ignore[arg-type]
+        self.seeds: list[int] = []
+        self.episodes: list[list[float]] = []
+        self._running: dict[int, list[float]] = {}
+
+    def reset(self, i: int, seed: int, options: dict, replay: list[int] | None = None):  # type: ignore[no-untyped-def, override]
+        self.seeds.append(seed)
+        self._running[i] = []
+        return super().reset(i, seed, options, replay)
+
+    def step(self, actions: np.ndarray) -> list:  # type: ignore[type-arg]
+        results = super().step(actions)
+        for i, r in enumerate(results):
+            self._running[i].append(r.reward)
+            if r.terminated or r.truncated:
+                self.episodes.append(self._running[i])
+        return results
+
+
+def test_training_seeds_and_the_returns_the_curriculum_learns_from(
+    scenario: Scenario, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Env seeds stay in the training range; the curriculum sees each undiscounted return."""
+    pools: list[RecordingPool] = []
+
+    def recording(*args: object, **kw: object) -> RecordingPool:
+        pools.append(RecordingPool(*args, **kw))
+        return pools[-1]
+
+    monkeypatch.setattr("sumo_acl.train.trainer.EnvPool", recording)
+    folder = tmp_path / "run"
+    rows = train(scenario, folder, episodes=40)
+    (pool,) = pools
+    # 40 episodes from [0, 2^32) would all fall below 2^31 with probability 2^-40.
+    assert len(pool.seeds) == 40 and all(0 <= s < TRAIN_SEED_LIMIT for s in pool.seeds)
+    assert len(set(pool.seeds)) == 40
+    # The return column is the sum of the episode's step rewards (not discounted, not the last).
+    returns = [float(r["return"]) for r in rows]
+    np.testing.assert_allclose(returns, [sum(e) for e in pool.episodes], atol=1e-6)
+    assert any(len(e) > 1 and sum(e) != e[-1] for e in pool.episodes)
+    # The bandit in the checkpoint equals a fresh bandit fed (n_sv, return) of each row.
+    state = torch.load(folder / "checkpoint.pt", weights_only=True)["curriculum"]
+    replay = make_curriculum("rd-acppo-exp", scenario.curriculum, seed=5)
+    for r in rows:
+        replay.update(int(r["n_sv"]), float(r["return"]))
+    expected = replay.state_dict()
+    for key in ("weights", "target_weights", "r_min", "r_max", "episodes"):
+        np.testing.assert_allclose(state[key], expected[key], rtol=1e-12)
+    assert (state["r_min"], state["r_max"]) == pytest.approx((min(returns), max(returns)))
+
+
+def test_resuming_a_finished_run_reports_its_success_rate(
+    scenario: Scenario, tmp_path: Path
+) -> None:
+    config = TrainConfig("random-cppo", episodes=30, seed=4)
+    done = Trainer(config, scenario, tmp_path / "run", progress=False).run()
+    rows = read_metrics(tmp_path / "run" / "metrics.csv")
+    rate = sum(r["outcome"] == "success" for r in rows) / len(rows)
+    assert done.success_rate_last == pytest.approx(rate) and 0 < rate < 1
+    again = Trainer(config, scenario, tmp_path / "run", resume=True, progress=False).run()
+    assert (again.episodes, again.steps) == (done.episodes, done.steps)
+    assert again.success_rate_last == pytest.approx(rate)
 
 
 def test_baseline_curricula_pick_their_arms(scenario: Scenario, tmp_path: Path) -> None:

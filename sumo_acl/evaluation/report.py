@@ -16,7 +16,7 @@ import os
 import platform
 import time
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
 
@@ -25,19 +25,27 @@ import numpy as np
 from sumo_acl.curriculum import N_ARMS
 from sumo_acl.envs.reward import OUTCOMES
 from sumo_acl.evaluation import figures
-from sumo_acl.evaluation.episodes import PET_CONFLICT_S, TTC_CONFLICT_S, EpisodeRecord
+from sumo_acl.evaluation.cells import (
+    EvalResult,
+    Group,
+    backend_order,
+    cell,
+    group,
+    method_order,
+    rate_of,
+)
+from sumo_acl.evaluation.episodes import PET_CONFLICT_S, TTC_CONFLICT_S
 from sumo_acl.evaluation.output import (
     EPISODES_FILE,
     RUN_METRICS_FILE,
     SETTINGS_FILE,
-    EvalSettings,
     atomic_write_text,
     read_episodes,
     read_settings,
     run_info,
 )
 from sumo_acl.evaluation.paper import PAPER_NAMES, paper_rates
-from sumo_acl.evaluation.stats import Rate, SeedInterval, t_interval, wilson
+from sumo_acl.evaluation.stats import SeedInterval, t_interval
 
 REPORT_FILE = "report.md"
 TABLES_FILE = "tables.csv"
@@ -45,28 +53,7 @@ POLICY_FILE = "policy.pt"
 #: The trajectory figure's episode: a left turn among this many SVs, as in the paper's Fig. 5.
 TRACE_N_SV = 4
 TRACE_TASK = "left"
-#: Backends in the order the report lists them; the first is the main one.
-BACKEND_ORDER = ("sumo", "highway")
 BACKEND_NAMES = {"sumo": "SUMO", "highway": "highway-env"}
-
-
-@dataclass(frozen=True)
-class EvalResult:
-    """One evaluation folder."""
-
-    folder: Path
-    settings: EvalSettings
-    records: list[EpisodeRecord]
-
-    @property
-    def method(self) -> str:
-        """The training method (or the policy's file name if unknown)."""
-        return self.settings.method or Path(self.settings.policy).name
-
-    @property
-    def train_backend(self) -> str:
-        """The backend the policy was trained on ("?" if unknown)."""
-        return self.settings.train_backend or "?"
 
 
 @dataclass(frozen=True)
@@ -130,77 +117,6 @@ def discover(paths: Iterable[Path]) -> tuple[list[EvalResult], list[RunResult]]:
             + ", ".join(str(p) for p in paths)
         )
     return list(evals.values()), list(runs.values())
-
-
-# -- statistics -------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class Cell:
-    """A rate over the seeds of one method at one N_sv."""
-
-    seeds: SeedInterval
-    """Mean of the per-seed rates, with a 95% t-interval."""
-    pooled: Rate
-    """All seeds' episodes together, with the Wilson 95% interval."""
-
-
-def _rate(records: Sequence[EpisodeRecord], outcome: str) -> Rate:
-    return wilson(sum(r.outcome == outcome for r in records), len(records))
-
-
-def cell(evals: Sequence[EvalResult], n_sv: int, outcome: str) -> Cell | None:
-    """The rate of ``outcome`` at ``n_sv`` over the evaluations (None if none tested it)."""
-    groups = [[r for r in e.records if r.n_sv == n_sv] for e in evals]
-    groups = [g for g in groups if g]
-    if not groups:
-        return None
-    pooled = [r for g in groups for r in g]
-    return Cell(t_interval([_rate(g, outcome).value for g in groups]), _rate(pooled, outcome))
-
-
-@dataclass
-class Group:
-    """The evaluations of one method trained on one backend and tested on another."""
-
-    train_backend: str
-    test_backend: str
-    method: str
-    evals: list[EvalResult] = field(default_factory=list)
-
-    @property
-    def n_sv(self) -> list[int]:
-        """The N_sv values tested."""
-        return sorted({r.n_sv for e in self.evals for r in e.records})
-
-
-def _method_order(methods: Iterable[str]) -> list[str]:
-    methods = set(methods)
-    return [m for m in PAPER_NAMES if m in methods] + sorted(methods - set(PAPER_NAMES))
-
-
-def _backend_order(backends: Iterable[str]) -> list[str]:
-    backends = set(backends)
-    return [b for b in BACKEND_ORDER if b in backends] + sorted(backends - set(BACKEND_ORDER))
-
-
-def group(evals: Sequence[EvalResult]) -> dict[tuple[str, str], list[Group]]:
-    """Evaluations by (trained on, tested on), then by method in the paper's order."""
-    by: dict[tuple[str, str, str], Group] = {}
-    for e in evals:
-        key = (e.train_backend, e.settings.backend, e.method)
-        by.setdefault(key, Group(*key)).evals.append(e)
-    out: dict[tuple[str, str], list[Group]] = {}
-    trains = _backend_order(k[0] for k in by)
-    tests = _backend_order(k[1] for k in by)
-    # Same-backend results first (the main one, then the other), then the crossed ones.
-    combos = sorted(
-        {k[:2] for k in by}, key=lambda c: (c[0] != c[1], trains.index(c[0]), tests.index(c[1]))
-    )
-    for combo in combos:
-        methods = _method_order(m for (tb, sb, m) in by if (tb, sb) == combo)
-        out[combo] = [by[(combo[0], combo[1], m)] for m in methods]
-    return out
 
 
 # -- tables -------------------------------------------------------------------------------------
@@ -329,10 +245,10 @@ def safety_table(groups: Sequence[Group]) -> str:
 
 def cross_backend_table(evals: Sequence[EvalResult]) -> str:
     """Success % over all tested N_sv, by method and training backend (rows), test (columns)."""
-    tests = _backend_order(e.settings.backend for e in evals)
-    trains = _backend_order(e.train_backend for e in evals)
+    tests = backend_order(e.settings.backend for e in evals)
+    trains = backend_order(e.train_backend for e in evals)
     rows = []
-    for method in _method_order(e.method for e in evals):
+    for method in method_order(e.method for e in evals):
         for train in trains:
             row = [f"{_name(method)}, trained on {BACKEND_NAMES.get(train, train)}"]
             found = False
@@ -345,7 +261,7 @@ def cross_backend_table(evals: Sequence[EvalResult]) -> str:
                     row.append("–")
                     continue
                 found = True
-                s = t_interval([_rate(e.records, "success").value for e in chosen])
+                s = t_interval([rate_of(e.records, "success").value for e in chosen])
                 n_sv = sorted({r.n_sv for e in chosen for r in e.records})
                 span = f"N_sv {n_sv[0]}-{n_sv[-1]}" if len(n_sv) > 1 else f"N_sv {n_sv[0]}"
                 episodes = min(len(e.records) // len(n_sv) for e in chosen)
@@ -525,7 +441,7 @@ def _figures(
     evals: Sequence[EvalResult], runs: Sequence[RunResult], out: Path, options: CompareOptions
 ) -> list[str]:
     md: list[str] = []
-    for backend in _backend_order(r.backend for r in runs):
+    for backend in backend_order(r.backend for r in runs):
         chosen = [r for r in runs if r.backend == backend]
         returns: dict[str, list[np.ndarray]] = {}
         for r in chosen:
@@ -606,16 +522,16 @@ def _timings(
     if options.timings is not None:
         md += [f"- {line.strip()}" for line in options.timings.read_text().splitlines()
                if line.strip()]  # fmt: skip
-    for backend in _backend_order(r.backend for r in runs):
+    for backend in backend_order(r.backend for r in runs):
         chosen = [r for r in runs if r.backend == backend]
         walls = [r.wall_s for r in chosen]
-        methods = ", ".join(_name(m) for m in _method_order(r.method for r in chosen))
+        methods = ", ".join(_name(m) for m in method_order(r.method for r in chosen))
         lengths = "/".join(str(n) for n in sorted({len(r.returns) for r in chosen}))
         md.append(f"- training on {BACKEND_NAMES.get(backend, backend)}: {len(walls)} "
                   f"run{'s' if len(walls) != 1 else ''} of {lengths} episodes ({methods}), "
                   f"{sum(walls) / 60:.1f} min in all, median {np.median(walls):.0f} s per run "
                   "(metrics.csv wall_s)")  # fmt: skip
-    for backend in _backend_order(e.settings.backend for e in evals):
+    for backend in backend_order(e.settings.backend for e in evals):
         tested = [e for e in evals if e.settings.backend == backend]
         walls = [e.settings.wall_s or 0.0 for e in tested]
         episodes = sum(len(e.records) for e in tested)

@@ -1,0 +1,110 @@
+"""Report cells against hand counts, on synthetic evaluation folders of two training seeds."""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+import pytest
+
+from sumo_acl.evaluation.cells import cell, group, rate_of
+from sumo_acl.evaluation.report import CompareOptions, build_report, discover
+
+#: (seed, n_sv): outcomes of its test episodes. Seed 1 ran fewer at N_sv = 3, so the pooled
+#: rate differs from the mean of the per-seed rates; seed 1 never tested N_sv = 0.
+EPISODES = {
+    (0, 3): ["success"] * 7 + ["collision"] * 2 + ["timeout"],
+    (1, 3): ["success"] * 2 + ["collision"] * 2 + ["offroad"],
+    (0, 0): ["success"] * 3,
+}
+T95_1DF = 12.706  # Student's t, 97.5% quantile, 1 degree of freedom
+Z = 1.959963984540054
+
+
+def write_eval(root: Path, seed: int) -> None:
+    folder = root / "sumo" / "fixed-ppo" / f"seed{seed}"
+    folder.mkdir(parents=True)
+    lines = ["n_sv,task,seed,outcome,time,return,min_ttc,min_pet"]
+    for (s, n_sv), outcomes in EPISODES.items():
+        if s == seed:
+            lines += [f"{n_sv},left,{2**31 + i},{o},12.0,1.0,," for i, o in enumerate(outcomes)]
+    (folder / "episodes.csv").write_text("\n".join(lines) + "\n")
+    (folder / "eval.toml").write_text(
+        f'policy = "p.pt"\nbackend = "sumo"\nepisodes = 10\nn_sv = [0, 3]\nseed = 0\n'
+        f'ssm = false\nscenario = "s.toml"\nmethod = "fixed-ppo"\ntrain_seed = {seed}\n'
+        'train_backend = "sumo"\n'
+    )
+
+
+@pytest.fixture
+def evals(tmp_path: Path) -> Path:
+    for seed in (0, 1):
+        write_eval(tmp_path / "evals", seed)
+    return tmp_path / "evals"
+
+
+def wilson_by_hand(k: int, n: int) -> tuple[float, float]:
+    p = k / n
+    centre = (p + Z**2 / (2 * n)) / (1 + Z**2 / n)
+    half = Z * math.sqrt(p * (1 - p) / n + Z**2 / (4 * n * n)) / (1 + Z**2 / n)
+    return centre - half, centre + half
+
+
+@pytest.mark.parametrize(
+    ("outcome", "per_seed", "pooled_k"),
+    [
+        ("success", (7 / 10, 2 / 5), 9),
+        ("collision", (2 / 10, 2 / 5), 4),
+        ("timeout", (1 / 10, 0 / 5), 1),
+        ("offroad", (0 / 10, 1 / 5), 1),
+    ],
+)
+def test_cell_is_the_mean_of_per_seed_rates_with_a_t_interval(
+    evals: Path, outcome: str, per_seed: tuple[float, float], pooled_k: int
+) -> None:
+    results, _ = discover([evals])
+    ((combo, (g,)),) = group(results).items()
+    assert combo == ("sumo", "sumo") and g.method == "fixed-ppo" and len(g.evals) == 2
+    c = cell(g.evals, 3, outcome)
+    assert c is not None
+    a, b = per_seed
+    mean = (a + b) / 2
+    half = T95_1DF * abs(a - b) / 2  # t * sd / sqrt(2), sd = |a - b| / sqrt(2)
+    assert c.seeds.n == 2
+    assert c.seeds.mean == pytest.approx(mean)
+    assert (c.seeds.low, c.seeds.high) == pytest.approx((mean - half, mean + half), abs=1e-3)
+    assert (c.pooled.k, c.pooled.n) == (pooled_k, 15)
+    assert c.pooled.value == pytest.approx(pooled_k / 15)
+    assert (c.pooled.low, c.pooled.high) == pytest.approx(wilson_by_hand(pooled_k, 15))
+
+
+def test_a_cell_tested_by_one_seed_has_no_interval_and_an_untested_one_is_none(
+    evals: Path,
+) -> None:
+    results, _ = discover([evals])
+    (g,) = next(iter(group(results).values()))
+    zero = cell(g.evals, 0, "success")
+    assert zero is not None
+    assert (zero.seeds.n, zero.seeds.mean, zero.seeds.low, zero.seeds.high) == (1, 1.0, None, None)
+    assert cell(g.evals, 5, "success") is None
+    assert rate_of([], "success").n == 0
+
+
+def test_tables_csv_and_the_success_table_carry_the_hand_values(
+    evals: Path, tmp_path: Path
+) -> None:
+    out = tmp_path / "report"
+    build_report([evals], out, CompareOptions(trace=False))
+    with open(out / "tables.csv", newline="") as f:
+        rows = {(r["n_sv"], r["outcome"]): r for r in csv.DictReader(f)}
+    r = rows[("3", "collision")]
+    assert (r["seeds"], r["pooled_k"], r["pooled_n"]) == ("2", "4", "15")
+    assert float(r["mean"]) == pytest.approx(0.3)
+    assert float(r["t_high"]) == pytest.approx(0.3 + T95_1DF * 0.1, abs=1e-3)
+    assert float(r["pooled"]) == pytest.approx(4 / 15, abs=1e-6)
+    assert float(r["paper_highway_env"]) == pytest.approx(0.245)  # Fixed PPO, N_sv = 3
+    text = (out / "report.md").read_text()
+    row = next(ln for ln in text.splitlines() if ln.startswith("| Fixed PPO (2 seeds)"))
+    # Success at N_sv = 0 (one seed: no interval), then at 3 (clamped to [0, 100]).
+    assert row.split("|")[2:4] == [" 100.0 ", " 55.0 [0.0, 100.0] "]
