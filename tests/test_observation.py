@@ -1,0 +1,62 @@
+"""The 7 x 6 observation from vehicle states, against hand-computed rows."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from sumo_acl.envs.observation import COLUMNS, N_COLS, N_ROWS, build_observation, kinematic_rows
+from sumo_acl.scenario.schema import ObservationSettings
+
+SCALES = ObservationSettings(position_scale=100.0, velocity_scale=20.0)
+
+
+def test_layout_constants() -> None:
+    assert (N_ROWS, N_COLS) == (7, 6)
+    assert COLUMNS == ("x", "y", "vx", "vy", "sin_psi", "cos_psi")
+
+
+def test_kinematic_rows_by_hand() -> None:
+    states = np.array([[3.0, -4.0, 10.0, math.pi / 2], [1.0, 2.0, 5.0, math.pi / 6]])
+    rows = kinematic_rows(states)
+    np.testing.assert_allclose(rows[0], [3.0, -4.0, 0.0, 10.0, 1.0, 0.0], atol=1e-12)
+    c, s = math.cos(math.pi / 6), math.sin(math.pi / 6)
+    np.testing.assert_allclose(rows[1], [1.0, 2.0, 5 * c, 5 * s, s, c], atol=1e-12)
+
+
+def test_ev_first_then_svs_nearest_first_scaled_and_zero_rows_after() -> None:
+    ego = np.array([0.0, -30.0, 9.0, math.pi / 2])  # on the south arm heading north
+    svs = np.array(
+        [
+            [40.0, 1.75, 10.0, math.pi],  # about 51 m away: last
+            [0.0, -20.0, 4.0, -math.pi / 2],  # 10 m ahead, oncoming
+            [-6.0, -22.0, 0.0, 0.0],  # 10 m too: ties keep the given order
+        ]
+    )
+    obs = build_observation(ego, svs, SCALES)
+    assert obs.shape == (7, 6) and obs.dtype == np.float32
+    np.testing.assert_allclose(obs[0], [0.0, -0.3, 0.0, 9 / 20, 1.0, 0.0], atol=1e-7)
+    np.testing.assert_allclose(obs[1], [0.0, -0.2, 0.0, -4 / 20, -1.0, 0.0], atol=1e-7)
+    np.testing.assert_allclose(obs[2], [-0.06, -0.22, 0.0, 0.0, 0.0, 1.0], atol=1e-7)
+    np.testing.assert_allclose(obs[3], [0.4, 0.0175, -0.5, 0.0, 0.0, -1.0], atol=1e-7)
+    assert not obs[4:].any()
+    # A real vehicle's row is never a zero row: sin^2 + cos^2 = 1.
+    assert np.allclose(obs[:4, 4] ** 2 + obs[:4, 5] ** 2, 1.0)
+
+
+def test_other_scales_divide_positions_and_velocities() -> None:
+    ego = np.array([10.0, 20.0, 5.0, 0.0])
+    obs = build_observation(ego, np.zeros((0, 4)), ObservationSettings(50.0, 10.0))
+    np.testing.assert_allclose(obs[0], [0.2, 0.4, 0.5, 0.0, 0.0, 1.0], atol=1e-7)
+    assert not obs[1:].any()
+
+
+def test_six_svs_fill_the_matrix_and_seven_are_refused() -> None:
+    ego = np.zeros(4)
+    svs = np.array([[float(d), 0.0, 1.0, 0.0] for d in (6, 1, 5, 2, 4, 3)])
+    obs = build_observation(ego, svs, SCALES)
+    np.testing.assert_allclose(obs[1:, 0] * 100, [1, 2, 3, 4, 5, 6], atol=1e-5)
+    with pytest.raises(ValueError, match="7 SVs given; the observation holds at most 6"):
+        build_observation(ego, np.ones((7, 4)), SCALES)
