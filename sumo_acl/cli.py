@@ -162,32 +162,41 @@ def _evaluate(args: argparse.Namespace) -> int:
 
     from tqdm import tqdm
 
+    from sumo_acl.drivers import make_driver
     from sumo_acl.envs import ENV_IDS
     from sumo_acl.envs.intersection import ACTIONS
     from sumo_acl.envs.observation import N_COLS, N_ROWS
     from sumo_acl.evaluation import evaluate, format_table, output
+    from sumo_acl.evaluation.episodes import Policy
     from sumo_acl.ppo import load_policy
     from sumo_acl.ppo.policy import PolicyShape
     from sumo_acl.scenario import load_scenario
 
     n_sv = parse_n_sv(args.n_sv)
     scenario = load_scenario(args.scenario)
-    actor = load_policy(args.policy, expect=PolicyShape((N_ROWS, N_COLS), len(ACTIONS), 0, ""))
+    if args.driver is not None:
+        policy: Policy = make_driver(args.driver, scenario)
+        info = output.RunInfo(None, None, None)
+        what, source = f"the {args.driver} driver", f"driver:{args.driver}"
+    else:
+        shape = PolicyShape((N_ROWS, N_COLS), len(ACTIONS), 0, "")
+        policy = load_policy(args.policy, expect=shape)
+        info = output.run_info(args.policy.resolve().parent)
+        what, source = str(args.policy), str(args.policy.resolve())
     ssm = args.backend == "sumo" and not args.no_ssm
-    info = output.run_info(args.policy.resolve().parent)
-    print(f"evaluating {args.policy} on {args.backend}: N_sv {','.join(map(str, n_sv))}, "
+    print(f"evaluating {what} on {args.backend}: N_sv {','.join(map(str, n_sv))}, "
           f"{args.episodes} episodes each, seed {args.seed}"
           f"{', with SUMO safety measures' if ssm else ''} -> {args.out}")  # fmt: skip
     start = time.perf_counter()
     with tqdm(total=len(n_sv) * args.episodes, unit="ep", disable=args.no_progress,
               dynamic_ncols=True, file=sys.stderr) as bar:  # fmt: skip
         records = evaluate(
-            actor, ENV_IDS[args.backend], scenario, n_sv, args.episodes, args.seed,
+            policy, ENV_IDS[args.backend], scenario, n_sv, args.episodes, args.seed,
             on_episode=lambda _: bar.update(1), ssm=ssm,
         )  # fmt: skip
     wall = time.perf_counter() - start
     settings = output.EvalSettings(
-        policy=str(args.policy.resolve()), backend=args.backend, episodes=args.episodes,
+        policy=source, backend=args.backend, episodes=args.episodes, driver=args.driver,
         n_sv=n_sv, seed=args.seed, ssm=ssm,
         scenario=str(args.scenario.resolve()) if args.scenario else "scenarios/paper.toml",
         method=info.method, train_seed=info.seed, train_backend=info.backend, wall_s=wall,
@@ -265,6 +274,7 @@ def build_parser() -> argparse.ArgumentParser:
     demo.set_defaults(func=_demo)
 
     from sumo_acl.curriculum import METHODS
+    from sumo_acl.drivers import DRIVERS
     from sumo_acl.envs import ENV_IDS
 
     train = sub.add_parser("train", help="train a policy with one of the five methods")
@@ -286,7 +296,10 @@ def build_parser() -> argparse.ArgumentParser:
     train.set_defaults(func=_train)
 
     ev = sub.add_parser("evaluate", help="test a policy: outcome rates per N_sv, every episode")
-    ev.add_argument("--policy", type=Path, required=True, help="policy file (policy.pt)")
+    who = ev.add_mutually_exclusive_group(required=True)
+    who.add_argument("--policy", type=Path, help="policy file (policy.pt)")
+    who.add_argument("--driver", choices=DRIVERS,
+                     help="a reference driver instead of a policy (sumo_acl.drivers)")  # fmt: skip
     ev.add_argument("--backend", choices=sorted(ENV_IDS), default="sumo", help="simulator")
     ev.add_argument("--episodes", type=_positive, default=200, help="test episodes per N_sv")
     ev.add_argument("--n-sv", default="0-6", help="N_sv values: a range 0-6 or a list 0,3,6")

@@ -1,4 +1,4 @@
-"""Run a trained actor on test episodes and tabulate their outcomes per N_sv."""
+"""Run a policy (a trained actor or any obs -> action callable) on test episodes; tabulate them."""
 
 from __future__ import annotations
 
@@ -77,8 +77,21 @@ def make_eval_env(
     return gym.make(env_id, **kwargs).unwrapped
 
 
+#: What :func:`evaluate` runs: a trained actor (greedy), or any callable obs -> action.
+Policy = Actor | Callable[[np.ndarray], int]
+
+
+def as_callable(policy: Policy) -> Callable[[np.ndarray], int]:
+    """An obs -> action function: an actor's greedy action, or the callable itself."""
+    if isinstance(policy, Actor):
+        return lambda obs: int(policy.greedy(obs[None])[0])
+    if not callable(policy):
+        raise TypeError(f"policy: an Actor or a callable obs -> action, not {type(policy)}")
+    return policy
+
+
 def evaluate(
-    actor: Actor,
+    policy: Policy,
     env_id: str,
     scenario: Scenario,
     n_sv_values: Sequence[int],
@@ -87,10 +100,13 @@ def evaluate(
     on_episode: Callable[[EpisodeRecord], None] | None = None,
     ssm: bool = False,
 ) -> list[EpisodeRecord]:
-    """``episodes`` greedy-policy episodes at each N_sv; tasks left, straight, right in turn.
+    """``episodes`` test episodes at each N_sv; tasks left, straight, right in turn.
 
-    With ``ssm`` (SUMO only) each record carries the EV's minimum TTC and PET.
+    ``policy`` is a trained actor (its greedy action) or any callable obs -> action (a
+    reference driver of :mod:`sumo_acl.drivers`, a policy of another library). With ``ssm``
+    (SUMO only) each record carries the EV's minimum TTC and PET.
     """
+    act = as_callable(policy)
     env = make_eval_env(env_id, scenario, ssm=ssm)
     records: list[EpisodeRecord] = []
     try:
@@ -100,7 +116,7 @@ def evaluate(
                 obs, _ = env.reset(seed=int(env_seed), options={"n_sv": n_sv, "task": task})
                 total = 0.0
                 while True:
-                    action = int(actor.greedy(obs[None])[0])
+                    action = int(act(obs))
                     obs, reward, terminated, truncated, info = env.step(action)
                     total += float(reward)
                     if terminated or truncated:

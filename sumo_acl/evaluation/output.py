@@ -58,6 +58,8 @@ class EvalSettings:
     train_backend: str | None = None
     wall_s: float | None = None
     """Wall-clock time of the evaluation, s."""
+    driver: str | None = None
+    """The reference driver tested instead of a policy (see ``sumo_acl.drivers``), if any."""
 
 
 def _csv_text(header: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:

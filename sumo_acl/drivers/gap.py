@@ -1,0 +1,110 @@
+"""A rule-based gap-acceptance driver that reads only the 7 x 6 observation.
+
+The EV waits before the junction until no SV will be in the junction box while the EV crosses
+it, then goes. Each SV's occupancy of the box is predicted from its row alone (straight-line
+motion at its current speed, or from standstill at an assumed acceleration); the EV's own
+crossing window from its distance to the box and the speed ladder. Static map knowledge (where
+the stop lines are) comes from the network when the driver is made, never from the simulator.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from sumo_acl.envs.observation import N_COLS, N_ROWS
+
+LANE_LEFT, KEEP, LANE_RIGHT, SLOWER, FASTER = range(5)
+
+
+@dataclass(frozen=True)
+class GapSettings:
+    """Every threshold of the gap-acceptance rule, with its unit."""
+
+    box_half: float = 7.0
+    """Distance from the junction centre to the stop lines, m (the box is a square)."""
+    position_scale: float = 100.0
+    """The observation's position scale, m (``observation.position_scale``)."""
+    velocity_scale: float = 20.0
+    """The observation's velocity scale, m/s (``observation.velocity_scale``)."""
+    vehicle_length: float = 5.0
+    """Length of every vehicle, m."""
+    vehicle_width: float = 2.0
+    """Width of every vehicle, m."""
+    ev_accel: float = 3.0
+    """The EV's acceleration when it goes, m/s^2."""
+    ev_cross_speed: float = 6.0
+    """Slowest speed the EV is assumed to cross the box at, m/s (turns are slow)."""
+    ev_path_factor: float = 1.6
+    """EV's path through the box over the box's side: a left turn is longer than straight."""
+    sv_accel: float = 2.6
+    """Acceleration assumed for an SV that is stopped or slow now, m/s^2."""
+    sv_min_speed: float = 1.0
+    """Below this an SV counts as stopped and may start at ``sv_accel``, m/s."""
+    sv_cross_speed: float = 4.0
+    """Slowest speed an SV is assumed to cross the box at, m/s."""
+    margin: float = 1.5
+    """Time gap kept before and after each SV's occupancy of the box, s."""
+    commit_distance: float = 3.0
+    """Closer than this to the box (m), the EV goes on rather than stop inside it."""
+
+
+@dataclass(frozen=True)
+class GapAcceptanceDriver:
+    """Accelerates through a free gap, slows down (and waits) otherwise."""
+
+    settings: GapSettings = GapSettings()
+
+    def __call__(self, obs: np.ndarray) -> int:
+        """The action for one (7, 6) observation."""
+        s = self.settings
+        rows = np.asarray(obs, dtype=np.float64).reshape(N_ROWS, N_COLS)
+        ego = rows[0]
+        pos = ego[:2] * s.position_scale
+        vel = ego[2:4] * s.velocity_scale
+        speed = float(np.hypot(*vel))
+        to_box = self._distance_to_box(pos)
+        leaving = float(pos @ vel) > 0.0
+        if to_box <= s.commit_distance or leaving:
+            return FASTER  # in or past the junction, or too close to stop: clear it quickly
+        enter = _time_to_cover(to_box, speed, s.ev_accel)
+        crossing = 2 * s.box_half * s.ev_path_factor + s.vehicle_length
+        leave = enter + crossing / max(s.ev_cross_speed, speed)
+        for row in rows[1:]:
+            if not row.any():
+                continue  # an absent vehicle's zero row
+            window = self._sv_window(row)
+            if window is not None and window[0] < leave + s.margin and window[1] > enter - s.margin:
+                return SLOWER
+        return FASTER
+
+    def _distance_to_box(self, pos: np.ndarray) -> float:
+        """Gap between a vehicle's front and the box, on a straight arm (negative inside)."""
+        s = self.settings
+        return float(np.max(np.abs(pos))) - s.box_half - s.vehicle_length / 2
+
+    def _sv_window(self, row: np.ndarray) -> tuple[float, float] | None:
+        """When the SV is in the box (start, end) in s from now, or None if it never is."""
+        s = self.settings
+        pos = row[:2] * s.position_scale
+        vel = row[2:4] * s.velocity_scale
+        speed = float(np.hypot(*vel))
+        half = s.box_half + s.vehicle_length / 2 + s.vehicle_width / 2
+        inside = bool(np.all(np.abs(pos) <= half))
+        heading = np.array([row[5], row[4]])  # cos psi, sin psi
+        if inside:
+            return (0.0, (2 * half) / max(speed, s.sv_cross_speed))
+        if float(pos @ heading) >= 0.0:
+            return None  # outside and facing away from the centre: leaving
+        distance = float(np.max(np.abs(pos))) - half
+        enter = _time_to_cover(distance, speed if speed >= s.sv_min_speed else 0.0, s.sv_accel)
+        return (enter, enter + 2 * half / max(speed, s.sv_cross_speed))
+
+
+def _time_to_cover(distance: float, speed: float, accel: float) -> float:
+    """Time to travel ``distance`` from ``speed`` at constant ``accel``, s (0 if none left)."""
+    if distance <= 0.0:
+        return 0.0
+    return (-speed + math.sqrt(speed * speed + 2 * accel * distance)) / accel
