@@ -108,3 +108,29 @@ def test_tables_csv_and_the_success_table_carry_the_hand_values(
     row = next(ln for ln in text.splitlines() if ln.startswith("| Fixed PPO (2 seeds)"))
     # Success at N_sv = 0 (one seed: no interval), then at 3 (clamped to [0, 100]).
     assert row.split("|")[2:4] == [" 100.0 ", " 55.0 [0.0, 100.0] "]
+
+
+def test_reference_drivers_follow_the_methods_in_every_table_of_their_test_backend(
+    evals: Path, tmp_path: Path
+) -> None:
+    folder = evals / "drivers" / "gap"
+    folder.mkdir(parents=True)
+    rows = [f"3,left,{2**31 + i},{o},20.0,1.0,," for i, o in enumerate(["success"] * 4)]
+    (folder / "episodes.csv").write_text(
+        "n_sv,task,seed,outcome,time,return,min_ttc,min_pet\n" + "\n".join(rows) + "\n"
+    )
+    (folder / "eval.toml").write_text(
+        'policy = "driver:gap"\nbackend = "sumo"\nepisodes = 4\nn_sv = [3]\nseed = 0\n'
+        'ssm = false\nscenario = "s.toml"\ndriver = "gap"\n'
+    )
+    results, _ = discover([evals])
+    groups = group(results)
+    assert list(groups) == [("sumo", "sumo")]
+    assert [g.method for g in groups[("sumo", "sumo")]] == ["fixed-ppo", "driver:gap"]
+    out = tmp_path / "report"
+    build_report([evals], out, CompareOptions(trace=False))
+    text = (out / "report.md").read_text()
+    lines = [ln for ln in text.splitlines() if ln.startswith("| *gap* driver (reference)")]
+    # Success, collision / time-out, pooled, time tables, and the cross-backend matrix.
+    assert len(lines) == 5
+    assert lines[0].split("|")[2:4] == [" – ", " 100.0 "]

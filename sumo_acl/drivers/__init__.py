@@ -44,6 +44,8 @@ def gap_settings(scenario: Scenario) -> GapSettings:
         vehicle_length=scenario.ego.length,
         vehicle_width=scenario.ego.width,
         ev_accel=scenario.ego.accel,
+        sv_accel=scenario.traffic.idm.accel,
+        sv_max_speed=spec.speed_limit,
     )
 
 

@@ -2,7 +2,7 @@
 
 The EV waits before the junction until no SV will be in the junction box while the EV crosses
 it, then goes. Each SV's occupancy of the box is predicted from its row alone (straight-line
-motion at its current speed, or from standstill at an assumed acceleration); the EV's own
+motion, speeding up at an assumed acceleration to the speed limit); the EV's own
 crossing window from its distance to the box and the speed ladder. Static map knowledge (where
 the stop lines are) comes from the network when the driver is made, never from the simulator.
 """
@@ -40,9 +40,9 @@ class GapSettings:
     ev_path_factor: float = 1.6
     """EV's path through the box over the box's side: a left turn is longer than straight."""
     sv_accel: float = 2.6
-    """Acceleration assumed for an SV that is stopped or slow now, m/s^2."""
-    sv_min_speed: float = 1.0
-    """Below this an SV counts as stopped and may start at ``sv_accel``, m/s."""
+    """Acceleration assumed for every SV (it may speed up before the junction), m/s^2."""
+    sv_max_speed: float = 13.89
+    """Speed an SV accelerates to at most: the speed limit, m/s."""
     sv_cross_speed: float = 4.0
     """Slowest speed an SV is assumed to cross the box at, m/s."""
     margin: float = 1.5
@@ -69,7 +69,7 @@ class GapAcceptanceDriver:
         leaving = float(pos @ vel) > 0.0
         if to_box <= s.commit_distance or leaving:
             return FASTER  # in or past the junction, or too close to stop: clear it quickly
-        enter = _time_to_cover(to_box, speed, s.ev_accel)
+        enter = _time_to_cover(to_box, speed, s.ev_accel, math.inf)
         crossing = 2 * s.box_half * s.ev_path_factor + s.vehicle_length
         leave = enter + crossing / max(s.ev_cross_speed, speed)
         for row in rows[1:]:
@@ -99,12 +99,16 @@ class GapAcceptanceDriver:
         if float(pos @ heading) >= 0.0:
             return None  # outside and facing away from the centre: leaving
         distance = float(np.max(np.abs(pos))) - half
-        enter = _time_to_cover(distance, speed if speed >= s.sv_min_speed else 0.0, s.sv_accel)
+        enter = _time_to_cover(distance, speed, s.sv_accel, max(speed, s.sv_max_speed))
         return (enter, enter + 2 * half / max(speed, s.sv_cross_speed))
 
 
-def _time_to_cover(distance: float, speed: float, accel: float) -> float:
-    """Time to travel ``distance`` from ``speed`` at constant ``accel``, s (0 if none left)."""
+def _time_to_cover(distance: float, speed: float, accel: float, top: float) -> float:
+    """Time to travel ``distance`` from ``speed`` speeding up at ``accel`` to ``top``, s."""
     if distance <= 0.0:
         return 0.0
+    ramp = max(top - speed, 0.0) / accel  # time to reach the top speed
+    ramp_distance = speed * ramp + 0.5 * accel * ramp * ramp
+    if distance >= ramp_distance:
+        return ramp + (distance - ramp_distance) / top
     return (-speed + math.sqrt(speed * speed + 2 * accel * distance)) / accel

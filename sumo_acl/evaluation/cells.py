@@ -18,6 +18,8 @@ from sumo_acl.evaluation.stats import Rate, SeedInterval, t_interval, wilson
 
 #: Backends in the order the report lists them; the first is the main one.
 BACKEND_ORDER = ("sumo", "highway")
+#: A reference driver's "method" in the tables.
+DRIVER_PREFIX = "driver:"
 
 
 @dataclass(frozen=True)
@@ -30,8 +32,15 @@ class EvalResult:
 
     @property
     def method(self) -> str:
-        """The training method (or the policy's file name if unknown)."""
+        """The training method, ``driver:NAME`` for a reference driver, or the policy's name."""
+        if self.settings.driver:
+            return DRIVER_PREFIX + self.settings.driver
         return self.settings.method or Path(self.settings.policy).name
+
+    @property
+    def is_reference(self) -> bool:
+        """Whether this evaluated a reference driver (no training, no training backend)."""
+        return bool(self.settings.driver)
 
     @property
     def train_backend(self) -> str:
@@ -92,19 +101,39 @@ def backend_order(backends: Iterable[str]) -> list[str]:
 
 
 def group(evals: Sequence[EvalResult]) -> dict[tuple[str, str], list[Group]]:
-    """Evaluations by (trained on, tested on), then by method in the paper's order."""
+    """Evaluations by (trained on, tested on), then by method in the paper's order.
+
+    Reference drivers, trained on nothing, follow the methods under every (trained on, tested
+    on) pair whose test backend they were run on.
+    """
     by: dict[tuple[str, str, str], Group] = {}
+    references: dict[tuple[str, str], Group] = {}
     for e in evals:
+        if e.is_reference:
+            key2 = (e.settings.backend, e.method)
+            references.setdefault(key2, Group("-", *key2)).evals.append(e)
+            continue
         key = (e.train_backend, e.settings.backend, e.method)
         by.setdefault(key, Group(*key)).evals.append(e)
-    out: dict[tuple[str, str], list[Group]] = {}
-    trains = backend_order(k[0] for k in by)
-    tests = backend_order(k[1] for k in by)
+    pairs = {k[:2] for k in by}
+    # A backend only reference drivers were tested on gets a table of its own.
+    pairs |= {(test, test) for test, _ in references if all(sb != test for _, sb in pairs)}
+    trains = backend_order(k[0] for k in pairs)
+    tests = backend_order(k[1] for k in pairs)
     # Same-backend results first (the main one, then the other), then the crossed ones.
-    combos = sorted(
-        {k[:2] for k in by}, key=lambda c: (c[0] != c[1], trains.index(c[0]), tests.index(c[1]))
-    )
+    combos = sorted(pairs, key=lambda c: (c[0] != c[1], trains.index(c[0]), tests.index(c[1])))
+    drivers = sorted(references, key=lambda k: driver_rank(k[1]))
+    out: dict[tuple[str, str], list[Group]] = {}
     for combo in combos:
         methods = method_order(m for (tb, sb, m) in by if (tb, sb) == combo)
         out[combo] = [by[(combo[0], combo[1], m)] for m in methods]
+        out[combo] += [references[k] for k in drivers if k[0] == combo[1]]
     return out
+
+
+def driver_rank(method: str) -> tuple[int, str]:
+    """Reference drivers in the order of ``sumo_acl.drivers.DRIVERS``, unknown ones after."""
+    from sumo_acl.drivers import DRIVERS
+
+    name = method.removeprefix(DRIVER_PREFIX)
+    return (DRIVERS.index(name) if name in DRIVERS else len(DRIVERS), name)

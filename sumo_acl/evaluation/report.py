@@ -26,10 +26,12 @@ from sumo_acl.curriculum import N_ARMS
 from sumo_acl.envs.reward import OUTCOMES
 from sumo_acl.evaluation import figures
 from sumo_acl.evaluation.cells import (
+    DRIVER_PREFIX,
     EvalResult,
     Group,
     backend_order,
     cell,
+    driver_rank,
     group,
     method_order,
     rate_of,
@@ -133,6 +135,8 @@ def _interval(s: SeedInterval) -> str:
 
 
 def _name(method: str) -> str:
+    if method.startswith(DRIVER_PREFIX):
+        return f"*{method.removeprefix(DRIVER_PREFIX)}* driver (reference)"
     return PAPER_NAMES.get(method, method)
 
 
@@ -144,6 +148,8 @@ def _markdown(header: Sequence[str], rows: Sequence[Sequence[str]], right_from: 
 
 
 def _seeds_label(g: Group) -> str:
+    if g.method.startswith(DRIVER_PREFIX):
+        return "no training"
     n = len(g.evals)
     return f"{n} seed{'s' if n != 1 else ''}"
 
@@ -248,9 +254,13 @@ def cross_backend_table(evals: Sequence[EvalResult]) -> str:
     tests = backend_order(e.settings.backend for e in evals)
     trains = backend_order(e.train_backend for e in evals)
     rows = []
-    for method in method_order(e.method for e in evals):
-        for train in trains:
-            row = [f"{_name(method)}, trained on {BACKEND_NAMES.get(train, train)}"]
+    methods = method_order(e.method for e in evals if not e.is_reference)
+    methods += sorted({e.method for e in evals if e.is_reference}, key=driver_rank)
+    for method in methods:
+        reference = method.startswith(DRIVER_PREFIX)
+        for train in ["?"] if reference else trains:
+            trained = "" if reference else f", trained on {BACKEND_NAMES.get(train, train)}"
+            row = [f"{_name(method)}{trained}"]
             found = False
             for test in tests:
                 chosen = [

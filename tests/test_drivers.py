@@ -1,0 +1,89 @@
+"""Reference drivers: the gap rule on hand-built observations, and evaluation of a driver."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sumo_acl.cli import main
+from sumo_acl.drivers import DRIVERS, ConstantDriver, GapAcceptanceDriver, GapSettings, make_driver
+from sumo_acl.drivers.gap import FASTER, SLOWER
+from sumo_acl.evaluation import eval_seeds
+from sumo_acl.evaluation.output import read_episodes, read_settings
+from sumo_acl.scenario import load_scenario
+
+S = GapSettings(box_half=11.0)
+NORTH, WEST, EAST, SOUTH = math.pi / 2, math.pi, 0.0, -math.pi / 2
+
+
+def obs(*vehicles: tuple[float, float, float, float]) -> np.ndarray:
+    """(x, y, speed, psi) in metres, m/s and radians -> the scaled 7 x 6 observation."""
+    out = np.zeros((7, 6), dtype=np.float32)
+    for i, (x, y, v, psi) in enumerate(vehicles):
+        vx, vy = v * math.cos(psi) / 20, v * math.sin(psi) / 20
+        out[i] = [x / 100, y / 100, vx, vy, math.sin(psi), math.cos(psi)]
+    return out
+
+
+EV_WAITING = (1.75, -20.0, 4.5, NORTH)  # front 6.5 m before the box
+
+
+def test_goes_on_an_empty_junction_and_when_inside_or_leaving() -> None:
+    gap = GapAcceptanceDriver(S)
+    assert gap(obs(EV_WAITING)) == FASTER
+    fast_sv = (30.0, 1.75, 13.0, WEST)  # would block, but the EV is already in the box
+    assert gap(obs((1.75, -9.0, 6.0, NORTH), fast_sv)) == FASTER
+    assert gap(obs((1.75, 30.0, 9.0, NORTH), fast_sv)) == FASTER  # out on the north arm
+
+
+def test_waits_for_an_sv_that_reaches_the_box_while_the_ev_crosses() -> None:
+    gap = GapAcceptanceDriver(S)
+    # An SV on the major road 25 m from the box at 12 m/s is in it in about 1.6-3.7 s.
+    assert gap(obs(EV_WAITING, (36.0 + 2.5, 1.75, 12.0, WEST))) == SLOWER
+    # SVs leaving the junction do not count, whatever their speed.
+    assert gap(obs(EV_WAITING, (-20.0, 1.75, 12.0, WEST), (1.75, 40.0, 12.0, NORTH))) == FASTER
+    # An SV inside the box blocks it.
+    assert gap(obs(EV_WAITING, (2.0, -1.75, 3.0, EAST))) == SLOWER
+    # A stopped SV at the stop line may start at any moment.
+    assert gap(obs(EV_WAITING, (15.0, 1.75, 0.0, WEST))) == SLOWER
+    # With a short crossing (a fast EV, a tight margin) a far SV leaves a gap, a near one not.
+    brisk = GapAcceptanceDriver(GapSettings(box_half=11.0, ev_cross_speed=12.0, margin=0.5))
+    fast_ev = (1.75, -20.0, 12.0, NORTH)
+    assert brisk(obs(fast_ev, (95.0, 1.75, 8.0, WEST))) == FASTER
+    assert brisk(obs(fast_ev, (40.0, 1.75, 8.0, WEST))) == SLOWER
+
+
+def test_absent_rows_are_ignored_whatever_their_position() -> None:
+    gap = GapAcceptanceDriver(S)
+    o = obs(EV_WAITING)
+    assert not o[1:].any()
+    assert gap(o) == FASTER
+
+
+def test_blind_drivers_and_names() -> None:
+    scenario = load_scenario()
+    o = obs(EV_WAITING, (20.0, 1.75, 12.0, WEST))
+    assert make_driver("keep", scenario)(o) == 1 == ConstantDriver(1)(np.zeros((7, 6)))
+    assert make_driver("faster", scenario)(o) == 4
+    gap = make_driver("gap", scenario)
+    assert isinstance(gap, GapAcceptanceDriver)
+    # The stop lines of the default network lie 11 m from the centre (netconvert's corners).
+    assert gap.settings.box_half == pytest.approx(11.0, abs=0.5)
+    assert DRIVERS == ("keep", "faster", "gap")
+    with pytest.raises(ValueError, match="driver 'fast': allowed: keep, faster, gap"):
+        make_driver("fast", scenario)
+
+
+def test_evaluate_a_driver_on_the_same_scenes_as_a_policy(tmp_path: Path) -> None:
+    out = tmp_path / "gap"
+    argv = ["evaluate", "--driver", "gap", "--episodes", "3", "--n-sv", "0,4", "--seed", "7"]
+    assert main([*argv, "--out", str(out), "--no-progress", "--no-ssm"]) == 0
+    records = read_episodes(out / "episodes.csv")
+    assert [r.seed for r in records] == [*eval_seeds(7, 0, 3), *eval_seeds(7, 4, 3)]
+    assert [r.task for r in records[:3]] == ["left", "straight", "right"]
+    settings = read_settings(out / "eval.toml")
+    assert (settings.driver, settings.policy, settings.method) == ("gap", "driver:gap", None)
+    assert all(r.outcome == "success" for r in records)
