@@ -210,6 +210,33 @@ def _evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _reward_audit(args: argparse.Namespace) -> int:
+    from sumo_acl.drivers import DRIVERS, make_driver
+    from sumo_acl.evaluation.audit import audit_flags, format_audit, run_audit
+    from sumo_acl.scenario import load_scenario
+
+    n_sv = parse_n_sv(args.n_sv)
+    backends = _backends(args.backend)
+    scenario = load_scenario(args.scenario)
+    drivers = {name: make_driver(name, scenario) for name in DRIVERS}
+    print(f"reward audit of {args.scenario or 'scenarios/paper.toml'}: drivers "
+          f"{', '.join(DRIVERS)} on {', '.join(backends)}, {args.episodes} episodes per N_sv, "
+          f"gamma {scenario.ppo.gamma:g}")  # fmt: skip
+    rows = run_audit(scenario, drivers, backends, n_sv, args.episodes, args.seed)
+    print(format_audit(rows, audit_flags(rows)))
+    return 0
+
+
+def _backends(text: str) -> tuple[str, ...]:
+    from sumo_acl.envs import ENV_IDS
+
+    names = tuple(dict.fromkeys(b.strip() for b in text.split(",")))
+    bad = [b for b in names if b not in ENV_IDS]
+    if bad or not names:
+        raise UsageError(f"--backend {text!r}: give one or more of {', '.join(sorted(ENV_IDS))}")
+    return names
+
+
 def _compare(args: argparse.Namespace) -> int:
     import shlex
 
@@ -322,6 +349,14 @@ def build_parser() -> argparse.ArgumentParser:
     cmp.add_argument("--scenario", type=Path, help="scenario of the left-turn episode")
     cmp.add_argument("--timings", type=Path, help="wall-clock times to list (step: s lines)")
     cmp.set_defaults(func=_compare)
+
+    audit = sub.add_parser("reward-audit", help="does the reward put safety first?")
+    audit.add_argument("--scenario", type=Path, help="scenario TOML (default scenarios/paper.toml)")
+    audit.add_argument("--episodes", type=_positive, default=50, help="test episodes per N_sv")
+    audit.add_argument("--backend", default="sumo,highway", help="backends, comma-separated")
+    audit.add_argument("--n-sv", default="0-6", help="N_sv values: a range 0-6 or a list 0,3,6")
+    audit.add_argument("--seed", type=_seed, default=0, help="evaluation seed")
+    audit.set_defaults(func=_reward_audit)
 
     sweep = sub.add_parser("sweep", help="train and evaluate many runs as Ray tasks")
     sweep.add_argument("--config", type=Path, required=True, help="sweep file (TOML)")

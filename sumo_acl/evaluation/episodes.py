@@ -42,6 +42,8 @@ class EpisodeRecord:
     """The EV's minimum time-to-collision in the episode, s (SUMO's SSM device)."""
     min_pet: float = math.nan
     """The EV's minimum post-encroachment time in the episode, s (SUMO's SSM device)."""
+    discounted: float = math.nan
+    """sum_t gamma^t r_t from the start state, when :func:`evaluate` was given ``gamma``."""
 
 
 def check_eval_seeds(seeds: Iterable[int]) -> None:
@@ -99,12 +101,14 @@ def evaluate(
     seed: int,
     on_episode: Callable[[EpisodeRecord], None] | None = None,
     ssm: bool = False,
+    gamma: float | None = None,
 ) -> list[EpisodeRecord]:
     """``episodes`` test episodes at each N_sv; tasks left, straight, right in turn.
 
     ``policy`` is a trained actor (its greedy action) or any callable obs -> action (a
     reference driver of :mod:`sumo_acl.drivers`, a policy of another library). With ``ssm``
-    (SUMO only) each record carries the EV's minimum TTC and PET.
+    (SUMO only) each record carries the EV's minimum TTC and PET; with ``gamma`` its
+    discounted return from the start state.
     """
     act = as_callable(policy)
     env = make_eval_env(env_id, scenario, ssm=ssm)
@@ -114,17 +118,20 @@ def evaluate(
             for j, env_seed in enumerate(eval_seeds(seed, n_sv, episodes)):
                 task = TASKS[j % len(TASKS)]
                 obs, _ = env.reset(seed=int(env_seed), options={"n_sv": n_sv, "task": task})
-                total = 0.0
+                total, discounted, weight = 0.0, 0.0, 1.0
                 while True:
                     action = int(act(obs))
                     obs, reward, terminated, truncated, info = env.step(action)
                     total += float(reward)
+                    discounted += weight * float(reward)
+                    weight *= gamma if gamma is not None else 0.0
                     if terminated or truncated:
                         break
                 measures = info.get("ssm")
                 record = EpisodeRecord(
                     n_sv, task, int(env_seed), info["outcome"], info["time"], total,
                     *((measures.min_ttc, measures.min_pet) if measures else (math.nan, math.nan)),
+                    discounted if gamma is not None else math.nan,
                 )  # fmt: skip
                 records.append(record)
                 if on_episode is not None:

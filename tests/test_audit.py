@@ -1,0 +1,55 @@
+"""The reward audit: its flags on hand-made rows, and the command on SUMO."""
+
+from __future__ import annotations
+
+import pytest
+
+from sumo_acl.cli import main
+from sumo_acl.evaluation.audit import AuditRow, audit_flags, format_audit, safest_driver
+
+
+def row(driver: str, n_sv: int, collision: float, ret: float, disc: float) -> AuditRow:
+    rates = {"success": 1 - collision, "collision": collision, "offroad": 0.0, "timeout": 0.0}
+    return AuditRow("sumo", driver, n_sv, 10, rates, ret, disc, 12.0)
+
+
+def test_flags_a_riskier_driver_that_earns_more_and_a_falling_safe_return() -> None:
+    rows = [
+        row("gap", 0, 0.0, 10.0, 3.0), row("gap", 1, 0.0, 12.0, 2.0), row("gap", 2, 0.0, 11.0, 2.5),
+        row("faster", 0, 0.0, 10.0, 3.0), row("faster", 1, 0.2, 11.0, 4.0),
+        row("faster", 2, 0.3, 15.0, 1.0),
+    ]  # fmt: skip
+    assert safest_driver(rows) == "gap"
+    flags = audit_flags(rows)
+    got = sorted((f.n_sv, f.kind) for f in flags)
+    # N_sv 1: faster earns less but more discounted; N_sv 2: more, less discounted, and gap's
+    # return fell from 12 to 11.
+    assert got == [(1, "safety-discounted"), (2, "dense"), (2, "safety")]
+    text = format_audit(rows, flags)
+    assert "3 flags:" in text and "faster collides more (30.0% vs 0.0%)" in text
+    # Equal collision rates never flag, whatever the returns.
+    assert audit_flags([row("a", 0, 0.1, 1.0, 1.0), row("b", 0, 0.1, 9.0, 9.0)]) == []
+    fine = [row("gap", n, 0.0, 10.0 + n, 3.0) for n in range(3)]
+    assert audit_flags(fine) == [] and "0 flags: the reward ranks safety first" in format_audit(
+        fine, []
+    )
+
+
+def test_reward_audit_command_runs_every_driver(capsys: pytest.CaptureFixture[str]) -> None:
+    argv = ["reward-audit", "--backend", "sumo", "--episodes", "3", "--n-sv", "0,6"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    table = [
+        ln.split() for ln in out.splitlines() if ln.split()[:1] in (["keep"], ["faster"], ["gap"])
+    ]
+    assert [(t[0], t[1], t[2]) for t in table] == [
+        (d, n, "3") for d in ("keep", "faster", "gap") for n in ("0", "6")
+    ]
+    # Alone on the junction every driver succeeds; the discounted return is below the return.
+    for t in table[::2]:
+        assert float(t[3]) == 100.0 and float(t[7]) < float(t[6])
+
+
+def test_reward_audit_bad_backend(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["reward-audit", "--backend", "carla"]) == 2
+    assert "--backend 'carla': give one or more of highway, sumo" in capsys.readouterr().err
