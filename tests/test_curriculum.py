@@ -12,7 +12,9 @@ from sumo_acl.curriculum import (
     FixedCurriculum,
     ManualCurriculum,
     RandomCurriculum,
+    initial_weights,
     make_curriculum,
+    mixed_softmax,
 )
 from sumo_acl.scenario.schema import CurriculumSettings
 
@@ -134,3 +136,111 @@ def test_state_round_trip_continues_identically(method: str) -> None:
 def test_make_curriculum_unknown_method() -> None:
     with pytest.raises(ValueError, match="allowed: rd-acppo-exp"):
         make_curriculum("ppo++", CurriculumSettings(), 0)
+
+
+def test_make_curriculum_passes_every_setting_on() -> None:
+    settings = CurriculumSettings(
+        eta=0.3, n_mab=7, alpha=0.01, k0=0.5, k1=2.0, fixed_n_sv=3,
+        manual_schedule=((0, 1), (4, 5)),
+    )  # fmt: skip
+    for method, init in (("rd-acppo-exp", "exp"), ("rd-acppo-equal", "equal")):
+        b = make_curriculum(method, settings, 0)
+        assert isinstance(b, BanditCurriculum)
+        assert (b.eta, b.n_mab, b.alpha, b.k0, b.k1) == (0.3, 7, 0.01, 0.5, 2.0)
+        np.testing.assert_array_equal(b.weights, initial_weights(init))  # type: ignore[arg-type]
+    fixed = make_curriculum("fixed-ppo", settings, 0)
+    assert isinstance(fixed, FixedCurriculum) and fixed.sample() == 3
+    manual = make_curriculum("manual-cppo", settings, 0)
+    assert isinstance(manual, ManualCurriculum) and manual.schedule == ((0, 1), (4, 5))
+    assert isinstance(make_curriculum("random-cppo", settings, 0), RandomCurriculum)
+
+
+def test_bandit_defaults_are_the_scenario_defaults() -> None:
+    b, s = BanditCurriculum(0), CurriculumSettings()
+    assert (b.eta, b.n_mab, b.alpha, b.k0, b.k1) == (s.eta, s.n_mab, s.alpha, s.k0, s.k1)
+    np.testing.assert_array_equal(b.weights, initial_weights("exp"))
+    assert b.last_rescaled == 0.0  # nothing rescaled before the first episode
+
+
+def test_mixed_softmax_survives_large_weights() -> None:
+    w = np.zeros(7)
+    w[2] = 1000.0  # exp(1000) overflows: the shift by the maximum keeps it finite
+    p = mixed_softmax(w, 0.2)
+    expected = np.full(7, 0.2 / 7)
+    expected[2] += 0.8
+    np.testing.assert_allclose(p, expected, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("make", "message"),
+    [
+        (lambda: BanditCurriculum(0, eta=1.01), "eta = 1.01: must be in \\[0, 1\\]"),
+        (lambda: BanditCurriculum(0, eta=-0.1), "eta = -0.1: must be in \\[0, 1\\]"),
+        (lambda: BanditCurriculum(0, n_mab=0), "n_mab = 0: must be >= 1"),
+        (lambda: initial_weights("flat"), "initial weights 'flat': allowed: 'exp', 'equal'"),
+        (lambda: FixedCurriculum(0, 7), "n_sv = 7: must be in 0..6"),
+        (lambda: FixedCurriculum(0, -1), "n_sv = -1: must be in 0..6"),
+        (lambda: ManualCurriculum(0, ((0, 7),)), "N_sv must be in 0..6"),
+        (lambda: ManualCurriculum(0, ((0, 1), (0, 2))), "must start at 0 and increase"),
+        (lambda: RandomCurriculum(None), "^seed: a curriculum needs an explicit integer seed$"),
+        (lambda: RandomCurriculum(0).update(-1, 0.0), "^arm -1: must be in 0..6$"),
+    ],
+)
+def test_bad_settings_are_one_clear_error(make, message: str) -> None:  # type: ignore[no-untyped-def]
+    with pytest.raises(ValueError, match=message):
+        make()
+
+
+def test_edges_of_the_allowed_settings_are_accepted() -> None:
+    assert BanditCurriculum(0, eta=0.0).probabilities()[0] > BanditCurriculum(0).probabilities()[0]
+    np.testing.assert_allclose(BanditCurriculum(0, eta=1.0).probabilities(), 1 / 7)
+    assert BanditCurriculum(0, n_mab=1).n_mab == 1
+    assert FixedCurriculum(0, 0).sample() == 0 and FixedCurriculum(0, 6).sample() == 6
+    assert ManualCurriculum(0, ((0, 6),)).sample() == 6
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_probabilities_are_a_distribution_and_sampling_is_seeded(method: str) -> None:
+    settings = CurriculumSettings(n_mab=5)
+    a, b = make_curriculum(method, settings, 3), make_curriculum(method, settings, 3)
+    for i in range(30):
+        p = a.probabilities()
+        assert p.shape == (7,) and p.min() >= 0.0 and p.sum() == pytest.approx(1.0)
+        arm = a.sample()
+        assert arm == b.sample()
+        a.update(arm, float(i % 4))
+        b.update(arm, float(i % 4))
+    if method == "random-cppo":
+        draws = [make_curriculum(method, settings, s).sample() for s in range(20)]
+        assert len(set(draws)) > 1  # the seed reaches the generator
+
+
+class _Draw:
+    """Stands in for the generator: its one uniform draw is ``u``."""
+
+    def __init__(self, u: float) -> None:
+        self.u = u
+
+    def random(self) -> float:
+        return self.u
+
+
+class _Fixed(RandomCurriculum):
+    """A curriculum with a set distribution and a scripted uniform draw."""
+
+    def __init__(self, p: list[float], u: float) -> None:
+        super().__init__(0)
+        self.p = np.array(p)
+        self.rng = _Draw(u)  # type: ignore[assignment]
+
+    def probabilities(self) -> np.ndarray:
+        return self.p
+
+
+def test_inverse_cdf_sampling_at_the_ends_of_the_unit_interval() -> None:
+    one_hot = [0.0] * 6 + [1.0]
+    assert _Fixed(one_hot, 0.0).sample() == 6  # u = 0 never picks an arm of probability 0
+    # A cumulative sum a rounding error short of 1 still yields the last arm, not arm 7.
+    short = [0.1] * 6 + [0.4 - 1e-12]
+    assert _Fixed(short, 1.0 - 1e-13).sample() == 6
+    assert _Fixed([1 / 7] * 7, 0.5).sample() == 3

@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from sumo_acl.evaluation import EpisodeRecord, eval_seeds, summarize, wilson
+from sumo_acl.evaluation import EpisodeRecord, Rate, eval_seeds, summarize, wilson
 from sumo_acl.evaluation.episodes import check_eval_seeds
 from sumo_acl.evaluation.stats import savgol, t95, t_interval
 from sumo_acl.seeds import EVAL_SEED_LIMIT, TRAIN_SEED_LIMIT, is_training_seed
@@ -105,3 +105,37 @@ def test_t95_table_and_its_tail() -> None:
         t95(0)
     with pytest.raises(ValueError, match="no values"):
         t_interval([])
+
+
+def test_wilson_stays_inside_the_unit_interval_and_knows_no_episodes() -> None:
+    assert wilson(0, 0) == Rate(0, 0, 0.0, 1.0)
+    # Unclamped, all-or-nothing counts round to just outside [0, 1] for some n.
+    assert all(wilson(n, n).high <= 1.0 and wilson(0, n).low >= 0.0 for n in range(1, 2000))
+    assert wilson(5, 5).high == 1.0 and wilson(0, 5).low == 0.0
+
+
+def test_t95_matches_scipy_to_2e_6_beyond_the_table() -> None:
+    from scipy import stats
+
+    for df in (31, 35, 40, 60, 120, 1000):
+        assert t95(df) == pytest.approx(stats.t.ppf(0.975, df), abs=2e-6)
+    for df in (1, 2, 5, 30):  # the table, to its three decimals
+        assert t95(df) == pytest.approx(stats.t.ppf(0.975, df), abs=6e-4)
+
+
+@pytest.mark.parametrize(
+    ("n", "window", "order"), [(60, 11, 3), (10, 51, 3), (9, 51, 2), (40, 7, 1)]
+)
+def test_savgol_matches_scipy_interp_mode(n: int, window: int, order: int) -> None:
+    from scipy.signal import savgol_filter
+
+    y = np.random.default_rng(n).normal(size=n).cumsum()
+    used = min(window, n if n % 2 else n - 1)  # a short series: the largest odd window it holds
+    np.testing.assert_allclose(savgol(y, window, order), savgol_filter(y, used, order), atol=1e-9)
+
+
+def test_savgol_edge_cases() -> None:
+    short = savgol([1, 2, 3], 5, 3)  # a window no longer than the order: unchanged, as floats
+    assert short.dtype == np.float64 and short.tolist() == [1.0, 2.0, 3.0]
+    with pytest.raises(ValueError, match=r"^savgol: window 10 must be odd$"):
+        savgol(np.zeros(40), 10, 3)

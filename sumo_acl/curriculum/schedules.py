@@ -42,11 +42,8 @@ class ManualCurriculum(Curriculum):
 
     def current_stage(self) -> int:
         """N_sv of the stage that the episodes reported so far have reached."""
-        n_sv = self.schedule[0][1]
-        for start, n in self.schedule:
-            if self.episodes >= start:
-                n_sv = n
-        return n_sv
+        # The first stage starts at episode 0, so some stage has always started.
+        return [n for start, n in self.schedule if self.episodes >= start][-1]
 
     def probabilities(self) -> np.ndarray:
         """One-hot at the current stage's N_sv."""

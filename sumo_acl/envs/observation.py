@@ -37,10 +37,9 @@ def build_observation(
         raise ValueError(f"{svs.shape[0]} SVs given; the observation holds at most {MAX_SV}")
     obs = np.zeros((N_ROWS, N_COLS), dtype=np.float32)
     rows = kinematic_rows(np.vstack([ego[None, :], svs]))
-    if svs.shape[0]:
-        dist = np.hypot(svs[:, 0] - ego[0], svs[:, 1] - ego[1])
-        # Stable sort: ties keep the backend's order, so the observation is deterministic.
-        rows[1:] = rows[1:][np.argsort(dist, kind="stable")]
+    dist = np.hypot(svs[:, 0] - ego[0], svs[:, 1] - ego[1])
+    # Stable sort: ties keep the backend's order, so the observation is deterministic.
+    rows[1:] = rows[1:][np.argsort(dist, kind="stable")]
     rows[:, 0:2] /= settings.position_scale
     rows[:, 2:4] /= settings.velocity_scale
     obs[: rows.shape[0]] = rows

@@ -53,9 +53,14 @@ def t95(df: int) -> float:
         raise ValueError(f"t95: need at least 1 degree of freedom, got {df}")
     if df <= len(_T95):
         return _T95[df - 1]
-    # Cornish-Fisher expansion around the normal quantile: within 1e-3 beyond 30 df.
+    # Cornish-Fisher expansion around the normal quantile to 1/df^3: within 2e-6 beyond 30 df.
     z = Z95
-    return z + (z**3 + z) / (4 * df) + (5 * z**5 + 16 * z**3 + 3 * z) / (96 * df**2)
+    return (
+        z
+        + (z**3 + z) / (4 * df)
+        + (5 * z**5 + 16 * z**3 + 3 * z) / (96 * df**2)
+        + (3 * z**7 + 19 * z**5 + 17 * z**3 - 15 * z) / (384 * df**3)
+    )
 
 
 @dataclass(frozen=True)
