@@ -63,15 +63,16 @@ class PPO:
         of a few observations this is about 20x cheaper than torch's per-call overhead.
         """
         w1, b1, w2, b2 = self._actor_np
-        hidden = obs.reshape(len(obs), -1) @ w1.T + b1
+        hidden = obs.reshape(len(obs), w1.shape[1]) @ w1.T + b1
         hidden = np.tanh(hidden) if self.settings.activation == "tanh" else np.maximum(hidden, 0)
         logits = hidden @ w2.T + b2
         shifted = logits - logits.max(axis=1, keepdims=True)
         log_p = shifted - np.log(np.exp(shifted).sum(axis=1, keepdims=True))
-        # Inverse-CDF sampling; the clip guards against a cumulative sum just below 1.
+        # Inverse-CDF sampling: the action is the number of cumulative probabilities below u.
+        # The last one is left out: it is 1 up to rounding, and u < 1 always picks some action.
         u = self.sample_rng.random(len(obs))
-        cdf = np.exp(log_p).cumsum(axis=1)
-        actions = np.minimum((cdf < u[:, None]).sum(axis=1), logits.shape[1] - 1)
+        cdf = np.exp(log_p[:, :-1]).cumsum(axis=1)
+        actions = (cdf < u[:, None]).sum(axis=1)
         return actions.astype(np.int64), log_p[np.arange(len(obs)), actions].astype(np.float32)
 
     def _sync_actor(self) -> None:
@@ -87,20 +88,16 @@ class PPO:
         """Critic values of a batch of observations."""
         return self.critic(torch.as_tensor(obs, dtype=torch.float32)).numpy().astype(np.float64)
 
-    def update(self, rollout: Rollout) -> UpdateStats:
-        """Learn from the filled part of ``rollout`` (epochs x shuffled minibatches)."""
-        start = time.perf_counter()
+    def advantages(self, rollout: Rollout) -> tuple[np.ndarray, np.ndarray]:
+        """GAE advantages and value targets of the filled part of ``rollout``, (T, n_envs)."""
         s = self.settings
         n = rollout.size
-        if n == 0 or not rollout.valid[:n].any():
-            raise ValueError("update on a rollout without transitions")
         obs_shape = rollout.obs.shape[2:]
-        obs = rollout.obs[:n]
-        steps_envs = obs.shape[:2]
-        values = self.values(obs.reshape(-1, *obs_shape)).reshape(steps_envs)
-        next_values = self.values(rollout.next_obs[:n].reshape(-1, *obs_shape)).reshape(steps_envs)
-        valid = rollout.valid[:n]
-        adv, returns = gae(
+        flat = n * rollout.n_envs
+        values = self.values(rollout.obs[:n].reshape(flat, *obs_shape)).reshape(n, rollout.n_envs)
+        next_obs = rollout.next_obs[:n].reshape(flat, *obs_shape)
+        next_values = self.values(next_obs).reshape(n, rollout.n_envs)
+        return gae(
             rollout.rewards[:n],
             values,
             next_values,
@@ -109,14 +106,24 @@ class PPO:
             s.gamma,
             s.gae_lambda,
             s.bootstrap_timeouts,
-            valid,
+            rollout.valid[:n],
         )
-        keep = valid.reshape(-1)
-        b_obs = torch.as_tensor(obs.reshape(-1, *obs_shape)[keep])
-        b_actions = torch.as_tensor(rollout.actions[:n].reshape(-1)[keep])
-        b_logp = torch.as_tensor(rollout.log_probs[:n].reshape(-1)[keep])
-        b_adv = torch.as_tensor(adv.reshape(-1)[keep], dtype=torch.float32)
-        b_ret = torch.as_tensor(returns.reshape(-1)[keep], dtype=torch.float32)
+
+    def update(self, rollout: Rollout) -> UpdateStats:
+        """Learn from the filled part of ``rollout`` (epochs x shuffled minibatches)."""
+        start = time.perf_counter()
+        s = self.settings
+        n = rollout.size
+        if n == 0 or not rollout.valid[:n].any():
+            raise ValueError("update on a rollout without transitions")
+        adv, returns = self.advantages(rollout)
+        obs_shape = rollout.obs.shape[2:]
+        keep = rollout.valid[:n].ravel()
+        b_obs = torch.as_tensor(rollout.obs[:n].reshape(n * rollout.n_envs, *obs_shape)[keep])
+        b_actions = torch.as_tensor(rollout.actions[:n].ravel()[keep])
+        b_logp = torch.as_tensor(rollout.log_probs[:n].ravel()[keep])
+        b_adv = torch.as_tensor(adv.ravel()[keep], dtype=torch.float32)
+        b_ret = torch.as_tensor(returns.ravel()[keep], dtype=torch.float32)
         total = b_obs.shape[0]
         mb = min(s.minibatch_size, total)
         sums = np.zeros(5)

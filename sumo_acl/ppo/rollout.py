@@ -20,9 +20,10 @@ class Rollout:
         self.next_obs = np.zeros_like(self.obs)
         self.actions = np.zeros((steps, n_envs), dtype=np.int64)
         self.log_probs = np.zeros((steps, n_envs), dtype=np.float32)
-        self.rewards = np.zeros((steps, n_envs), dtype=np.float64)
-        self.terminated = np.zeros((steps, n_envs), dtype=np.float64)
-        self.truncated = np.zeros((steps, n_envs), dtype=np.float64)
+        # float64, numpy's default: rewards and the episode-end flags enter GAE as floats.
+        self.rewards = np.zeros((steps, n_envs))
+        self.terminated = np.zeros((steps, n_envs))
+        self.truncated = np.zeros((steps, n_envs))
         self.valid = np.ones((steps, n_envs), dtype=bool)
         self.size = 0
 
