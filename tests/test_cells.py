@@ -134,3 +134,63 @@ def test_reference_drivers_follow_the_methods_in_every_table_of_their_test_backe
     # Success, collision / time-out, pooled, time tables, and the cross-backend matrix.
     assert len(lines) == 5
     assert lines[0].split("|")[2:4] == [" – ", " 100.0 "]
+
+
+def test_groups_same_backend_pairs_first_then_the_crossed_ones(tmp_path: Path) -> None:
+    def put(train: str, test: str, method: str, seed: int) -> None:
+        folder = tmp_path / f"{train}-{test}-{method}-{seed}"
+        folder.mkdir()
+        (folder / "episodes.csv").write_text(
+            "n_sv,task,seed,outcome,time,return,min_ttc,min_pet\n"
+            f"2,left,{2**31},success,12.0,1.0,,\n"
+        )
+        (folder / "eval.toml").write_text(
+            f'policy = "p.pt"\nbackend = "{test}"\nepisodes = 1\nn_sv = [2]\nseed = 0\n'
+            f'ssm = false\nscenario = "s.toml"\nmethod = "{method}"\ntrain_seed = {seed}\n'
+            f'train_backend = "{train}"\n'
+        )
+
+    for train, test in (("highway", "sumo"), ("sumo", "highway"), ("highway", "highway"),
+                        ("sumo", "sumo")):  # fmt: skip
+        for method in ("rd-acppo-exp", "fixed-ppo"):
+            put(train, test, method, 0)
+    put("sumo", "sumo", "fixed-ppo", 1)
+    results, _ = discover([tmp_path])
+    groups = group(results)
+    assert list(groups) == [
+        ("sumo", "sumo"), ("highway", "highway"), ("sumo", "highway"), ("highway", "sumo"),
+    ]  # fmt: skip
+    for (train, test), gs in groups.items():
+        assert [g.method for g in gs] == ["fixed-ppo", "rd-acppo-exp"]  # the paper's order
+        assert all((g.train_backend, g.test_backend) == (train, test) for g in gs)
+        assert all(e.train_backend == train and e.settings.backend == test
+                   for g in gs for e in g.evals)  # fmt: skip
+    assert [len(g.evals) for g in groups[("sumo", "sumo")]] == [2, 1]
+
+
+def test_reference_drivers_in_their_order_and_a_backend_only_they_were_tested_on(
+    tmp_path: Path,
+) -> None:
+    def put(name: str, backend: str) -> None:
+        folder = tmp_path / f"{name}-{backend}"
+        folder.mkdir()
+        (folder / "episodes.csv").write_text(
+            "n_sv,task,seed,outcome,time,return,min_ttc,min_pet\n"
+            f"1,left,{2**31},success,12.0,1.0,,\n"
+        )
+        (folder / "eval.toml").write_text(
+            f'policy = "driver:{name}"\nbackend = "{backend}"\nepisodes = 1\nn_sv = [1]\n'
+            f'seed = 0\nssm = false\nscenario = "s.toml"\ndriver = "{name}"\n'
+        )
+
+    for name in ("gap", "zigzag", "keep", "faster"):
+        put(name, "sumo")
+    put("gap", "highway")
+    write_eval(tmp_path / "trained", 0)  # Fixed PPO, trained and tested on SUMO
+    results, _ = discover([tmp_path])
+    groups = group(results)
+    assert list(groups) == [("sumo", "sumo"), ("highway", "highway")]
+    names = [g.method for g in groups[("sumo", "sumo")]]
+    assert names == ["fixed-ppo", "driver:keep", "driver:faster", "driver:gap", "driver:zigzag"]
+    (only,) = groups[("highway", "highway")]
+    assert (only.method, only.train_backend, only.test_backend) == ("driver:gap", "-", "highway")

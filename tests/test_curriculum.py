@@ -134,8 +134,19 @@ def test_state_round_trip_continues_identically(method: str) -> None:
 
 
 def test_make_curriculum_unknown_method() -> None:
-    with pytest.raises(ValueError, match="allowed: rd-acppo-exp"):
+    allowed = "rd-acppo-exp, rd-acppo-equal, random-cppo, manual-cppo, fixed-ppo"
+    with pytest.raises(ValueError, match=f"^method 'ppo\\+\\+': allowed: {allowed}$"):
         make_curriculum("ppo++", CurriculumSettings(), 0)
+
+
+def test_a_state_with_integer_weights_still_learns_in_floats() -> None:
+    """A state written by hand or through JSON may hold integers; weights must stay floats."""
+    b = BanditCurriculum(0, init="equal", n_mab=1, alpha=0.1)
+    state = {**b.state_dict(), "weights": [1] * 7, "target_weights": [1] * 7}
+    b.load_state_dict(state)
+    b.r_min, b.r_max = 0.0, 10.0
+    b.update(3, 10.0)  # r_norm = 1, p = 1/7: the target weight grows by 0.7, synced at once
+    assert b.target_weights[3] == pytest.approx(1.7) and b.weights[3] == pytest.approx(1.7)
 
 
 def test_make_curriculum_passes_every_setting_on() -> None:

@@ -60,3 +60,17 @@ def test_six_svs_fill_the_matrix_and_seven_are_refused() -> None:
     np.testing.assert_allclose(obs[1:, 0] * 100, [1, 2, 3, 4, 5, 6], atol=1e-5)
     with pytest.raises(ValueError, match="7 SVs given; the observation holds at most 6"):
         build_observation(ego, np.ones((7, 4)), SCALES)
+
+
+def test_nearest_first_is_measured_from_the_ev_in_both_axes() -> None:
+    """An EV off both axes: distances use its x and its y (not its speed, not a sum)."""
+    ego = np.array([20.0, -30.0, 9.0, math.pi / 2])
+    svs = np.array(
+        [
+            [-15.0, -30.0, 1.0, 0.0],  # 35 m to the EV's west (x - (-x) would say 5 m)
+            [20.0, 0.0, 1.0, 0.0],  # 30 m north (y - speed would say 9 m)
+            [0.0, -30.0, 1.0, 0.0],  # 20 m west
+        ]
+    )
+    obs = build_observation(ego, svs, SCALES)
+    np.testing.assert_allclose(obs[1:4, 0] * 100, [0.0, 20.0, -15.0], atol=1e-5)

@@ -113,8 +113,9 @@ def test_one_epoch_one_minibatch_update_is_one_adam_step_on_the_whole_batch(
     assert abs(stats.approx_kl) < 1e-6 and stats.clip_fraction == 0.0
     assert stats.samples == steps * n_envs and 0.0 < stats.seconds < 60.0
     assert ppo.updates == 1
-    ppo.update(rollout)
+    again = ppo.update(rollout)  # the policy has moved: ratios differ from 1
     assert ppo.updates == 2
+    assert again.approx_kl > 0.0 and again.approx_kl != again.clip_fraction
     assert PPO(settings, OBS, 5, seed=4).critic_optim.defaults["lr"] == 0.02
 
 
@@ -211,6 +212,7 @@ def test_first_line_of_an_error() -> None:
     assert first_line(ValueError("bad file.\nsecond line\n")) == "bad file"
     assert first_line(ValueError("  trailing dots... ")) == "trailing dots"
     assert first_line(KeyError()) == "KeyError"
+    assert first_line(ValueError("bad tensor X.")) == "bad tensor X"  # only dots and spaces go
 
 
 class Payload:

@@ -103,7 +103,7 @@ def test_t95_table_and_its_tail() -> None:
     assert t95(120) == pytest.approx(1.9799, abs=1e-3)  # tables: 1.980
     with pytest.raises(ValueError, match="at least 1 degree"):
         t95(0)
-    with pytest.raises(ValueError, match="no values"):
+    with pytest.raises(ValueError, match=r"^t_interval: no values$"):
         t_interval([])
 
 

@@ -101,12 +101,12 @@ def savgol(y: np.ndarray, window: int, order: int) -> np.ndarray:
     if window % 2 == 0:
         raise ValueError(f"savgol: window {window} must be odd")
     half = window // 2
-    x = np.arange(-half, half + 1, dtype=float)
+    x = np.arange(-half, half + 1.0)
     vander = np.vander(x, order + 1, increasing=True)
     # Row 0 of the pseudo-inverse gives the fitted value at the window's centre.
     coeffs = np.linalg.pinv(vander)[0]
     out = np.empty(n)
-    out[half : n - half] = np.convolve(y, coeffs[::-1], mode="valid")
+    out[half : n - half] = np.correlate(y, coeffs, mode="valid")
     head = np.linalg.lstsq(vander, y[:window], rcond=None)[0]
     tail = np.linalg.lstsq(vander, y[n - window :], rcond=None)[0]
     out[:half] = np.vander(x[:half], order + 1, increasing=True) @ head

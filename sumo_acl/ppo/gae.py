@@ -28,7 +28,7 @@ def gae(
     """
     steps = rewards.shape[0]
     advantages = np.zeros_like(rewards, dtype=np.float64)
-    last = np.zeros_like(advantages[0])
+    last = np.zeros(rewards.shape[1])
     for t in reversed(range(steps)):
         alive = 1.0 - terminated[t]
         if not bootstrap_timeouts:

@@ -79,8 +79,7 @@ class PPO:
         first, last = self.actor.net[0], self.actor.net[2]
         assert isinstance(first, torch.nn.Linear) and isinstance(last, torch.nn.Linear)
         self._actor_np = tuple(
-            t.detach().numpy().astype(np.float64)
-            for t in (first.weight, first.bias, last.weight, last.bias)
+            t.detach().double().numpy() for t in (first.weight, first.bias, last.weight, last.bias)
         )
 
     @torch.no_grad()
