@@ -168,6 +168,23 @@ def test_groups_same_backend_pairs_first_then_the_crossed_ones(tmp_path: Path) -
     assert [len(g.evals) for g in groups[("sumo", "sumo")]] == [2, 1]
 
 
+def test_a_backend_trained_on_but_never_tested_on_orders_its_pairs(tmp_path: Path) -> None:
+    for train in ("highway", "sumo"):
+        folder = tmp_path / train
+        folder.mkdir()
+        (folder / "episodes.csv").write_text(
+            "n_sv,task,seed,outcome,time,return,min_ttc,min_pet\n"
+            f"2,left,{2**31},success,12.0,1.0,,\n"
+        )
+        (folder / "eval.toml").write_text(
+            'policy = "p.pt"\nbackend = "sumo"\nepisodes = 1\nn_sv = [2]\nseed = 0\n'
+            'ssm = false\nscenario = "s.toml"\nmethod = "fixed-ppo"\ntrain_seed = 0\n'
+            f'train_backend = "{train}"\n'
+        )
+    results, _ = discover([tmp_path])
+    assert list(group(results)) == [("sumo", "sumo"), ("highway", "sumo")]
+
+
 def test_reference_drivers_in_their_order_and_a_backend_only_they_were_tested_on(
     tmp_path: Path,
 ) -> None:

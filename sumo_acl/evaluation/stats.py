@@ -106,7 +106,7 @@ def savgol(y: np.ndarray, window: int, order: int) -> np.ndarray:
     # Row 0 of the pseudo-inverse gives the fitted value at the window's centre.
     coeffs = np.linalg.pinv(vander)[0]
     out = np.empty(n)
-    out[half : n - half] = np.correlate(y, coeffs, mode="valid")
+    out[half : n - half] = np.correlate(y, coeffs)  # "valid": only full windows
     head = np.linalg.lstsq(vander, y[:window], rcond=None)[0]
     tail = np.linalg.lstsq(vander, y[n - window :], rcond=None)[0]
     out[:half] = np.vander(x[:half], order + 1, increasing=True) @ head
