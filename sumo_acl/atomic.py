@@ -45,3 +45,10 @@ def remove_leftovers(path: Path) -> None:
     """Delete the temporaries a write of ``path`` left when its process was killed mid-write."""
     for tmp in path.parent.glob(_prefix(path) + "*"):
         tmp.unlink(missing_ok=True)
+
+
+def remove_leftovers_in(folder: Path) -> None:
+    """Delete every temporary that atomic writes into ``folder`` left (all its hidden files)."""
+    for tmp in folder.glob(".*.*"):
+        if tmp.is_file():
+            tmp.unlink(missing_ok=True)

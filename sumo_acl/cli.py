@@ -112,6 +112,7 @@ def _train(args: argparse.Namespace) -> int:
         seed=args.seed,
         envs=args.envs,
         checkpoint_every=args.checkpoint_every,
+        snapshot_every=args.snapshot_every,
     )
     out = args.out or Path("runs") / args.backend / args.method / f"seed{args.seed}"
     trainer = Trainer(config, scenario, out, resume=args.resume, progress=not args.no_progress)
@@ -317,6 +318,8 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--resume", action="store_true", help="continue the run in --out")
     train.add_argument("--checkpoint-every", type=_positive, default=500,
                        help="episodes between checkpoints")  # fmt: skip
+    train.add_argument("--snapshot-every", type=_non_negative, default=500,
+                       help="episodes between kept policy snapshots (0: none)")  # fmt: skip
     train.add_argument("--eval-episodes", type=_non_negative, default=200,
                        help="test episodes per N_sv after training (0: none)")  # fmt: skip
     train.add_argument("--no-progress", action="store_true", help="no progress bar")

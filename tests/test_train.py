@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import os
 import signal
 import subprocess
@@ -22,6 +23,7 @@ from sumo_acl.scenario import Scenario, load_scenario
 from sumo_acl.seeds import TRAIN_SEED_LIMIT
 from sumo_acl.train import TrainConfig, Trainer, envpool
 from sumo_acl.train.records import COLUMNS, WALL_COLUMNS, read_metrics
+from sumo_acl.train.trainer import read_snapshot_index
 from sumo_acl.typedconfig import dumps
 
 N_MAB = 10
@@ -172,7 +174,8 @@ def test_two_envs_fill_the_metrics_from_both(scenario: Scenario, tmp_path: Path)
 
 def run_cli(folder: Path, scenario_file: Path, *extra: str) -> subprocess.Popen[bytes]:
     args = ["train", "--scenario", str(scenario_file), "--episodes", "400", "--seed", "3"]
-    args += ["--checkpoint-every", "40", "--eval-episodes", "0", "--no-progress"]
+    args += ["--checkpoint-every", "40", "--snapshot-every", "70", "--eval-episodes", "0"]
+    args += ["--no-progress"]
     args += ["--out", str(folder), *extra]
     code = f"import sys; from sumo_acl.cli import main; sys.exit(main({args!r}))"
     return subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.DEVNULL)
@@ -220,6 +223,36 @@ def test_run_killed_at_several_points_resumes_to_the_uninterrupted_end(
         atol=0,
     )
     assert not [p for p in cut.iterdir() if p.name.startswith(".")]  # no temporary left
+    # The same snapshots, at the same episodes and steps, with the same weights.
+    whole_index = read_snapshot_index(tmp_path / "whole" / "snapshots.csv")
+    cut_index = read_snapshot_index(cut / "snapshots.csv")
+    assert [r[:2] + r[3:] for r in whole_index] == [r[:2] + r[3:] for r in cut_index]
+    for *_, name in whole_index:
+        torch.testing.assert_close(
+            load_policy(tmp_path / "whole" / "snapshots" / name).state_dict(),
+            load_policy(cut / "snapshots" / name).state_dict(), rtol=0, atol=0,
+        )  # fmt: skip
+    assert not [p for p in (cut / "snapshots").iterdir() if p.name.startswith(".")]
+
+
+def test_snapshots_of_the_policy_during_training(scenario: Scenario, tmp_path: Path) -> None:
+    rows = train(scenario, tmp_path / "run", episodes=60, snapshot_every=20)
+    index = read_snapshot_index(tmp_path / "run" / "snapshots.csv")
+    episodes = [e for e, *_ in index]
+    # The untrained policy, then the first update at least 20 episodes after the last, the end.
+    assert episodes[0] == 0 and episodes[-1] == 60 and len(episodes) >= 4
+    assert all(b - a >= 20 for a, b in itertools.pairwise(episodes[:-1]))
+    # Env steps at a snapshot: past the last finished episode's end, before the next one's.
+    ends = [int(r["step"]) for r in rows]
+    for e, step, *_ in index[1:]:
+        assert ends[e - 1] <= step and (e == len(ends) or step < ends[e])
+    final = load_policy(tmp_path / "run" / "snapshots" / index[-1][3]).state_dict()
+    torch.testing.assert_close(final, load_policy(tmp_path / "run" / "policy.pt").state_dict())
+    first = load_policy(tmp_path / "run" / "snapshots" / index[0][3]).state_dict()
+    assert not torch.equal(first["net.0.weight"], final["net.0.weight"])
+    none = tmp_path / "none"
+    train(scenario, none, episodes=10, snapshot_every=0)
+    assert not (none / "snapshots").exists() and not (none / "snapshots.csv").exists()
 
 
 @pytest.mark.parametrize("backend", sorted(ENV_IDS))
@@ -239,7 +272,7 @@ def test_cli_train_smoke(
     assert all(line.split()[1] == "2" for line in table)
     assert len(read_metrics(out / "metrics.csv")) == 6
     assert sorted(p.name for p in out.iterdir()) == [
-        "checkpoint.pt", "metrics.csv", "policy.pt", "run.toml", "tb"
+        "checkpoint.pt", "metrics.csv", "policy.pt", "run.toml", "snapshots", "snapshots.csv", "tb"
     ]  # fmt: skip
     assert any((out / "tb").iterdir())
     # The same command again: the folder is taken.

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 import torch
 
-from sumo_acl.atomic import atomic_write_text, remove_leftovers
+from sumo_acl.atomic import atomic_write_text, remove_leftovers, remove_leftovers_in
 from sumo_acl.curriculum import METHODS, make_curriculum
 from sumo_acl.envs import ENV_IDS
 from sumo_acl.envs.intersection import ACTIONS, TASKS
@@ -43,6 +43,9 @@ from sumo_acl.typedconfig import dumps
 
 CHECKPOINT_FILE = "checkpoint.pt"
 POLICY_FILE = "policy.pt"
+#: Policy snapshots during training, ``snapshots/policy_EPISODE.pt``, indexed in snapshots.csv.
+SNAPSHOT_DIR = "snapshots"
+SNAPSHOT_INDEX = "snapshots.csv"
 CONFIG_FILE = "run.toml"
 CHECKPOINT_VERSION = 1
 #: The summary's success rate is over this many last episodes.
@@ -60,6 +63,9 @@ class TrainConfig:
     envs: int = 1
     checkpoint_every: int = 500
     """Take a checkpoint at the first PPO update at least this many episodes after the last."""
+    snapshot_every: int = 500
+    """Keep the policy of the first PPO update at least this many episodes after the last
+    snapshot in ``snapshots/`` (0: none); the untrained and the final policy are kept too."""
 
     def __post_init__(self) -> None:
         if self.method not in METHODS:
@@ -69,6 +75,8 @@ class TrainConfig:
         for name in ("episodes", "envs", "checkpoint_every"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} = {getattr(self, name)}: must be at least 1")
+        if self.snapshot_every < 0:
+            raise ValueError(f"snapshot_every = {self.snapshot_every}: must be 0 (none) or more")
         if not 0 <= self.seed < 2**32:
             raise ValueError(f"seed = {self.seed}: must be in 0..2**32-1")
 
@@ -147,8 +155,9 @@ class Trainer:
 
     def _remove_temporaries(self) -> None:
         """Delete what atomic writes left when the run was killed mid-write."""
-        for name in (CHECKPOINT_FILE, POLICY_FILE, METRICS_FILE, CONFIG_FILE):
+        for name in (CHECKPOINT_FILE, POLICY_FILE, METRICS_FILE, CONFIG_FILE, SNAPSHOT_INDEX):
             remove_leftovers(self.folder / name)
+        remove_leftovers_in(self.folder / SNAPSHOT_DIR)
 
     @staticmethod
     def _load_checkpoint(path: Path) -> dict[str, Any]:
@@ -175,6 +184,7 @@ class Trainer:
         ppo = PPO(s, obs_shape, len(ACTIONS), ppo_seed)
         done = steps = faults = 0
         wall_before = 0.0
+        last_snapshot = -1  # episodes at the latest snapshot; -1: none yet
         episodes: list[_Episode] = []
         if state is not None:
             ppo.load_state_dict(state["ppo"])
@@ -183,6 +193,7 @@ class Trainer:
             done, steps, wall_before = state["episodes"], state["steps"], state["wall_s"]
             faults = state["faults"]
             episodes = [_Episode(**e) for e in state["running"]]
+            last_snapshot = state["last_snapshot"]
         outcomes: deque[bool] = deque(maxlen=TAIL_EPISODES)
         if state is not None:
             rows = read_metrics(self.folder / METRICS_FILE)[:done]
@@ -223,6 +234,9 @@ class Trainer:
             rollout = Rollout(math.ceil(s.rollout_steps / cfg.envs), cfg.envs, obs_shape)
             last_checkpoint = done
             finished = done >= cfg.episodes
+            if cfg.snapshot_every and last_snapshot < 0:
+                self._snapshot(ppo, 0, 0, 0.0)  # the untrained policy: where the curves start
+                last_snapshot = 0
             while not finished:
                 actions, log_probs = ppo.act(obs)
                 results = pool.step(actions)
@@ -293,12 +307,16 @@ class Trainer:
                             "perf/update_s": stats.seconds, "perf/steps_per_s": steps / wall,
                         },
                     )  # fmt: skip
+                    due = cfg.snapshot_every and done - last_snapshot >= cfg.snapshot_every
+                    if due or (finished and cfg.snapshot_every):
+                        self._snapshot(ppo, done, steps, wall)
+                        last_snapshot = done
                     if finished or done - last_checkpoint >= cfg.checkpoint_every:
                         metrics.sync()
                         save_policy(ppo.actor, self.folder / POLICY_FILE)
                         self._save_checkpoint(
                             ppo, curriculum.state_dict(), rng, done, steps, wall, episodes, obs,
-                            finished, faults,
+                            finished, faults, last_snapshot,
                         )  # fmt: skip
                         last_checkpoint = done
         finally:
@@ -308,6 +326,25 @@ class Trainer:
             metrics.close()
         wall = wall_before + time.perf_counter() - start
         return TrainSummary(done, steps, wall, _rate(outcomes), faults, self.folder)
+
+    def _snapshot(self, ppo: PPO, episodes: int, steps: int, wall: float) -> None:
+        """Keep the current policy as ``snapshots/policy_EPISODES.pt`` and index it.
+
+        The index is rewritten whole (atomically) from the files present, so a snapshot taken
+        after the last checkpoint of a killed run is simply taken again, identically, on resume.
+        """
+        folder = self.folder / SNAPSHOT_DIR
+        folder.mkdir(exist_ok=True)
+        name = f"policy_{episodes:07d}.pt"
+        save_policy(ppo.actor, folder / name)
+        index = self.folder / SNAPSHOT_INDEX
+        rows = read_snapshot_index(index) if index.exists() else []
+        rows = [r for r in rows if r[0] < episodes] + [(episodes, steps, wall, name)]
+        atomic_write_text(
+            index,
+            "episode,step,wall_s,file\n"
+            + "".join(f"{e},{st},{w:.3f},{SNAPSHOT_DIR}/{n}\n" for e, st, w, n in rows),
+        )
 
     def _save_checkpoint(
         self,
@@ -321,6 +358,7 @@ class Trainer:
         obs: np.ndarray,
         complete: bool,
         faults: int,
+        last_snapshot: int,
     ) -> None:
         atomic_torch_save(
             {
@@ -335,9 +373,19 @@ class Trainer:
                 "obs": torch.as_tensor(obs),
                 "complete": complete,
                 "faults": faults,
+                "last_snapshot": last_snapshot,
             },
             self.folder / CHECKPOINT_FILE,
         )
+
+
+def read_snapshot_index(path: Path) -> list[tuple[int, int, float, str]]:
+    """Rows of a ``snapshots.csv``: (episodes trained, env steps, wall s, policy file name)."""
+    rows = []
+    for line in path.read_text().splitlines()[1:]:
+        episode, step, wall, file = line.split(",")
+        rows.append((int(episode), int(step), float(wall), Path(file).name))
+    return rows
 
 
 def _rate(outcomes: deque[bool]) -> float:
