@@ -139,3 +139,15 @@ def test_savgol_edge_cases() -> None:
     assert short.dtype == np.float64 and short.tolist() == [1.0, 2.0, 3.0]
     with pytest.raises(ValueError, match=r"^savgol: window 10 must be odd$"):
         savgol(np.zeros(40), 10, 3)
+
+
+def test_validation_scenes_lie_in_the_training_range_apart_from_the_test_scenes() -> None:
+    from sumo_acl.evaluation.episodes import split_seeds, validation_seeds
+
+    v = validation_seeds(0, 3, 500)
+    assert all(0 <= s < TRAIN_SEED_LIMIT for s in v) and len(set(v.tolist())) == 500
+    assert not set(v.tolist()) & set(validation_seeds(0, 4, 500).tolist())
+    np.testing.assert_array_equal(split_seeds("validation", 0, 3, 500), v)
+    np.testing.assert_array_equal(split_seeds("test", 0, 3, 5), eval_seeds(0, 3, 5))
+    with pytest.raises(ValueError, match="split 'train': allowed: test, validation"):
+        split_seeds("train", 0, 3, 5)

@@ -50,15 +50,16 @@ def run_audit(
     n_sv_values: Sequence[int],
     episodes: int,
     seed: int = 0,
+    split: str = "test",
 ) -> list[AuditRow]:
-    """Run each driver (a callable obs -> action) on the same test episodes per backend."""
+    """Run each driver (a callable obs -> action) on the same episodes per backend."""
     rows = []
     for backend in backends:
         for name, driver in drivers.items():
             records = evaluate(
                 driver,  # type: ignore[arg-type]
                 ENV_IDS[backend], scenario, n_sv_values, episodes, seed,
-                gamma=scenario.ppo.gamma,
+                gamma=scenario.ppo.gamma, split=split,
             )  # fmt: skip
             for n_sv in n_sv_values:
                 group = [r for r in records if r.n_sv == n_sv]

@@ -20,6 +20,11 @@ from sumo_acl.seeds import EVAL_SEED_LIMIT, TRAIN_SEED_LIMIT, is_training_seed
 
 #: Separates the evaluation seed stream from every other use of the user's seed.
 _EVAL_STREAM = 0xE7A1
+#: The validation stream: scenes from the training range, for tuning without the test scenes.
+_VALIDATION_STREAM = 0x7A11
+#: Which scenes an evaluation runs: "test" (outside the training range, for results) or
+#: "validation" (inside it, for tuning: a search never sees the test scenes).
+SPLITS = ("test", "validation")
 #: An episode whose minimum time-to-collision is below this is a conflict, s (SUMO's default
 #: TTC threshold of its SSM device).
 TTC_CONFLICT_S = 3.0
@@ -64,6 +69,21 @@ def eval_seeds(seed: int, n_sv: int, episodes: int) -> np.ndarray:
     return seeds
 
 
+def validation_seeds(seed: int, n_sv: int, episodes: int) -> np.ndarray:
+    """Env seeds of validation episodes at ``n_sv``: from the training range, never a test one."""
+    rng = np.random.default_rng([_VALIDATION_STREAM, seed, n_sv])
+    return rng.integers(0, TRAIN_SEED_LIMIT, size=episodes, dtype=np.int64)
+
+
+def split_seeds(split: str, seed: int, n_sv: int, episodes: int) -> np.ndarray:
+    """The env seeds of ``split`` (see :data:`SPLITS`)."""
+    if split == "test":
+        return eval_seeds(seed, n_sv, episodes)
+    if split == "validation":
+        return validation_seeds(seed, n_sv, episodes)
+    raise ValueError(f"split {split!r}: allowed: {', '.join(SPLITS)}")
+
+
 def make_eval_env(
     env_id: str, scenario: Scenario, ssm: bool = False, render_mode: str | None = None
 ) -> gym.Env[Any, Any]:
@@ -102,20 +122,23 @@ def evaluate(
     on_episode: Callable[[EpisodeRecord], None] | None = None,
     ssm: bool = False,
     gamma: float | None = None,
+    split: str = "test",
 ) -> list[EpisodeRecord]:
     """``episodes`` test episodes at each N_sv; tasks left, straight, right in turn.
 
     ``policy`` is a trained actor (its greedy action) or any callable obs -> action (a
     reference driver of :mod:`sumo_acl.drivers`, a policy of another library). With ``ssm``
     (SUMO only) each record carries the EV's minimum TTC and PET; with ``gamma`` its
-    discounted return from the start state.
+    discounted return from the start state. ``split`` "validation" runs scenes of the training
+    range instead of the test scenes (for tuning).
     """
     act = as_callable(policy)
+    split_seeds(split, seed, 0, 0)  # a bad split fails before any simulator starts
     env = make_eval_env(env_id, scenario, ssm=ssm)
     records: list[EpisodeRecord] = []
     try:
         for n_sv in n_sv_values:
-            for j, env_seed in enumerate(eval_seeds(seed, n_sv, episodes)):
+            for j, env_seed in enumerate(split_seeds(split, seed, n_sv, episodes)):
                 task = TASKS[j % len(TASKS)]
                 obs, _ = env.reset(seed=int(env_seed), options={"n_sv": n_sv, "task": task})
                 total, discounted, weight = 0.0, 0.0, 1.0

@@ -1,0 +1,187 @@
+"""Search the reward's [ours] values with Optuna, on training-range scenes only.
+
+Each trial draws the reward constants, audits them with the reference drivers (a reward under
+which a driver that collides more earns more, or a safe driver earns less on denser arms, is
+pruned without training), trains RD-ACPPO (Exp) on SUMO, and scores the greedy policy on
+validation scenes (from the training range, never the test scenes): the worst success rate
+over N_sv = 0..6 minus the collision rate at N_sv = 6. Trials run in ``--jobs`` worker
+processes (libsumo holds one simulation per process) sharing one SQLite study, so a stopped
+search resumes where it was. The summary goes to ``--summary`` (markdown).
+
+    .venv/bin/python scripts/reward_search.py --trials 24 --episodes 12000 --jobs 2
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+STUDY = "reward"
+#: The search space: (low, high) of each [ours] reward constant.
+SPACE = {
+    "alpha1": (0.5, 5.0),
+    "alpha2": (5.0, 30.0),
+    "alpha3": (-1.0, 0.0),
+    "alpha4": (-150.0, -10.0),
+    "timeout": (-30.0, -1.0),
+    "living": (0.0, 0.5),
+}
+
+
+def scenario_with(params: dict[str, float]):  # type: ignore[no-untyped-def]
+    """The default scenario with the trial's reward (off-road priced as a collision)."""
+    from sumo_acl.scenario import load_scenario
+
+    base = load_scenario()
+    reward = dataclasses.replace(base.reward, **params, offroad=params["alpha4"])
+    return dataclasses.replace(base, reward=reward)
+
+
+def objective(trial, args: argparse.Namespace) -> float:  # type: ignore[no-untyped-def]
+    """Audit, train, validate one reward."""
+    import optuna
+
+    from sumo_acl.drivers import DRIVERS, make_driver
+    from sumo_acl.envs import ENV_IDS
+    from sumo_acl.evaluation import evaluate, summarize
+    from sumo_acl.evaluation.audit import audit_flags, run_audit
+    from sumo_acl.ppo import load_policy
+    from sumo_acl.typedconfig import dumps
+
+    params = {k: trial.suggest_float(k, lo, hi) for k, (lo, hi) in SPACE.items()}
+    scenario = scenario_with(params)
+    drivers = {name: make_driver(name, scenario) for name in DRIVERS}
+    rows = run_audit(scenario, drivers, ["sumo"], range(7), args.audit_episodes, 0, "validation")
+    flags = [f for f in audit_flags(rows) if f.kind in ("safety", "dense")]
+    trial.set_user_attr("audit_flags", len(flags))
+    if flags:
+        raise optuna.TrialPruned(f"{len(flags)} audit flags: {flags[0].message}")
+    folder = Path(args.out) / f"trial{trial.number:03d}"
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "scenario.toml").write_text(dumps(scenario))
+    start = time.perf_counter()
+    cmd = [sys.executable, "-m", "sumo_acl.cli", "train", "--method", "rd-acppo-exp",
+           "--scenario", str(folder / "scenario.toml"), "--seed", str(args.train_seed),
+           "--episodes", str(args.episodes), "--eval-episodes", "0", "--snapshot-every", "0",
+           "--no-progress", "--out", str(folder / "run")]  # fmt: skip
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, cwd=ROOT)
+    trial.set_user_attr("train_s", round(time.perf_counter() - start, 1))
+    actor = load_policy(folder / "run" / "policy.pt")
+    records = evaluate(actor, ENV_IDS["sumo"], scenario, range(7), args.val_episodes, 0,
+                       split="validation")  # fmt: skip
+    summaries = summarize(records)
+    success = [s.rates["success"].value for s in summaries]
+    collision6 = summaries[-1].rates["collision"].value
+    times = [s.mean_success_time for s in summaries]
+    trial.set_user_attr("success", success)
+    trial.set_user_attr("collision6", collision6)
+    trial.set_user_attr("time", times)
+    return min(success) - collision6
+
+
+def worker(args: argparse.Namespace) -> None:
+    """One process of the search: trials until the study has ``--trials`` finished ones."""
+    import optuna
+    import torch
+
+    torch.set_num_threads(1)
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    # Each worker its own seeded sampler; with parallel workers the order of trials (and so
+    # the study) depends on timing: reproducible per worker, not as a whole.
+    sampler = optuna.samplers.TPESampler(seed=args.sampler_seed + 1 + args.worker_index)
+    study = optuna.load_study(study_name=STUDY, storage=args.storage, sampler=sampler)
+    while True:
+        done = [t for t in study.trials if t.state.is_finished()]
+        if len(done) >= args.trials:
+            return
+        study.optimize(
+            lambda t: objective(t, args), n_trials=1, catch=(subprocess.CalledProcessError,)
+        )
+
+
+def summary(args: argparse.Namespace) -> str:
+    """The study as markdown: every trial, best first."""
+    import optuna
+
+    study = optuna.load_study(study_name=STUDY, storage=args.storage)
+    trials = [t for t in study.trials if t.state.is_finished()]
+    complete = sorted((t for t in trials if t.value is not None), key=lambda t: -t.value)
+    pruned = [t for t in trials if t.state == optuna.trial.TrialState.PRUNED]
+    lines = [
+        "# Reward search", "",
+        f"`scripts/reward_search.py --trials {args.trials} --episodes {args.episodes} "
+        f"--jobs {args.jobs}`: Optuna TPE (seed {args.sampler_seed}) over {', '.join(SPACE)}; "
+        f"RD-ACPPO (Exp), training seed {args.train_seed}, {args.episodes} episodes per trial; "
+        f"validation: {args.val_episodes} episodes per N_sv on training-range scenes. Score: "
+        "worst success over N_sv minus the collision rate at N_sv = 6.", "",
+        f"{len(trials)} trials: {len(complete)} trained, {len(pruned)} pruned by the reward "
+        "audit (a riskier driver earning more, or a safe one earning less on denser arms).", "",
+        "| trial | score | success % N_sv 0..6 | coll. % at 6 | "
+        + " | ".join(SPACE) + " | train s |",
+        "|---:|---:|---|---:|" + "---:|" * len(SPACE) + "---:|",
+    ]  # fmt: skip
+    for t in complete:
+        success = " / ".join(f"{100 * v:.0f}" for v in t.user_attrs.get("success", []))
+        collision = 100 * t.user_attrs.get("collision6", 0.0)
+        lines.append(
+            f"| {t.number} | {t.value:.3f} | {success} | {collision:.1f} | "
+            + " | ".join(f"{t.params[k]:.3g}" for k in SPACE)
+            + f" | {t.user_attrs.get('train_s', '')} |"
+        )
+    if complete:
+        lines += [
+            "",
+            "Best: " + json.dumps({k: round(v, 4) for k, v in complete[0].params.items()}),
+        ]
+    return "\n".join(lines) + "\n"
+
+
+def main() -> int:
+    """Create or resume the study, run the workers, write the summary."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--trials", type=int, default=24)
+    parser.add_argument("--episodes", type=int, default=12000, help="training episodes per trial")
+    parser.add_argument("--jobs", type=int, default=2, help="worker processes")
+    parser.add_argument("--train-seed", type=int, default=100, help="training seed of every trial")
+    parser.add_argument("--val-episodes", type=int, default=60, help="validation episodes per N_sv")
+    parser.add_argument("--audit-episodes", type=int, default=30, help="audit episodes per N_sv")
+    parser.add_argument("--sampler-seed", type=int, default=0)
+    parser.add_argument("--out", default=str(ROOT / "runs" / "reward_search"))
+    parser.add_argument("--summary", type=Path, default=ROOT / "reports" / "reward_search.md")
+    parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--worker-index", type=int, default=0, help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    Path(args.out).mkdir(parents=True, exist_ok=True)
+    args.storage = f"sqlite:///{Path(args.out) / 'study.db'}"
+    if args.worker:
+        worker(args)
+        return 0
+    import optuna
+
+    optuna.create_study(
+        study_name=STUDY, storage=args.storage, direction="maximize", load_if_exists=True,
+        sampler=optuna.samplers.TPESampler(seed=args.sampler_seed),
+    )  # fmt: skip
+    argv = sys.argv[1:]
+    procs = [
+        subprocess.Popen([sys.executable, __file__, *argv, "--worker", "--worker-index", str(i)])
+        for i in range(args.jobs)
+    ]
+    codes = [p.wait() for p in procs]
+    text = summary(args)
+    tmp = args.summary.with_name(f".{args.summary.name}.tmp")
+    tmp.write_text(text)
+    os.replace(tmp, args.summary)
+    print(text)
+    return max(codes)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
