@@ -8,7 +8,8 @@
 #   3. test every policy on SUMO (200 episodes per N_sv, with SUMO's safety measures; about
 #      15 s per policy) and on highway-env (HIGHWAY_EPISODES per N_sv of the HIGHWAY_SEEDS
 #      policies; about 1 min per policy at 30 episodes);
-#   4. build the report (sumo-acl compare).
+#   4. test the reference drivers (keep, faster, gap) on both backends, the same scenes;
+#   5. build the report (sumo-acl compare).
 #
 #   bash scripts/reproduce_paper.sh                       # everything
 #   SKIP_TRAIN=1 bash scripts/reproduce_paper.sh          # results/ has the runs already
@@ -27,6 +28,7 @@ HIGHWAY_EPISODES=${HIGHWAY_EPISODES:-30}       # highway-env test episodes per N
 HIGHWAY_SEEDS=${HIGHWAY_SEEDS:-"0"}            # training seeds whose policies are tested there
 HIGHWAY_TRAIN_METHODS=${HIGHWAY_TRAIN_METHODS-"rd-acppo-exp fixed-ppo"}
 HIGHWAY_TRAIN_EPISODES=${HIGHWAY_TRAIN_EPISODES:-8000}
+DRIVERS=${DRIVERS-"keep faster gap"}             # reference drivers tested on both backends
 RESULTS=${RESULTS:-results}
 EVALS=${EVALS:-runs/eval}
 OUT=${OUT:-reports}
@@ -66,13 +68,16 @@ if [[ "$SKIP_TRAIN" != 1 ]]; then
 fi
 
 # One line per evaluation: policy, trained-on backend, method, seed, tested-on backend.
+# A reference driver is the policy "driver:NAME", in EVALS/drivers/TESTED_ON/NAME/ref.
 one_eval() {
-  local policy=$1 train=$2 method=$3 seed=$4 test=$5 episodes=$EPISODES
+  local policy=$1 train=$2 method=$3 seed=$4 test=$5 episodes=$EPISODES who
   local out="$EVALS/$train/$test/$method/$seed"
   [[ "$test" == highway ]] && episodes=$HIGHWAY_EPISODES
   [[ -f "$out/eval.toml" ]] && return 0
   mkdir -p "$out"
-  "$BIN" evaluate --policy "$policy" --backend "$test" --episodes "$episodes" --no-progress \
+  who=(--policy "$policy")
+  [[ "$policy" == driver:* ]] && who=(--driver "${policy#driver:}")
+  "$BIN" evaluate "${who[@]}" --backend "$test" --episodes "$episodes" --no-progress \
     --out "$out" > "$out.log" 2>&1 || { echo "FAILED: evaluate $policy on $test (see $out.log)"; return 1; }
 }
 export -f one_eval
@@ -87,6 +92,10 @@ evaluations() {
     if [[ " $HIGHWAY_SEEDS " == *" ${seed#seed} "* || "$train" == highway ]]; then
       echo "$policy $train $method $seed highway"
     fi
+  done
+  for driver in $DRIVERS; do  # the reference drivers, on the same test scenes
+    echo "driver:$driver drivers $driver ref sumo"
+    echo "driver:$driver drivers $driver ref highway"
   done
 }
 

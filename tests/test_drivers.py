@@ -87,3 +87,15 @@ def test_evaluate_a_driver_on_the_same_scenes_as_a_policy(tmp_path: Path) -> Non
     settings = read_settings(out / "eval.toml")
     assert (settings.driver, settings.policy, settings.method) == ("gap", "driver:gap", None)
     assert all(r.outcome == "success" for r in records)
+
+
+def test_evaluate_takes_any_callable() -> None:
+    from sumo_acl.envs import SUMO_ENV_ID
+    from sumo_acl.evaluation import evaluate
+
+    scenario = load_scenario()
+    plain = evaluate(lambda obs: 4, SUMO_ENV_ID, scenario, [2], 3, seed=1)
+    named = evaluate(make_driver("faster", scenario), SUMO_ENV_ID, scenario, [2], 3, seed=1)
+    assert plain == named and len(plain) == 3
+    with pytest.raises(TypeError, match="an Actor or a callable obs -> action"):
+        evaluate("faster", SUMO_ENV_ID, scenario, [2], 3, seed=1)  # type: ignore[arg-type]
