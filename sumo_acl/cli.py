@@ -158,8 +158,36 @@ def parse_n_sv(text: str) -> tuple[int, ...]:
     return tuple(sorted(set(values)))
 
 
+def _evaluate_snapshots(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from sumo_acl.envs import ENV_IDS
+    from sumo_acl.evaluation.curves import evaluate_snapshots
+    from sumo_acl.scenario import load_scenario
+
+    if args.out is not None:
+        raise UsageError("--out: --snapshots writes RUN_DIR/evals.csv; give no --out")
+    n_sv = parse_n_sv(args.n_sv)
+    scenario = load_scenario(args.scenario)
+    print(f"evaluating the snapshots of {args.snapshots} on {args.backend}: N_sv "
+          f"{','.join(map(str, n_sv))}, {args.episodes} episodes each, seed {args.seed}, "
+          f"{args.jobs} process(es)")  # fmt: skip
+    with tqdm(unit="snapshot", disable=args.no_progress, file=sys.stderr) as bar:
+        out = evaluate_snapshots(
+            args.snapshots, ENV_IDS[args.backend], scenario, n_sv, args.episodes, args.seed,
+            args.jobs, on_snapshot=lambda _: bar.update(1),
+        )  # fmt: skip
+    print(f"written to {out}")
+    return 0
+
+
 def _evaluate(args: argparse.Namespace) -> int:
     import time
+
+    if args.snapshots is not None:
+        return _evaluate_snapshots(args)
+    if args.out is None:
+        raise UsageError("--out: give the output folder")
 
     from tqdm import tqdm
 
@@ -328,6 +356,8 @@ def build_parser() -> argparse.ArgumentParser:
     ev = sub.add_parser("evaluate", help="test a policy: outcome rates per N_sv, every episode")
     who = ev.add_mutually_exclusive_group(required=True)
     who.add_argument("--policy", type=Path, help="policy file (policy.pt)")
+    who.add_argument("--snapshots", type=Path, metavar="RUN_DIR",
+                     help="every snapshot of a training run -> RUN_DIR/evals.csv")  # fmt: skip
     who.add_argument("--driver", choices=DRIVERS,
                      help="a reference driver instead of a policy (sumo_acl.drivers)")  # fmt: skip
     ev.add_argument("--backend", choices=sorted(ENV_IDS), default="sumo", help="simulator")
@@ -337,7 +367,9 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--scenario", type=Path, help="scenario TOML (default scenarios/paper.toml)")
     ev.add_argument("--no-ssm", action="store_true",
                     help="SUMO: no surrogate safety measures (faster)")  # fmt: skip
-    ev.add_argument("--out", type=Path, required=True, help="output folder")
+    ev.add_argument("--out", type=Path, help="output folder (not with --snapshots)")
+    ev.add_argument("--jobs", type=_positive, default=1,
+                    help="--snapshots: snapshots tested in parallel processes")  # fmt: skip
     ev.add_argument("--no-progress", action="store_true", help="no progress bar")
     ev.set_defaults(func=_evaluate)
 
