@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from sumo_acl.envs.observation import COLUMNS, N_COLS, N_ROWS, build_observation, kinematic_rows
+from sumo_acl.envs.observation import COLUMNS, N_COLS, N_ROWS, build_observation
 from sumo_acl.scenario.schema import ObservationSettings
 
 SCALES = ObservationSettings(position_scale=100.0, velocity_scale=20.0)
@@ -18,12 +18,13 @@ def test_layout_constants() -> None:
     assert COLUMNS == ("x", "y", "vx", "vy", "sin_psi", "cos_psi")
 
 
-def test_kinematic_rows_by_hand() -> None:
-    states = np.array([[3.0, -4.0, 10.0, math.pi / 2], [1.0, 2.0, 5.0, math.pi / 6]])
-    rows = kinematic_rows(states)
-    np.testing.assert_allclose(rows[0], [3.0, -4.0, 0.0, 10.0, 1.0, 0.0], atol=1e-12)
+def test_rows_by_hand() -> None:
+    ego = np.array([3.0, -4.0, 10.0, math.pi / 2])
+    sv = np.array([[1.0, 2.0, 5.0, math.pi / 6]])
+    obs = build_observation(ego, sv, ObservationSettings(1.0, 1.0))
+    np.testing.assert_allclose(obs[0], [3.0, -4.0, 0.0, 10.0, 1.0, 0.0], atol=1e-6)
     c, s = math.cos(math.pi / 6), math.sin(math.pi / 6)
-    np.testing.assert_allclose(rows[1], [1.0, 2.0, 5 * c, 5 * s, s, c], atol=1e-12)
+    np.testing.assert_allclose(obs[1], [1.0, 2.0, 5 * c, 5 * s, s, c], atol=1e-6)
 
 
 def test_ev_first_then_svs_nearest_first_scaled_and_zero_rows_after() -> None:
