@@ -34,9 +34,17 @@ from highway_env.road.lane import AbstractLane, CircularLane, LineType, Straight
 from highway_env.road.regulation import RegulatedRoad
 from highway_env.road.road import LaneIndex, RoadNetwork
 from highway_env.vehicle.behavior import IDMVehicle
+from highway_env import utils
 from highway_env.vehicle.controller import MDPVehicle
 
-from sumo_acl.envs.placement import Placement, PlacementDrawer
+from sumo_acl.envs.contact import Outline, rectangles_overlap
+from sumo_acl.envs.physics import (
+    LANE_CHANGE_DURATION_S,
+    LANE_CHANGE_MAX_HEADING_RAD,
+    capped_speed,
+    lane_change_min_speed,
+)
+from sumo_acl.envs.placement import Placement, PlacementDrawer, links_of
 from sumo_acl.envs.reward import StepEvents
 from sumo_acl.netgen import JunctionSpec, Movement, movements, network_files
 from sumo_acl.netgen.layout import NetLayout, read_layout
@@ -72,6 +80,20 @@ IDM_DELTA = 4.0
 STRAIGHT_TOLERANCE_DEG = 1.0
 #: Tangent lengths of a turn's two ends may differ by this much, m, for one circular arc.
 ARC_TOLERANCE_M = 1e-6
+#: Sideways deceleration, m/s^2, with which the EV eases into the new lane at the end of a
+#: lane change (a firm but ordinary lateral acceleration for a car).
+LANE_CHANGE_LATERAL_DECEL = 4.0
+
+
+def _lane_change_cruise_speed(offset: float) -> float:
+    """Lateral speed, m/s, that covers ``offset`` m in LANE_CHANGE_DURATION_S including the
+    easing at the end: the root of offset / v + v / (2 a) = duration."""
+    a, d = LANE_CHANGE_LATERAL_DECEL, LANE_CHANGE_DURATION_S
+    disc = (a * d) ** 2 - 2.0 * a * offset
+    # Offsets too wide for the duration at this easing get the fastest constant speed.
+    return a * d - math.sqrt(disc) if disc > 0 else a * d
+#: A lane change is over once the EV is within this of the new lane's centre, m.
+LANE_CHANGE_DONE_M = 0.05
 #: Points per circular lane when drawn.
 ARC_DRAW_POINTS = 16
 #: highway-env viewer settings for render_mode "human".
@@ -344,13 +366,19 @@ class SurroundingVehicle(_NearbyLaneSearch, IDMVehicle):
 
 
 class EgoVehicle(_NearbyLaneSearch, MDPVehicle):
-    """The EV: highway-env's lane-keeping controller, with SUMO's speed semantics.
+    """The EV: highway-env's kinematics and heading controller, with SUMO's speed semantics.
 
     A subclass of ``MDPVehicle`` because highway-env's ``RegulatedRoad`` never makes such a
     vehicle yield: the policy alone decides. Its speed goes to the target speed at constant
     acceleration ``accel`` or deceleration ``decel`` (as SUMO's EV in speed mode 6), not by
-    highway-env's proportional controller.
+    highway-env's proportional controller, and the target is capped by the lane's and the
+    next lane's limits (:func:`~sumo_acl.envs.physics.capped_speed`). A lane change steers
+    along the lateral profile SUMO's ``--lanechange.duration`` drives: one lane width at a
+    constant lateral speed over :data:`~sumo_acl.envs.physics.LANE_CHANGE_DURATION_S`.
     """
+
+    lane_change_offset: float | None = None
+    """Offset from the target lane's centre when the change began, m (None: no change)."""
 
     def configure(self, scenario: Scenario, dt: float) -> None:
         """Take limits and size from the scenario (instance attributes); ``dt`` the step, s."""
@@ -359,11 +387,70 @@ class EgoVehicle(_NearbyLaneSearch, MDPVehicle):
         self.target_speeds = np.array(ego.target_speeds, dtype=float)
         self.LENGTH, self.WIDTH = ego.length, ego.width
         self.diagonal = math.hypot(self.LENGTH, self.WIDTH)
+        self.lane_change_offset = None
+
+    def begin_lane_change(self, target: LaneIndex) -> None:
+        """Start steering onto lane ``target`` of the current road."""
+        lane = self.road.network.get_lane(target)
+        self.lane_change_offset = float(lane.local_coordinates(self.position)[1])
+        self.target_lane_index = target
+
+    def _next_lane(self) -> AbstractLane | None:
+        road = self.lane_index[:2]
+        for i, index in enumerate(self.route or []):
+            if index[:2] == road:
+                return (
+                    self.road.network.get_lane(self.route[i + 1])
+                    if i + 1 < len(self.route)
+                    else None
+                )
+        return None
 
     def speed_control(self, target_speed: float) -> float:
-        """Acceleration that reaches ``target_speed`` as fast as the limits allow, m/s^2."""
-        wanted = (target_speed - self.speed) / self.dt
+        """Acceleration that reaches the capped target as fast as the limits allow, m/s^2."""
+        following = self._next_lane()
+        s, _ = self.lane.local_coordinates(self.position)
+        # highway-env moves a step at the current speed before the new one applies.
+        distance = self.lane.length - s - 0.5 * self.LENGTH - self.speed * self.dt
+        target = capped_speed(
+            target_speed,
+            self.lane.speed_limit,
+            None if following is None else following.speed_limit,
+            distance,
+            self.decel,
+            self.dt,
+        )
+        wanted = (target - self.speed) / self.dt
         return float(min(max(wanted, -self.decel), self.accel))
+
+    def _lateral_speed(self, lateral: float) -> float:
+        """Lateral speed command, m/s: lane keeping, or a lane change at constant lateral speed
+        that brakes its sideways motion at :data:`LANE_CHANGE_LATERAL_DECEL` into the new lane
+        (a car cannot stop moving sideways at once: its heading must turn back)."""
+        if self.lane_change_offset is not None and abs(lateral) < LANE_CHANGE_DONE_M:
+            self.lane_change_offset = None
+        if self.lane_change_offset is None:
+            return -self.KP_LATERAL * lateral
+        speed = _lane_change_cruise_speed(abs(self.lane_change_offset))
+        ease = math.sqrt(2.0 * LANE_CHANGE_LATERAL_DECEL * abs(lateral))
+        return -math.copysign(min(speed, ease, self.KP_LATERAL * abs(lateral) + speed), lateral)
+
+    def steering_control(self, target_lane_index: LaneIndex) -> float:
+        """highway-env's steering law, with the lateral speed of :meth:`_lateral_speed`."""
+        target_lane = self.road.network.get_lane(target_lane_index)
+        s, lateral = target_lane.local_coordinates(self.position)
+        future_heading = target_lane.heading_at(s + self.speed * self.TAU_PURSUIT)
+        lateral_speed = self._lateral_speed(float(lateral))
+        heading_command = np.arcsin(np.clip(lateral_speed / utils.not_zero(self.speed), -1, 1))
+        heading_ref = future_heading + np.clip(
+            heading_command, -LANE_CHANGE_MAX_HEADING_RAD, LANE_CHANGE_MAX_HEADING_RAD
+        )
+        heading_rate = self.KP_HEADING * utils.wrap_to_pi(heading_ref - self.heading)
+        slip = np.arcsin(
+            np.clip(self.LENGTH / 2 / utils.not_zero(self.speed) * heading_rate, -1, 1)
+        )
+        steering = np.arctan(2 * np.tan(slip))
+        return float(np.clip(steering, -self.MAX_STEERING_ANGLE, self.MAX_STEERING_ANGLE))
 
 
 @dataclass(frozen=True)
@@ -419,9 +506,13 @@ class HighwayBackend:
         self._moves = movements(junction)
         self._lanes_to = self.layout.lanes_to()
         self._connectors = connector_lanes(self.layout)
-        self._drawer = PlacementDrawer(scenario, self._lanes_to, self.layout.edge_length)
+        self._drawer = PlacementDrawer(
+            scenario, self._lanes_to, self.layout.edge_length, links_of(self.layout)
+        )
         self.dt = scenario.episode.step_length
         self.frequency = round(1.0 / self.dt)
+        self._max_steps = scenario.episode.max_sim_steps
+        self._min_lc_speed = lane_change_min_speed(junction.lane_width)
         self.road = RegulatedRoad(network=self.network, np_random=np.random.default_rng(0))
         self.ego: EgoVehicle | None = None
         self._svs: list[SurroundingVehicle] = []
@@ -480,6 +571,10 @@ class HighwayBackend:
         )
         ev.configure(self.scenario, self.dt)
         ev.nearby = self._nearby
+        # Contacts are the backend's rectangle check after each step (the rule SUMO's backend
+        # uses): highway-env's own test also flags the overlap it predicts for the next step
+        # and pushes the vehicles apart, which ended episodes without a contact.
+        ev.check_collisions = False
         self._speed_index = ego_cfg.start_speed_index
         ev.target_speed = ego_cfg.target_speeds[self._speed_index]
         self.road.vehicles.append(ev)
@@ -498,6 +593,7 @@ class HighwayBackend:
             )
             sv.configure(self.scenario)
             sv.nearby = self._nearby
+            sv.check_collisions = False
             self.road.vehicles.append(sv)
             self._svs.append(sv)
         self.ego = ev
@@ -509,15 +605,18 @@ class HighwayBackend:
     # -- step -----------------------------------------------------------------------------
 
     def _lane_change(self, direction: int) -> bool:
-        """Retarget the EV one lane over; False (a no-op) where the rule forbids it."""
+        """Steer the EV one lane over; False (a no-op) where the rule forbids it."""
         ev, move = self.ego, self._ego_move
         assert ev is not None and move is not None
         _from, _to, lane = ev.lane_index
         if _from.endswith(":stop"):
             return False  # inside the junction: no lane change
+        if ev.speed < self._min_lc_speed:
+            return False  # too slow to move sideways by a lane in the manoeuvre's time
+        if ev.lane_change_offset is not None:
+            return False  # a change is still under way
         if ev.target_lane_index[:2] != (_from, _to):
             return False  # already steering onto the junction path: committed
-        lane = ev.target_lane_index[2]  # a change under way counts as made
         target = lane + direction
         on_approach = _from == _node_src(move.origin)
         if on_approach:
@@ -526,8 +625,8 @@ class HighwayBackend:
             allowed = tuple(range(len(self.network.graph[_from][_to])))
         if target not in allowed:
             return False
-        ev.target_lane_index = (_from, _to, target)
         ev.route = self._route(move, target) if on_approach else [(_from, _to, target)]
+        ev.begin_lane_change((_from, _to, target))
         return True
 
     def _arrived(self, v: IDMVehicle | EgoVehicle, front_pos: float, dest: str) -> bool:
@@ -536,6 +635,18 @@ class HighwayBackend:
             return False
         s, _ = v.lane.local_coordinates(v.position)
         return s + v.LENGTH / 2.0 >= front_pos
+
+    def _touches(self) -> bool:
+        """Whether the EV's rectangle overlaps another vehicle's after this step."""
+        ev = self.ego
+        assert ev is not None
+        mine = Outline(ev.position[0], ev.position[1], ev.heading, ev.LENGTH, ev.WIDTH)
+        return any(
+            rectangles_overlap(mine, Outline(v.position[0], v.position[1], v.heading,
+                                             v.LENGTH, v.WIDTH))  # fmt: skip
+            for v in self.road.vehicles
+            if v is not ev
+        )
 
     def step(self, action: int) -> StepEvents:
         """Apply ``action`` (0 left, 1 keep, 2 right, 3 slower, 4 faster) for one period."""
@@ -552,11 +663,13 @@ class HighwayBackend:
             self._speed_index = min(max(index, 0), len(ego_cfg.target_speeds) - 1)
             ev.target_speed = ego_cfg.target_speeds[self._speed_index]
         outcome = None
-        for _ in range(self.scenario.episode.steps_per_action):
+        # The last period is cut at t_max, so that an episode never runs past it.
+        steps = min(self.scenario.episode.steps_per_action, self._max_steps - self._steps)
+        for _ in range(steps):
             self.road.act()
             self.road.step(self.dt)
             self._steps += 1
-            if ev.crashed:
+            if self._touches():
                 outcome = "collision"
                 break
             if self._arrived(ev, self._goal_pos, move.destination):

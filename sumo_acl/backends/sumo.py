@@ -37,10 +37,13 @@ from pathlib import Path
 import libsumo
 import numpy as np
 
+from sumo_acl.envs.contact import Outline, contact_reach, rectangles_overlap
 from sumo_acl.envs.intersection import SimulatorFault
-from sumo_acl.envs.placement import EGO_ID, Placement, PlacementDrawer
+from sumo_acl.envs.physics import LANE_CHANGE_DURATION_S, capped_speed, lane_change_min_speed
+from sumo_acl.envs.placement import EGO_ID, Placement, PlacementDrawer, links_of
 from sumo_acl.envs.reward import StepEvents
 from sumo_acl.netgen import JunctionSpec, Movement, movements, network_files
+from sumo_acl.netgen.layout import read_layout
 from sumo_acl.netgen.spec import in_edge, out_edge
 from sumo_acl.scenario.schema import Scenario
 from sumo_acl.sumo_home import binary
@@ -58,6 +61,14 @@ INSERTION_CHECKS = "leaderGap followerGap stop arrivalSpeed speedLimit"
 EGO_EMERGENCY_DECEL = 20.0
 #: Surrogate safety measures the EV's SSM device computes (SUMO's names).
 SSM_MEASURES = "TTC PET"
+#: What the backend reads of the EV and of the vehicles near it after every simulation step
+#: (one context subscription: SUMO picks the near vehicles in C++).
+NEAR_VARS = (libsumo.VAR_POSITION, libsumo.VAR_ANGLE, libsumo.VAR_SPEED, libsumo.VAR_LANE_ID,
+             libsumo.VAR_LANEPOSITION)  # fmt: skip
+#: Margin, m, added to the front-to-front distance within which two vehicles can touch.
+NEAR_MARGIN_M = 1.0
+#: Lateral offset, m, from the lane centre beyond which the EV is mid-way through a change.
+LATERAL_EPS_M = 1e-6
 
 _owner: SumoBackend | None = None
 
@@ -125,6 +136,14 @@ def _faults(during: str) -> Iterator[None]:
         raise SimulationError(f"SUMO failed during {during}: {err}") from None
 
 
+def _outline(values: dict[int, object], length: float, width: float) -> Outline:
+    """A vehicle's rectangle from its subscribed front position and angle."""
+    x, y = values[libsumo.VAR_POSITION]  # type: ignore[misc]
+    # SUMO: front bumper, degrees clockwise from north -> radians from east.
+    psi = math.radians(90.0 - float(values[libsumo.VAR_ANGLE]))  # type: ignore[arg-type]
+    return Outline.from_front(x, y, psi, length, width)
+
+
 @dataclass(frozen=True)
 class LaneShape:
     """A lane's centre line and width, for drawing."""
@@ -150,11 +169,13 @@ def _sumo_command(scenario: Scenario, sumocfg: Path, gui: bool, ssm: bool = Fals
     return [str(binary("sumo-gui" if gui else "sumo")), *gui_args, *ssm_args,
         "-c", str(sumocfg),
         "--step-length", repr(scenario.episode.step_length),
-        # Contact only (not a violated minGap) counts, also inside the junction; the env ends the
-        # episode at the EV's collision, SV-only contacts are left to carry on ("warn").
-        "--collision.check-junctions", "true",
-        "--collision.mingap-factor", "0",
-        "--collision.action", "warn",
+        # The backend checks the EV's contacts itself, by the rectangle outline each step
+        # (SUMO's passenger-car outline is smaller and missed contacts); SUMO's own check would
+        # only cost time, and SV-only contacts carry on as before.
+        "--collision.check-junctions", "false",
+        "--collision.action", "none",
+        # Lane changes are manoeuvres of this duration, not 3.5 m jumps within one step.
+        "--lanechange.duration", repr(LANE_CHANGE_DURATION_S),
         # No teleports: a vehicle must never vanish from a scene.
         "--time-to-teleport", "-1",
         "--seed", "0",
@@ -221,7 +242,23 @@ class SumoBackend:
         self._lane_count = {e: libsumo.edge.getLaneNumber(e) for e in self._edge_ids()}
         self._edge_length = {e: libsumo.lane.getLength(f"{e}_0") for e in self._edge_ids()}
         self._lanes_to = self._connected_lanes()
-        self._drawer = PlacementDrawer(scenario, self._lanes_to, self._edge_length)
+        self._drawer = PlacementDrawer(
+            scenario, self._lanes_to, self._edge_length, links_of(read_layout(files.net))
+        )
+        self._next_lane = self._lane_successors()
+        self._lane_limit = {lane: libsumo.lane.getMaxSpeed(lane)
+                            for lane in libsumo.lane.getIDList()}  # fmt: skip
+        self._lane_length = {lane: libsumo.lane.getLength(lane)
+                             for lane in libsumo.lane.getIDList()}  # fmt: skip
+        ego, sv = scenario.ego, scenario.traffic
+        # Fronts of two touching vehicles are at most this far apart.
+        self._near_radius = (contact_reach(ego.length, ego.width, sv.length, sv.width)
+                             + 0.5 * (ego.length + sv.length) + NEAR_MARGIN_M)  # fmt: skip
+        self._min_lc_speed = lane_change_min_speed(junction.lane_width)
+        self._max_sim_steps = scenario.episode.max_sim_steps
+        self._ego_now: dict[int, object] = {}
+        """The EV's subscribed values after the last simulation step it was in."""
+        self._commanded = 0.0
         self._svs: list[str] = []
         self._placements: list[Placement] = []
         self._sim_steps = 0
@@ -232,7 +269,7 @@ class SumoBackend:
         self._goal_pos = 0.0
         self._lane_shapes: list[LaneShape] | None = None
         self._ego_gone = False
-        self._last_ego = np.zeros(4)
+        self._arrival_state: np.ndarray | None = None
         #: SV placements SUMO refused and that were drawn again, over the backend's life.
         self.insertion_retries = 0
         self.ssm = ssm
@@ -291,6 +328,27 @@ class SumoBackend:
                     to_edge = link[0].rsplit("_", 1)[0]
                     result.setdefault((edge, to_edge), []).append(index)
         return {k: tuple(sorted(set(v))) for k, v in result.items()}
+
+    def _lane_successors(self) -> dict[tuple[str, str], str]:
+        """(lane, exit edge) -> the next lane on the way to that exit (junction lanes too)."""
+        out: dict[tuple[str, str], str] = {}
+        for arm in self.spec.arms:
+            edge = in_edge(arm.name)
+            for index in range(self._lane_count[edge]):
+                lane = f"{edge}_{index}"
+                for link in libsumo.lane.getLinks(lane):
+                    to_lane, via = link[0], link[4]
+                    exit_edge = to_lane.rsplit("_", 1)[0]
+                    current, following = lane, via or to_lane
+                    # Through the junction's internal lanes, one after the other.
+                    while True:
+                        out[(current, exit_edge)] = following
+                        if following == to_lane:
+                            break
+                        current = following
+                        links = libsumo.lane.getLinks(current)
+                        following = (links[0][4] or links[0][0]) if links else to_lane
+        return out
 
     # -- reset ----------------------------------------------------------------------------
 
@@ -355,9 +413,15 @@ class SumoBackend:
         libsumo.vehicle.setSpeedMode(EGO_ID, EGO_SPEED_MODE)
         libsumo.vehicle.setLaneChangeMode(EGO_ID, EGO_LANE_CHANGE_MODE)
         self._speed_index = ego_cfg.start_speed_index
-        libsumo.vehicle.setSpeed(EGO_ID, ego_cfg.target_speeds[self._speed_index])
+        self._commanded = ego_cfg.target_speeds[self._speed_index]
+        libsumo.vehicle.setSpeed(EGO_ID, self._commanded)
+        libsumo.vehicle.subscribeContext(
+            EGO_ID, libsumo.CMD_GET_VEHICLE_VARIABLE, self._near_radius, NEAR_VARS
+        )
+        self._ego_now = libsumo.vehicle.getContextSubscriptionResults(EGO_ID)[EGO_ID]
         self._sim_steps = 0
         self._ego_gone = False
+        self._arrival_state = None
         self._min_ttc = self._min_pet = math.inf
 
     # -- step -----------------------------------------------------------------------------
@@ -367,61 +431,121 @@ class SumoBackend:
         with _faults("a step"):
             return self._step(action)
 
-    def _lane_change(self, direction: int) -> bool:
-        road = libsumo.vehicle.getRoadID(EGO_ID)
+    def _lane_change(self, direction: int) -> int | None:
+        """Request a change one lane over; the target lane index, or None for a no-op."""
+        ego = self._ego_now
+        lane = str(ego[libsumo.VAR_LANE_ID])
+        road, index = lane.rsplit("_", 1)
         if road.startswith(":"):
-            return False  # inside the junction: no lane change
-        target = libsumo.vehicle.getLaneIndex(EGO_ID) + direction
+            return None  # inside the junction: no lane change
+        if float(ego[libsumo.VAR_SPEED]) < self._min_lc_speed:  # type: ignore[arg-type]
+            return None  # too slow to move sideways by a lane in the manoeuvre's time
+        if abs(libsumo.vehicle.getLateralLanePosition(EGO_ID)) > LATERAL_EPS_M:
+            return None  # a change is still under way
+        target = int(index) + direction
         assert self._ego_move is not None
         if road == self._ego_move.edges[0]:
             allowed = self._lanes_to[self._ego_move.edges]
         else:
             allowed = tuple(range(self._lane_count[road]))
         if target not in allowed:
-            return False
+            return None
         libsumo.vehicle.changeLane(EGO_ID, target, self.scenario.episode.action_period)
-        return True
+        return target
+
+    def _lane_change_started(self, start_lane: str) -> bool:
+        """Whether SUMO began the requested change (it may not, e.g. at the stop line)."""
+        if self._ego_gone:
+            return False
+        lane = str(self._ego_now[libsumo.VAR_LANE_ID])
+        return lane != start_lane or (
+            abs(libsumo.vehicle.getLateralLanePosition(EGO_ID)) > LATERAL_EPS_M
+        )
+
+    def _touches(self, near: dict[str, dict[int, object]]) -> bool:
+        """Whether the EV's rectangle overlaps a near vehicle's after this step."""
+        if len(near) < 2:
+            return False
+        ego_cfg, sv_cfg = self.scenario.ego, self.scenario.traffic
+        ego = _outline(near[EGO_ID], ego_cfg.length, ego_cfg.width)
+        return any(
+            rectangles_overlap(ego, _outline(values, sv_cfg.length, sv_cfg.width))
+            for vid, values in near.items()
+            if vid != EGO_ID
+        )
+
+    def _cap_speed(self) -> None:
+        """Command the ladder speed, capped by this lane's and the next lane's limits."""
+        ego, ego_cfg = self._ego_now, self.scenario.ego
+        target = ego_cfg.target_speeds[self._speed_index]
+        lane = str(ego[libsumo.VAR_LANE_ID])
+        assert self._ego_move is not None
+        following = self._next_lane.get((lane, self._ego_move.edges[1]))
+        distance = self._lane_length[lane] - float(ego[libsumo.VAR_LANEPOSITION])  # type: ignore[arg-type]
+        speed = capped_speed(
+            target,
+            self._lane_limit[lane],
+            None if following is None else self._lane_limit[following],
+            distance,
+            ego_cfg.decel,
+            self.scenario.episode.step_length,
+        )
+        if speed != self._commanded:
+            self._commanded = speed
+            libsumo.vehicle.setSpeed(EGO_ID, speed)
 
     def _step(self, action: int) -> StepEvents:
         ego_cfg = self.scenario.ego
-        lane_changed = False
+        target_lane: int | None = None
+        start_lane = str(self._ego_now[libsumo.VAR_LANE_ID])
         if action == 0:
-            lane_changed = self._lane_change(+1)  # SUMO lane indices grow to the left
+            target_lane = self._lane_change(+1)  # SUMO lane indices grow to the left
         elif action == 2:
-            lane_changed = self._lane_change(-1)
+            target_lane = self._lane_change(-1)
         elif action in (3, 4):
             index = self._speed_index + (1 if action == 4 else -1)
-            index = min(max(index, 0), len(ego_cfg.target_speeds) - 1)
-            if index != self._speed_index:
-                self._speed_index = index
-                libsumo.vehicle.setSpeed(EGO_ID, ego_cfg.target_speeds[index])
-        vehicle, simulation = libsumo.vehicle, libsumo.simulation
+            self._speed_index = min(max(index, 0), len(ego_cfg.target_speeds) - 1)
+        simulation = libsumo.simulation
         outcome = None
-        speed = 0.0  # stays 0 only if the EV has left the network
-        for _ in range(self.scenario.episode.steps_per_action):
+        # The last period is cut at t_max, so that an episode never runs past it.
+        steps = min(self.scenario.episode.steps_per_action, self._max_sim_steps - self._sim_steps)
+        lane_changed = False
+        for k in range(steps):
+            if not self._ego_gone:
+                self._cap_speed()
             libsumo.simulationStep()
             self._sim_steps += 1
-            if simulation.getCollidingVehiclesNumber() and EGO_ID in (
-                simulation.getCollidingVehiclesIDList()
-            ):
+            if simulation.getArrivedNumber() and EGO_ID in simulation.getArrivedIDList():
+                outcome = "success"
+                self._arrive()
+                break
+            near = libsumo.vehicle.getContextSubscriptionResults(EGO_ID)
+            self._ego_now = near[EGO_ID]
+            if k == 0 and target_lane is not None:
+                lane_changed = self._lane_change_started(start_lane)
+            if self._touches(near):
                 outcome = "collision"
                 if self.ssm:
                     self._poll_ssm()
                 break
-            if simulation.getArrivedNumber() and EGO_ID in simulation.getArrivedIDList():
-                outcome = "success"
-                self._ego_gone = True
-                break
-            if self.ssm:  # the EV is still in the simulation
+            if self.ssm:
                 self._poll_ssm()
-        if not self._ego_gone:
-            speed = vehicle.getSpeed(EGO_ID)
         return StepEvents(
             outcome=outcome,  # type: ignore[arg-type]
             lane_changed=lane_changed,
-            ego_speed=speed,
+            ego_speed=float(self._ego_now[libsumo.VAR_SPEED]),  # type: ignore[arg-type]
             elapsed=self._sim_steps * self.scenario.episode.step_length,
         )
+
+    def _arrive(self) -> None:
+        """The EV reached its goal within this step, and SUMO removed it: its state then is
+        the last one carried on by one step at its speed (the exit lane is straight)."""
+        self._ego_gone = True
+        state = self._state_of(self._ego_now, self.scenario.ego.length)
+        dt = self.scenario.episode.step_length
+        state[0] += state[2] * dt * math.cos(state[3])
+        state[1] += state[2] * dt * math.sin(state[3])
+        self._arrival_state = state
 
     def _poll_ssm(self) -> None:
         # The device reports only its open encounters, which close (and are forgotten) as the
@@ -457,12 +581,17 @@ class SumoBackend:
                         vehicle.getSpeed(vid), psi)  # fmt: skip
         return out
 
+    @staticmethod
+    def _state_of(values: dict[int, object], length: float) -> np.ndarray:
+        """Centre x, y, speed, psi from subscribed front position, angle and speed."""
+        outline = _outline(values, length, 0.0)
+        return np.array([outline.x, outline.y, float(values[libsumo.VAR_SPEED]), outline.psi])  # type: ignore[arg-type]
+
     def ego_state(self) -> np.ndarray:
         """The EV's centre x, y [m], speed [m/s], heading psi [rad] in the world frame."""
-        if not self._ego_gone:  # after arrival SUMO has removed it: report its last state
-            with _faults("reading the EV's state"):
-                self._last_ego = self._centre_states([EGO_ID], self.scenario.ego.length)[0]
-        return self._last_ego
+        if self._arrival_state is not None:  # SUMO has removed it within the arrival step
+            return self._arrival_state.copy()
+        return self._state_of(self._ego_now, self.scenario.ego.length)
 
     def sv_states(self) -> np.ndarray:
         """(n, 4) states of the SVs still in the simulation, in SV id order."""

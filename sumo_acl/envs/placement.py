@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sumo_acl.netgen import Movement
+from sumo_acl.netgen.layout import NetLayout
 from sumo_acl.scenario.schema import Scenario
 
 EGO_ID = "ego"
@@ -21,6 +22,26 @@ EGO_ID = "ego"
 MAX_PLACEMENT_DRAWS = 1000
 #: Distance, m, an SV placed near a junction keeps for stopping before the stop line.
 STOP_MARGIN = 1.0
+
+
+@dataclass(frozen=True)
+class Link:
+    """What a vehicle must be able to do at the end of an approach lane for its exit."""
+
+    speed: float
+    """Speed limit of the junction lane, m/s (lower on tight turns)."""
+    major: bool
+    """A priority link: the vehicle never has to stop at the stop line."""
+
+
+#: (approach edge, lane index, exit edge) -> the link through the junction.
+Links = dict[tuple[str, int, str], Link]
+
+
+def links_of(layout: NetLayout) -> Links:
+    """Every approach lane's link to each exit it serves, from the generated network."""
+    return {(c.from_edge, c.from_lane, c.to_edge): Link(c.speed, c.major)
+            for c in layout.connections}  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -44,10 +65,12 @@ class PlacementDrawer:
         scenario: Scenario,
         lanes_to: dict[tuple[str, str], tuple[int, ...]],
         edge_length: dict[str, float],
+        links: Links,
     ) -> None:
         self.scenario = scenario
         self.lanes_to = lanes_to
         self.edge_length = edge_length
+        self.links = links
 
     def draw(
         self,
@@ -109,11 +132,12 @@ class PlacementDrawer:
         return self.scenario.ego.length if p.vehicle == EGO_ID else self.scenario.traffic.length
 
     def cap_speeds(self, placed: list[Placement]) -> list[Placement]:
-        """Lower drawn SV speeds to what a driver could still stop from.
+        """Lower drawn SV speeds to what a driver could still brake from.
 
-        Front to back on each lane, a speed is capped so that the SV can stop before the stop
-        line, and follow its leader, within one IDM headway of reaction plus braking at the
-        comfortable deceleration (the bounds SUMO checks at insertion, with a margin).
+        Front to back on each lane, a speed is capped so that the SV, within one IDM headway of
+        reaction plus braking at the comfortable deceleration, reaches the stop line at no more
+        than its junction lane's speed limit (a stop, if its link is not a priority one) and
+        can follow its leader: the bounds SUMO checks at insertion, with a margin.
         """
         idm = self.scenario.traffic.idm
         b, tau = idm.decel, idm.tau
@@ -126,14 +150,19 @@ class PlacementDrawer:
             for p in sorted(group, key=lambda q: -q.pos):
                 v = p.speed
                 if p.vehicle != EGO_ID:
+                    link = self.links[(edge, p.lane, p.movement.edges[1])]
+                    end_speed = link.speed if link.major else 0.0
                     room = max(self.edge_length[edge] - p.pos - STOP_MARGIN, 0.0)
-                    v = min(v, b * (-tau + math.sqrt(tau * tau + 2.0 * room / b)))
+                    v = min(v, _brake_from(end_speed, room, b, tau))
                     if leader is not None:
                         gap = max(leader.pos - self.length(leader) - p.pos - idm.min_gap, 0.0)
-                        v_safe = -b * tau + math.sqrt(
-                            (b * tau) ** 2 + leader.speed**2 + 2 * b * gap
-                        )
-                        v = min(v, max(v_safe, 0.0))
+                        v = min(v, _brake_from(leader.speed, gap, b, tau))
                 capped[p.vehicle] = dataclasses.replace(p, speed=v)
                 leader = capped[p.vehicle]
         return [capped[p.vehicle] for p in placed]
+
+
+def _brake_from(end_speed: float, room: float, decel: float, tau: float) -> float:
+    """Highest speed from which reacting for ``tau`` s and braking at ``decel`` reaches
+    ``end_speed`` within ``room`` m: the root of v tau + (v^2 - v_end^2) / 2b = room."""
+    return max(-decel * tau + math.sqrt((decel * tau) ** 2 + end_speed**2 + 2 * decel * room), 0.0)

@@ -26,6 +26,8 @@ class Connection:
     """Speed limit of the junction-internal lane, m/s (lower on tight turns)."""
     length: float
     """Length of SUMO's junction-internal lane, m."""
+    major: bool = False
+    """A priority link (netconvert's state "M"): a vehicle on it never has to yield."""
 
 
 @dataclass(frozen=True)
@@ -70,6 +72,7 @@ def read_layout(net_file: str | Path) -> NetLayout:
                 int(c.get("toLane")),
                 speed,
                 length,
+                c.get("state") == "M",
             )
         )
     return NetLayout(lengths, tuple(connections))

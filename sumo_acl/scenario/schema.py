@@ -154,6 +154,11 @@ class EpisodeSettings:
         """Actions until the time-out."""
         return math.ceil(self.t_max / self.action_period - 1e-9)
 
+    @property
+    def max_sim_steps(self) -> int:
+        """Simulation steps until the time-out (the last action's period is cut to fit)."""
+        return math.ceil(self.t_max / self.step_length - 1e-9)
+
 
 @dataclass(frozen=True)
 class ObservationSettings:

@@ -1,0 +1,57 @@
+"""Vehicle contact by the rectangle outline: the one collision rule of both backends.
+
+A vehicle is the rectangle of its length and width around its centre, turned to its heading
+(the outline highway-env draws, and the one the project's observation describes). Two vehicles
+are in contact when their rectangles overlap by more than :data:`CONTACT_TOLERANCE_M` on every
+separating axis. Each backend calls :func:`rectangles_overlap` after every simulation step, so
+a contact ends the episode in the step it happens, on SUMO as on highway-env.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+#: Overlap depth, m, below which two rectangles only touch (float noise, not contact).
+CONTACT_TOLERANCE_M = 1e-6
+
+
+@dataclass(frozen=True)
+class Outline:
+    """A vehicle's rectangle: centre x, y [m], heading [rad, from east], length, width [m]."""
+
+    x: float
+    y: float
+    psi: float
+    length: float
+    width: float
+
+    @classmethod
+    def from_front(
+        cls, front_x: float, front_y: float, psi: float, length: float, width: float
+    ) -> Outline:
+        """The outline of a vehicle whose front bumper's middle is at (front_x, front_y)."""
+        half = 0.5 * length
+        return cls(front_x - half * math.cos(psi), front_y - half * math.sin(psi), psi,
+                   length, width)  # fmt: skip
+
+
+def contact_reach(a_length: float, a_width: float, b_length: float, b_width: float) -> float:
+    """Largest centre distance, m, at which two such rectangles can still overlap."""
+    return 0.5 * (math.hypot(a_length, a_width) + math.hypot(b_length, b_width))
+
+
+def rectangles_overlap(a: Outline, b: Outline) -> bool:
+    """True if the rectangles overlap by more than :data:`CONTACT_TOLERANCE_M`."""
+    dx, dy = b.x - a.x, b.y - a.y
+    if math.hypot(dx, dy) > contact_reach(a.length, a.width, b.length, b.width):
+        return False
+    ca, sa, cb, sb = math.cos(a.psi), math.sin(a.psi), math.cos(b.psi), math.sin(b.psi)
+    ha_l, ha_w, hb_l, hb_w = 0.5 * a.length, 0.5 * a.width, 0.5 * b.length, 0.5 * b.width
+    # Separating axes: the two sides' directions of each rectangle.
+    for ux, uy in ((ca, sa), (-sa, ca), (cb, sb), (-sb, cb)):
+        reach_a = ha_l * abs(ca * ux + sa * uy) + ha_w * abs(-sa * ux + ca * uy)
+        reach_b = hb_l * abs(cb * ux + sb * uy) + hb_w * abs(-sb * ux + cb * uy)
+        if reach_a + reach_b - abs(dx * ux + dy * uy) <= CONTACT_TOLERANCE_M:
+            return False
+    return True
