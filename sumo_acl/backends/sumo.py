@@ -37,7 +37,7 @@ from pathlib import Path
 import libsumo
 import numpy as np
 
-from sumo_acl.envs.contact import Outline, contact_reach, rectangles_overlap
+from sumo_acl.envs.contact import Outline, contact_reach, path_entry, rectangles_overlap
 from sumo_acl.envs.intersection import SimulatorFault
 from sumo_acl.envs.physics import LANE_CHANGE_DURATION_S, capped_speed, lane_change_min_speed
 from sumo_acl.envs.placement import EGO_ID, Placement, PlacementDrawer, links_of
@@ -69,6 +69,20 @@ NEAR_VARS = (libsumo.VAR_POSITION, libsumo.VAR_ANGLE, libsumo.VAR_SPEED, libsumo
 NEAR_MARGIN_M = 1.0
 #: Lateral offset, m, from the lane centre beyond which the EV is mid-way through a change.
 LATERAL_EPS_M = 1e-6
+#: Path ahead of an SV, m, searched for the EV inside the junction (more than the stopping
+#: distance from the speed limit at the comfortable deceleration, about 21 m).
+REACTION_HORIZON_M = 40.0
+#: Room kept in front of the EV by an SV that stops for it, m.
+REACTION_STOP_GAP_M = 1.0
+#: Lateral clearance, m, below which an SV passing the EV counts as blocked by it.
+REACTION_CLEARANCE_M = 0.25
+#: The EV counts as a leader that SUMO's car-following handles, not a blocker, when it drives
+#: along the SV's path within this angle, rad.
+REACTION_ALONG_RAD = math.radians(30.0)
+#: SUMO's default speed mode, and the same without its deceleration bound (bit 2): an SV
+#: stopping for the EV may brake up to its emergency deceleration.
+SV_SPEED_MODE = 31
+SV_BRAKING_SPEED_MODE = SV_SPEED_MODE & ~4
 
 _owner: SumoBackend | None = None
 
@@ -256,6 +270,11 @@ class SumoBackend:
                              + 0.5 * (ego.length + sv.length) + NEAR_MARGIN_M)  # fmt: skip
         self._min_lc_speed = lane_change_min_speed(junction.lane_width)
         self._max_sim_steps = scenario.episode.max_sim_steps
+        self._shape = {lane: [tuple(p) for p in libsumo.lane.getShape(lane)]
+                       for lane in libsumo.lane.getIDList()}  # fmt: skip
+        self._braking: set[str] = set()
+        """SVs stopping for the EV in the junction (their speed is commanded)."""
+        self._sv_exit: dict[str, str] = {}
         self._ego_now: dict[int, object] = {}
         """The EV's subscribed values after the last simulation step it was in."""
         self._commanded = 0.0
@@ -409,6 +428,8 @@ class SumoBackend:
             )
         self._svs = [f"sv{i}" for i in range(n_sv)]
         self._placements = placed
+        self._sv_exit = {p.vehicle: p.movement.edges[1] for p in placed}
+        self._braking = set()
         self._ego_move = ego.movement
         libsumo.vehicle.setSpeedMode(EGO_ID, EGO_SPEED_MODE)
         libsumo.vehicle.setLaneChangeMode(EGO_ID, EGO_LANE_CHANGE_MODE)
@@ -530,12 +551,92 @@ class SumoBackend:
                 break
             if self.ssm:
                 self._poll_ssm()
+            self._react()
         return StepEvents(
             outcome=outcome,  # type: ignore[arg-type]
             lane_changed=lane_changed,
             ego_speed=float(self._ego_now[libsumo.VAR_SPEED]),  # type: ignore[arg-type]
             elapsed=self._sim_steps * self.scenario.episode.step_length,
         )
+
+    def _path_ahead(self, lane: str, pos: float, exit_edge: str) -> list[tuple[float, float]]:
+        """Points of a vehicle's path from its lane position on, through the junction."""
+        shape = self._shape[lane]
+        # Lane positions run along the lane's length, which may differ from its drawn shape.
+        geometric = sum(math.dist(a, b) for a, b in zip(shape, shape[1:], strict=False))
+        s = pos * geometric / max(self._lane_length[lane], 1e-9)
+        points: list[tuple[float, float]] = []
+        for a, b in zip(shape, shape[1:], strict=False):
+            seg = math.dist(a, b)
+            if points:
+                points.append(b)
+            elif s <= seg:
+                t = s / seg if seg else 0.0
+                points.extend(((a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])), b))
+            else:
+                s -= seg
+        if not points:
+            points.append(shape[-1])
+        length = 0.0
+        following = self._next_lane.get((lane, exit_edge))
+        while following is not None and length < REACTION_HORIZON_M:
+            nxt = self._shape[following]
+            length += sum(math.dist(a, b) for a, b in zip(nxt, nxt[1:], strict=False))
+            points.extend(nxt)
+            following = self._next_lane.get((following, exit_edge))
+        return points
+
+    def _react(self) -> None:
+        """SVs whose path the EV blocks inside the junction brake to stop short of it.
+
+        SUMO's junction model lets a vehicle with right of way drive on when a yielding one
+        cuts in: it brakes only for foes that entered the junction before it. A driver brakes
+        for any car standing across their path while they can; this feeds SUMO that.
+        """
+        if self._ego_gone or not str(self._ego_now[libsumo.VAR_LANE_ID]).startswith(":"):
+            if self._braking:
+                self._release(self._braking)
+            return
+        vehicle = libsumo.vehicle
+        ego_cfg, traffic = self.scenario.ego, self.scenario.traffic
+        box = _outline(self._ego_now, ego_cfg.length, ego_cfg.width)
+        ego_dir = (math.cos(box.psi), math.sin(box.psi))
+        dt = self.scenario.episode.step_length
+        present = set(vehicle.getIDList())
+        blocked: set[str] = set()
+        for sv in self._svs:
+            if sv not in present:
+                continue
+            lane = vehicle.getLaneID(sv)
+            if lane not in self._shape:
+                continue
+            path = self._path_ahead(lane, vehicle.getLanePosition(sv), self._sv_exit[sv])
+            entry = path_entry(path, box, 0.5 * traffic.width + REACTION_CLEARANCE_M,
+                               REACTION_HORIZON_M)  # fmt: skip
+            if entry is None:
+                continue
+            distance, ux, uy = entry
+            if ux * ego_dir[0] + uy * ego_dir[1] > math.cos(REACTION_ALONG_RAD):
+                continue  # the EV drives ahead along this path: a leader, not a blocker
+            speed = vehicle.getSpeed(sv)
+            room = distance - REACTION_STOP_GAP_M
+            decel = traffic.idm.emergency_decel
+            if room > 0.0:
+                decel = min(decel, speed * speed / (2.0 * room))
+            if sv not in self._braking:
+                vehicle.setSpeedMode(sv, SV_BRAKING_SPEED_MODE)
+            vehicle.setSpeed(sv, max(speed - decel * dt, 0.0))
+            blocked.add(sv)
+        self._release(self._braking - blocked, present)
+        self._braking = blocked
+
+    def _release(self, svs: set[str], present: set[str] | None = None) -> None:
+        """Hand the SVs' speed back to SUMO's car-following model."""
+        present = set(libsumo.vehicle.getIDList()) if present is None else present
+        for sv in svs & present:
+            libsumo.vehicle.setSpeed(sv, -1)
+            libsumo.vehicle.setSpeedMode(sv, SV_SPEED_MODE)
+        self._braking = self._braking - svs
 
     def _arrive(self) -> None:
         """The EV reached its goal within this step, and SUMO removed it: its state then is

@@ -55,3 +55,41 @@ def rectangles_overlap(a: Outline, b: Outline) -> bool:
         if reach_a + reach_b - abs(dx * ux + dy * uy) <= CONTACT_TOLERANCE_M:
             return False
     return True
+
+
+def path_entry(
+    points: list[tuple[float, float]], box: Outline, inflate: float, horizon: float
+) -> tuple[float, float, float] | None:
+    """Where a polyline first enters ``box`` grown by ``inflate`` m.
+
+    ``points`` start where the path's traveller is. Returns the distance along the path, m,
+    and the path's direction there (unit x, y); None if the path does not enter the box
+    within ``horizon`` m. A path that starts inside the box enters it at 0.
+    """
+    c, s = math.cos(box.psi), math.sin(box.psi)
+    hx, hy = 0.5 * box.length + inflate, 0.5 * box.width + inflate
+    travelled = 0.0
+    for (x0, y0), (x1, y1) in zip(points, points[1:], strict=False):
+        seg = math.hypot(x1 - x0, y1 - y0)
+        if seg == 0.0:
+            continue
+        # The segment in the box's frame, clipped against the box (Liang-Barsky).
+        ax, ay = (x0 - box.x) * c + (y0 - box.y) * s, -(x0 - box.x) * s + (y0 - box.y) * c
+        bx, by = (x1 - box.x) * c + (y1 - box.y) * s, -(x1 - box.x) * s + (y1 - box.y) * c
+        t_in, t_out = 0.0, 1.0
+        for p, q in ((-(bx - ax), ax + hx), (bx - ax, hx - ax), (-(by - ay), ay + hy),
+                     (by - ay, hy - ay)):  # fmt: skip
+            if p == 0.0:
+                if q < 0.0:
+                    t_in, t_out = 1.0, 0.0
+                    break
+            elif p < 0.0:
+                t_in = max(t_in, q / p)
+            else:
+                t_out = min(t_out, q / p)
+        if t_in <= t_out:
+            return travelled + t_in * seg, (x1 - x0) / seg, (y1 - y0) / seg
+        travelled += seg
+        if travelled > horizon:
+            return None
+    return None

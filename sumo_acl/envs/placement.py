@@ -22,6 +22,18 @@ EGO_ID = "ego"
 MAX_PLACEMENT_DRAWS = 1000
 #: Distance, m, an SV placed near a junction keeps for stopping before the stop line.
 STOP_MARGIN = 1.0
+#: Gap, m, an SV placed behind another keeps beyond the bound below: SUMO's IDM secure gap at
+#: insertion is larger than it (measured at N_sv = 6: without it 19 of 300 resets needed a
+#: second insertion round, with 1 m 6 of 600, with 2 m none of 1000).
+FOLLOW_MARGIN = 2.0
+#: A vehicle on a priority link that turns onto a slower junction lane is inserted by SUMO
+#: (1.28, IDM) above that lane's limit only from this far before the stop line, m, and then
+#: as if slowing at :data:`TURN_APPROACH_DECEL_SHARE` of its deceleration (measured by
+#: bisecting the highest insertable speed at 1.5-60 m: 6.62 m/s up to 12 m, 7.35 at 15 m,
+#: 9.15 at 20 m, 12.17 at 30 m on the cross4 right turn; v^2 grows by 6.26 m^2/s^2 per m).
+TURN_APPROACH_M = 14.0
+#: See :data:`TURN_APPROACH_M` (0.65 * 2 * 4.5 = 5.85 m/s^2, below the measured 6.26).
+TURN_APPROACH_DECEL_SHARE = 0.65
 
 
 @dataclass(frozen=True)
@@ -134,10 +146,10 @@ class PlacementDrawer:
     def cap_speeds(self, placed: list[Placement]) -> list[Placement]:
         """Lower drawn SV speeds to what a driver could still brake from.
 
-        Front to back on each lane, a speed is capped so that the SV, within one IDM headway of
-        reaction plus braking at the comfortable deceleration, reaches the stop line at no more
-        than its junction lane's speed limit (a stop, if its link is not a priority one) and
-        can follow its leader: the bounds SUMO checks at insertion, with a margin.
+        Front to back on each lane, a speed is capped so that the SV can stop at the stop line
+        (within one IDM headway of reaction plus braking at the comfortable deceleration) if
+        its link must yield, or else slow to its junction lane's limit (a turn's), and can
+        follow its leader: the bounds SUMO checks at insertion, with a margin.
         """
         idm = self.scenario.traffic.idm
         b, tau = idm.decel, idm.tau
@@ -151,11 +163,18 @@ class PlacementDrawer:
                 v = p.speed
                 if p.vehicle != EGO_ID:
                     link = self.links[(edge, p.lane, p.movement.edges[1])]
-                    end_speed = link.speed if link.major else 0.0
-                    room = max(self.edge_length[edge] - p.pos - STOP_MARGIN, 0.0)
-                    v = min(v, _brake_from(end_speed, room, b, tau))
+                    to_stop = self.edge_length[edge] - p.pos
+                    if link.major:  # no stop needed: only the junction lane's limit
+                        room = max(to_stop - TURN_APPROACH_M, 0.0)
+                        a = TURN_APPROACH_DECEL_SHARE * b
+                        v = min(v, max(link.speed, math.sqrt(link.speed**2 + 2 * a * room)))
+                    else:
+                        room = max(to_stop - STOP_MARGIN, 0.0)
+                        v = min(v, _brake_from(0.0, room, b, tau))
                     if leader is not None:
-                        gap = max(leader.pos - self.length(leader) - p.pos - idm.min_gap, 0.0)
+                        gap = leader.pos - self.length(leader) - p.pos - idm.min_gap
+                        # SUMO's IDM secure gap is a little larger than this bound.
+                        gap = max(gap - FOLLOW_MARGIN, 0.0)
                         v = min(v, _brake_from(leader.speed, gap, b, tau))
                 capped[p.vehicle] = dataclasses.replace(p, speed=v)
                 leader = capped[p.vehicle]
