@@ -158,8 +158,9 @@ def test_full_speed_into_crossing_traffic_collides_in_junction(env: gym.Env) -> 
         if info["outcome"] != "collision":
             continue
         assert steps[-1][2]  # terminated
-        # Reported in the SUMO step of the contact: SUMO still lists the EV as colliding.
-        assert "ego" in libsumo.simulation.getCollidingVehiclesIDList()
+        # Reported in the SUMO step of the contact: the EV's rectangle overlaps another's.
+        boxes = dict(sumo_boxes())
+        assert max(overlap_depth(boxes["ego"], b) for v, b in boxes.items() if v != "ego") > 0
         speed = libsumo.vehicle.getSpeed("ego")
         assert info["reward_terms"]["collision"] == pytest.approx(
             s.reward.alpha3 * speed * 36 + s.reward.alpha4

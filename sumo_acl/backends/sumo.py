@@ -26,6 +26,7 @@ remove and re-add vehicles instead of reloading the simulation (measured in
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import math
 import os
 import sys
@@ -72,12 +73,15 @@ LATERAL_EPS_M = 1e-6
 #: Path ahead of an SV, m, searched for the EV inside the junction (more than the stopping
 #: distance from the speed limit at the comfortable deceleration, about 21 m).
 REACTION_HORIZON_M = 40.0
+#: Times ahead, s, at which the EV's outline is carried on along its heading at its speed:
+#: the space it will cross within the next second blocks an SV's path too.
+REACTION_PREDICT_S = (0.0, 0.25, 0.5, 0.75, 1.0)
 #: Room kept in front of the EV by an SV that stops for it, m.
 REACTION_STOP_GAP_M = 1.0
 #: Lateral clearance, m, below which an SV passing the EV counts as blocked by it.
 REACTION_CLEARANCE_M = 0.25
-#: The EV counts as a leader that SUMO's car-following handles, not a blocker, when it drives
-#: along the SV's path within this angle, rad.
+#: The EV counts as a leader to keep behind (its speed along the path is kept), not a car to
+#: stop short of, when it drives along the SV's path within this angle, rad.
 REACTION_ALONG_RAD = math.radians(30.0)
 #: SUMO's default speed mode, and the same without its deceleration bound (bit 2): an SV
 #: stopping for the EV may brake up to its emergency deceleration.
@@ -591,7 +595,10 @@ class SumoBackend:
 
         SUMO's junction model lets a vehicle with right of way drive on when a yielding one
         cuts in: it brakes only for foes that entered the junction before it. A driver brakes
-        for any car standing across their path while they can; this feeds SUMO that.
+        for a car across their path, or about to cross it, while they can; this feeds SUMO
+        that: each step, the nearest point at which the SV's path meets the EV's outline now
+        or within the next second, and a speed that stops the SV short of it (or keeps it
+        behind the EV where the EV drives along its path).
         """
         if self._ego_gone or not str(self._ego_now[libsumo.VAR_LANE_ID]).startswith(":"):
             if self._braking:
@@ -601,6 +608,11 @@ class SumoBackend:
         ego_cfg, traffic = self.scenario.ego, self.scenario.traffic
         box = _outline(self._ego_now, ego_cfg.length, ego_cfg.width)
         ego_dir = (math.cos(box.psi), math.sin(box.psi))
+        ego_speed = float(self._ego_now[libsumo.VAR_SPEED])  # type: ignore[arg-type]
+        # Where the EV is and where it will be: a driver sees a car moving into their path.
+        boxes = [dataclasses.replace(box, x=box.x + ego_speed * t * ego_dir[0],
+                                     y=box.y + ego_speed * t * ego_dir[1])
+                 for t in REACTION_PREDICT_S]  # fmt: skip
         dt = self.scenario.episode.step_length
         present = set(vehicle.getIDList())
         blocked: set[str] = set()
@@ -611,18 +623,24 @@ class SumoBackend:
             if lane not in self._shape:
                 continue
             path = self._path_ahead(lane, vehicle.getLanePosition(sv), self._sv_exit[sv])
-            entry = path_entry(path, box, 0.5 * traffic.width + REACTION_CLEARANCE_M,
-                               REACTION_HORIZON_M)  # fmt: skip
-            if entry is None:
+            inflate = 0.5 * traffic.width + REACTION_CLEARANCE_M
+            entries = [e for box in boxes
+                       if (e := path_entry(path, box, inflate, REACTION_HORIZON_M)) is not None]
+            if not entries:
                 continue
+            entry = min(entries)
             distance, ux, uy = entry
-            if ux * ego_dir[0] + uy * ego_dir[1] > math.cos(REACTION_ALONG_RAD):
-                continue  # the EV drives ahead along this path: a leader, not a blocker
             speed = vehicle.getSpeed(sv)
+            # Along the path (a merge), the EV is a leader to keep behind; across it, a car to
+            # stop short of.
+            along = ux * ego_dir[0] + uy * ego_dir[1]
+            leader_speed = ego_speed * along if along > math.cos(REACTION_ALONG_RAD) else 0.0
+            if speed <= leader_speed:
+                continue
             room = distance - REACTION_STOP_GAP_M
             decel = traffic.idm.emergency_decel
             if room > 0.0:
-                decel = min(decel, speed * speed / (2.0 * room))
+                decel = min(decel, (speed * speed - leader_speed * leader_speed) / (2.0 * room))
             if sv not in self._braking:
                 vehicle.setSpeedMode(sv, SV_BRAKING_SPEED_MODE)
             vehicle.setSpeed(sv, max(speed - decel * dt, 0.0))
