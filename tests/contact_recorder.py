@@ -22,6 +22,10 @@ import numpy as np
 EGO = "ego"
 #: Overlap depth below which two rectangles count as touching only, m (float noise).
 TOUCH_TOLERANCE = 1e-6
+#: Half the size of the default junction's box around its centre, m (stop lines at ~7.2 m).
+JUNCTION_HALF_M = 7.5
+#: Headings closer than this count as aligned (rear or side contacts), degrees.
+ALIGNED_DEG = 20.0
 
 
 def corners(cx: float, cy: float, psi: float, length: float, width: float) -> np.ndarray:
@@ -55,6 +59,26 @@ class Contact:
     other: str
     depth: float
     """Greatest depth of the overlap with ``other`` over the episode, m."""
+    ego_box: np.ndarray
+    other_box: np.ndarray
+
+    @property
+    def kinds(self) -> set[str]:
+        """How the rectangles met: ``rear``, ``side``, ``corner`` (at an angle), ``junction``."""
+        e, o = self.ego_box.mean(axis=0), self.other_box.mean(axis=0)
+        de = self.ego_box[0] - self.ego_box[1]  # along the EV, front minus back
+        do = self.other_box[0] - self.other_box[1]
+        angle = math.degrees(math.acos(np.clip(de @ do / np.hypot(*de) / np.hypot(*do), -1, 1)))
+        out = set()
+        if JUNCTION_HALF_M > max(abs(e[0]), abs(e[1])):
+            out.add("junction")
+        if ALIGNED_DEG < angle < 180.0 - ALIGNED_DEG:
+            out.add("corner")
+        else:
+            u = de / np.hypot(*de)
+            lon, lat = abs((o - e) @ u), abs((o - e) @ np.array([-u[1], u[0]]))
+            out.add("rear" if lon > lat else "side")
+        return out
 
 
 @dataclass
@@ -85,7 +109,7 @@ class Recorder:
             depth = overlap_depth(ego, box)
             if depth > TOUCH_TOLERANCE:
                 if self.contact is None:
-                    self.contact = Contact(self.step, vid, depth)
+                    self.contact = Contact(self.step, vid, depth, ego, box)
                 elif self.contact.other == vid:
                     self.contact.depth = max(self.contact.depth, depth)
 
@@ -202,3 +226,37 @@ def run_checked(
         round(info["time"] / step_length) if info["outcome"] == "collision" else None
     )
     return EpisodeCheck(info["outcome"], reported, rec.contact)
+
+
+@contextmanager
+def after_each_step(backend: str, fn: Callable[[], None]) -> Iterator[None]:
+    """Call ``fn`` after every simulation step of the ``"sumo"`` or ``"highway"`` backend."""
+    if backend == "sumo":
+        import libsumo
+
+        original: Callable[..., Any] = libsumo.simulationStep
+
+        def step(*args: Any) -> Any:
+            result = original(*args)
+            fn()
+            return result
+
+        libsumo.simulationStep = step
+        try:
+            yield
+        finally:
+            libsumo.simulationStep = original
+        return
+    from highway_env.road.road import Road
+
+    road_step = Road.step
+
+    def hw_step(road: Any, dt: float) -> None:
+        road_step(road, dt)
+        fn()
+
+    Road.step = hw_step  # type: ignore[method-assign]
+    try:
+        yield
+    finally:
+        Road.step = road_step  # type: ignore[method-assign]

@@ -81,8 +81,9 @@ STRAIGHT_TOLERANCE_DEG = 1.0
 #: Tangent lengths of a turn's two ends may differ by this much, m, for one circular arc.
 ARC_TOLERANCE_M = 1e-6
 #: Sideways deceleration, m/s^2, with which the EV eases into the new lane at the end of a
-#: lane change (a firm but ordinary lateral acceleration for a car).
-LANE_CHANGE_LATERAL_DECEL = 4.0
+#: lane change: the highest its heading loop follows at 4.5 m/s, keeping the profile close to
+#: SUMO's linear one (at 4 m/s^2 it was up to 0.88 m off, at 8 m/s^2 0.81 m).
+LANE_CHANGE_LATERAL_DECEL = 8.0
 
 
 def _lane_change_cruise_speed(offset: float) -> float:
@@ -396,15 +397,14 @@ class EgoVehicle(_NearbyLaneSearch, MDPVehicle):
         self.target_lane_index = target
 
     def _next_lane(self) -> AbstractLane | None:
+        """The lane after the current one on the route (highway-env drops passed entries, and
+        the current one already when it retargets the next near a lane's end)."""
         road = self.lane_index[:2]
-        for i, index in enumerate(self.route or []):
+        route = self.route or []
+        for i, index in enumerate(route):
             if index[:2] == road:
-                return (
-                    self.road.network.get_lane(self.route[i + 1])
-                    if i + 1 < len(self.route)
-                    else None
-                )
-        return None
+                return self.road.network.get_lane(route[i + 1]) if i + 1 < len(route) else None
+        return self.road.network.get_lane(route[0]) if route else None
 
     def speed_control(self, target_speed: float) -> float:
         """Acceleration that reaches the capped target as fast as the limits allow, m/s^2."""
@@ -433,7 +433,7 @@ class EgoVehicle(_NearbyLaneSearch, MDPVehicle):
             return -self.KP_LATERAL * lateral
         speed = _lane_change_cruise_speed(abs(self.lane_change_offset))
         ease = math.sqrt(2.0 * LANE_CHANGE_LATERAL_DECEL * abs(lateral))
-        return -math.copysign(min(speed, ease, self.KP_LATERAL * abs(lateral) + speed), lateral)
+        return -math.copysign(min(speed, ease), lateral)
 
     def steering_control(self, target_lane_index: LaneIndex) -> float:
         """highway-env's steering law, with the lateral speed of :meth:`_lateral_speed`."""

@@ -88,7 +88,8 @@ def path_entry(
             else:
                 t_out = min(t_out, q / p)
         if t_in <= t_out:
-            return travelled + t_in * seg, (x1 - x0) / seg, (y1 - y0) / seg
+            at = travelled + t_in * seg
+            return (at, (x1 - x0) / seg, (y1 - y0) / seg) if at <= horizon else None
         travelled += seg
         if travelled > horizon:
             return None
