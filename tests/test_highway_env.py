@@ -174,10 +174,13 @@ def test_alone_the_ev_completes_each_task_on_both_backends(env: gym.Env, task: s
 
 def test_full_speed_into_a_crossing_sv_collides_on_both_backends() -> None:
     # A left turner from the east 15 m before its stop line at 7.6 m/s, the EV straight on the
-    # left lane 36.7 m before its own: at full speed the EV meets it inside the junction.
-    s = scene(36.7, 15.0, 7.6)
+    # left lane: at full speed they meet inside the junction. On highway-env the EV starts
+    # 36.7 m out and arrives first; on SUMO the SV then brakes for it (it can stop), so there
+    # the EV starts 50 m out and drives into the SV, which is already crossing.
+    ego_distance = {ENV_ID: 36.7, sumo_acl.SUMO_ENV_ID: 50.0}
     outcomes = {}
     for env_id in (ENV_ID, sumo_acl.SUMO_ENV_ID):
+        s = scene(ego_distance[env_id], 15.0, 7.6)
         env = gym.make(env_id, scenario=s)
         try:
             for seed in range(100):  # the seed only picks the SV's movement and the lanes
