@@ -64,10 +64,21 @@ def run_env(
 
 
 def run_floor(scenes: list) -> tuple[float, int, float]:
-    """The same simulation steps and state reads, with no env around them."""
+    """The same simulation steps and state reads, with no env around them.
+
+    Per SUMO step the env reads the EV and the vehicles near it (one context subscription)
+    and whether the EV arrived; while the EV is inside the junction, each SV's lane, lane
+    position and speed (the SVs' reaction to it); per action the SVs' states.
+    """
     import libsumo
 
-    from sumo_acl.backends.sumo import EGO_ID, _quiet_stderr, _sumo_command
+    from sumo_acl.backends.sumo import (
+        EGO_ID,
+        NEAR_VARS,
+        _quiet_stderr,
+        _sumo_command,
+        near_radius,
+    )
     from sumo_acl.netgen import network_files
     from sumo_acl.scenario import load_scenario
 
@@ -77,6 +88,7 @@ def run_floor(scenes: list) -> tuple[float, int, float]:
     k = scenario.episode.steps_per_action
     total, steps = 0.0, 0
     vehicle, simulation = libsumo.vehicle, libsumo.simulation
+    radius = near_radius(scenario)
     for placements, n in scenes:
         for v in vehicle.getIDList():
             vehicle.remove(v)
@@ -86,15 +98,31 @@ def run_floor(scenes: list) -> tuple[float, int, float]:
                         departSpeed=str(p.speed))  # fmt: skip
         with _quiet_stderr():
             libsumo.simulationStep()
+        vehicle.subscribeContext(EGO_ID, libsumo.CMD_GET_VEHICLE_VARIABLE, radius, NEAR_VARS)
+        svs = [p.vehicle for p in placements if p.vehicle != EGO_ID]
         t = time.perf_counter()
+        gone = False
         for _ in range(n):
             for _ in range(k):
                 libsumo.simulationStep()
-                simulation.getCollidingVehiclesNumber()
-            for v in vehicle.getIDList():
-                vehicle.getPosition(v)
-                vehicle.getSpeed(v)
-                vehicle.getAngle(v)
+                if simulation.getArrivedNumber() and EGO_ID in simulation.getArrivedIDList():
+                    gone = True
+                if gone:
+                    break
+                near = vehicle.getContextSubscriptionResults(EGO_ID)
+                if str(near[EGO_ID][libsumo.VAR_LANE_ID]).startswith(":"):
+                    present = set(vehicle.getIDList())
+                    for v in svs:
+                        if v in present:
+                            vehicle.getLaneID(v)
+                            vehicle.getLanePosition(v)
+                            vehicle.getSpeed(v)
+            present = set(vehicle.getIDList())
+            for v in svs:
+                if v in present:
+                    vehicle.getPosition(v)
+                    vehicle.getSpeed(v)
+                    vehicle.getAngle(v)
         total += time.perf_counter() - t
         steps += n
     loads = []

@@ -24,6 +24,7 @@
 from __future__ import annotations
 
 import argparse
+import itertools
 import math
 import sys
 from collections import Counter
@@ -35,8 +36,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
-import sumo_acl  # noqa: E402
-from contact_recorder import recording_highway, recording_sumo, run_checked  # noqa: E402
+from contact_recorder import recording_highway, recording_sumo, run_checked
+
+import sumo_acl
 
 #: A hit SV "did not brake" if its speed stayed within this of the run without the EV, m/s.
 NO_BRAKE_TOL = 0.1
@@ -260,7 +262,10 @@ def physics(episodes: int, backends: list[str]) -> None:
                 changes: list[tuple[int, float]] = []
                 while True:
                     start = len(samples)
-                    speed = float(np.hypot(*obs[0, 2:4])) * env.unwrapped.scenario.observation.velocity_scale
+                    speed = (
+                        float(np.hypot(*obs[0, 2:4]))
+                        * env.unwrapped.scenario.observation.velocity_scale
+                    )
                     obs, _, te, tr, info = env.step(policy(obs))
                     if info["lane_changed"]:
                         changes.append((start, speed))
@@ -275,7 +280,7 @@ def physics(episodes: int, backends: list[str]) -> None:
                     lat = _lane_change_profile(samples, start)
                     if not lat or len(lat) < 2:
                         continue
-                    jumps.extend(abs(b - a) for a, b in zip(lat, lat[1:], strict=False))
+                    jumps.extend(abs(b - a) for a, b in itertools.pairwise(lat))
                     # Done once within SETTLED_M of one lane width over.
                     done = next((i for i, q in enumerate(lat) if abs(abs(q) - width) < SETTLED_M),
                                 None)  # fmt: skip
@@ -294,9 +299,11 @@ def physics(episodes: int, backends: list[str]) -> None:
                   f"largest sideways move in one 0.1 s step {max(jumps):.2f} m")  # fmt: skip
             for kind, d in durations.items():
                 if d:
-                    print(f"  {kind} (speed at request {'<' if kind == 'standing' else '>='} "
-                          f"0.5 m/s): {len(d)} changes, time to within {SETTLED_M} m of the new "
-                          f"lane: median {np.median(d):.2f} s, range {min(d):.1f}-{max(d):.1f} s")
+                    print(
+                        f"  {kind} (speed at request {'<' if kind == 'standing' else '>='} "
+                        f"0.5 m/s): {len(d)} changes, time to within {SETTLED_M} m of the new "
+                        f"lane: median {np.median(d):.2f} s, range {min(d):.1f}-{max(d):.1f} s"
+                    )
             print(f"  not completed on the same road (entered the junction, or stalled): {cut}")
 
 

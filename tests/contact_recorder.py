@@ -70,7 +70,7 @@ class Contact:
         do = self.other_box[0] - self.other_box[1]
         angle = math.degrees(math.acos(np.clip(de @ do / np.hypot(*de) / np.hypot(*do), -1, 1)))
         out = set()
-        if JUNCTION_HALF_M > max(abs(e[0]), abs(e[1])):
+        if max(abs(e[0]), abs(e[1])) < JUNCTION_HALF_M:
             out.add("junction")
         if ALIGNED_DEG < angle < 180.0 - ALIGNED_DEG:
             out.add("corner")
@@ -222,9 +222,7 @@ def run_checked(
         if terminated or truncated:
             break
     rec.active = False
-    reported = (
-        round(info["time"] / step_length) if info["outcome"] == "collision" else None
-    )
+    reported = round(info["time"] / step_length) if info["outcome"] == "collision" else None
     return EpisodeCheck(info["outcome"], reported, rec.contact)
 
 

@@ -57,7 +57,9 @@ def test_rule_matches_the_recorders_geometry() -> None:
     for _ in range(3000):
         a = Outline(*rng.uniform(-3, 3, 2), rng.uniform(-math.pi, math.pi), 5.0, 2.0)
         b = Outline(*rng.uniform(-3, 3, 2), rng.uniform(-math.pi, math.pi), 4.5, 1.8)
-        depth = overlap_depth(corners(a.x, a.y, a.psi, 5.0, 2.0), corners(b.x, b.y, b.psi, 4.5, 1.8))
+        depth = overlap_depth(
+            corners(a.x, a.y, a.psi, 5.0, 2.0), corners(b.x, b.y, b.psi, 4.5, 1.8)
+        )
         if abs(depth) > 1e-6:
             assert rectangles_overlap(a, b) == (depth > 0)
             agree += 1

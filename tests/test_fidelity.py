@@ -108,11 +108,14 @@ def test_sv_brakes_for_the_ev_blocking_its_path_in_the_junction() -> None:
         runs = {}
         for action in (FASTER, SLOWER):
             speeds: list[float] = []
-            with after_each_step("sumo", lambda: speeds.append(
-                libsumo.vehicle.getSpeed("sv0") if "sv0" in libsumo.vehicle.getIDList()
-                else math.nan)):  # fmt: skip
-                steps = run(env, lambda obs, a=action: a, seed=seed,
-                            options={"n_sv": 1, "task": "straight"})  # fmt: skip
+
+            def sv_speed(out: list[float] = speeds) -> None:
+                present = "sv0" in libsumo.vehicle.getIDList()
+                out.append(libsumo.vehicle.getSpeed("sv0") if present else math.nan)
+
+            with after_each_step("sumo", sv_speed):
+                options = {"n_sv": 1, "task": "straight"}
+                steps = run(env, lambda obs, a=action: a, seed=seed, options=options)
             runs[action] = (steps[-1][4]["outcome"], np.array(speeds))
     finally:
         env.close()

@@ -10,12 +10,12 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 import pytest
+from contact_recorder import overlap_depth, sumo_boxes
 from gymnasium.utils.env_checker import check_env
 
 import sumo_acl
 from sumo_acl.envs.reward import TERMS
 from sumo_acl.scenario import load_scenario
-from contact_recorder import overlap_depth, sumo_boxes
 
 ENV_ID = sumo_acl.SUMO_ENV_ID
 KEEP, LEFT, RIGHT, SLOWER, FASTER = 1, 0, 2, 3, 4

@@ -30,11 +30,11 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from highway_env import utils
 from highway_env.road.lane import AbstractLane, CircularLane, LineType, StraightLane
 from highway_env.road.regulation import RegulatedRoad
 from highway_env.road.road import LaneIndex, RoadNetwork
 from highway_env.vehicle.behavior import IDMVehicle
-from highway_env import utils
 from highway_env.vehicle.controller import MDPVehicle
 
 from sumo_acl.envs.contact import Outline, rectangles_overlap
@@ -87,12 +87,16 @@ LANE_CHANGE_LATERAL_DECEL = 8.0
 
 
 def _lane_change_cruise_speed(offset: float) -> float:
-    """Lateral speed, m/s, that covers ``offset`` m in LANE_CHANGE_DURATION_S including the
-    easing at the end: the root of offset / v + v / (2 a) = duration."""
+    """Lateral speed, m/s, that covers ``offset`` m in the lane change's duration.
+
+    The easing at the end included: the root of offset / v + v / (2 a) = duration.
+    """
     a, d = LANE_CHANGE_LATERAL_DECEL, LANE_CHANGE_DURATION_S
     disc = (a * d) ** 2 - 2.0 * a * offset
     # Offsets too wide for the duration at this easing get the fastest constant speed.
     return a * d - math.sqrt(disc) if disc > 0 else a * d
+
+
 #: A lane change is over once the EV is within this of the new lane's centre, m.
 LANE_CHANGE_DONE_M = 0.05
 #: Points per circular lane when drawn.
@@ -397,8 +401,11 @@ class EgoVehicle(_NearbyLaneSearch, MDPVehicle):
         self.target_lane_index = target
 
     def _next_lane(self) -> AbstractLane | None:
-        """The lane after the current one on the route (highway-env drops passed entries, and
-        the current one already when it retargets the next near a lane's end)."""
+        """The lane after the current one on the route.
+
+        highway-env drops passed entries, and the current one already when it retargets the
+        next near the end of a lane.
+        """
         road = self.lane_index[:2]
         route = self.route or []
         for i, index in enumerate(route):
@@ -424,9 +431,12 @@ class EgoVehicle(_NearbyLaneSearch, MDPVehicle):
         return float(min(max(wanted, -self.decel), self.accel))
 
     def _lateral_speed(self, lateral: float) -> float:
-        """Lateral speed command, m/s: lane keeping, or a lane change at constant lateral speed
-        that brakes its sideways motion at :data:`LANE_CHANGE_LATERAL_DECEL` into the new lane
-        (a car cannot stop moving sideways at once: its heading must turn back)."""
+        """Lateral speed command, m/s: lane keeping, or a lane change's.
+
+        A lane change runs at constant lateral speed and brakes its sideways motion at
+        :data:`LANE_CHANGE_LATERAL_DECEL` into the new lane (a car cannot stop moving sideways
+        at once: its heading must turn back).
+        """
         if self.lane_change_offset is not None and abs(lateral) < LANE_CHANGE_DONE_M:
             self.lane_change_offset = None
         if self.lane_change_offset is None:
@@ -642,8 +652,9 @@ class HighwayBackend:
         assert ev is not None
         mine = Outline(ev.position[0], ev.position[1], ev.heading, ev.LENGTH, ev.WIDTH)
         return any(
-            rectangles_overlap(mine, Outline(v.position[0], v.position[1], v.heading,
-                                             v.LENGTH, v.WIDTH))  # fmt: skip
+            rectangles_overlap(
+                mine, Outline(v.position[0], v.position[1], v.heading, v.LENGTH, v.WIDTH)
+            )
             for v in self.road.vehicles
             if v is not ev
         )

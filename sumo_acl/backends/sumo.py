@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import itertools
 import math
 import os
 import sys
@@ -34,6 +35,7 @@ import tempfile
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import libsumo
 import numpy as np
@@ -87,6 +89,9 @@ REACTION_ALONG_RAD = math.radians(30.0)
 #: stopping for the EV may brake up to its emergency deceleration.
 SV_SPEED_MODE = 31
 SV_BRAKING_SPEED_MODE = SV_SPEED_MODE & ~4
+
+#: One vehicle's subscribed values, by libsumo variable id.
+Subscribed = dict[int, Any]
 
 _owner: SumoBackend | None = None
 
@@ -154,11 +159,22 @@ def _faults(during: str) -> Iterator[None]:
         raise SimulationError(f"SUMO failed during {during}: {err}") from None
 
 
-def _outline(values: dict[int, object], length: float, width: float) -> Outline:
+def near_radius(scenario: Scenario) -> float:
+    """Radius, m, of the EV's context subscription.
+
+    Fronts of two touching vehicles are at most their contact reach plus half of each length
+    apart.
+    """
+    ego, sv = scenario.ego, scenario.traffic
+    reach = contact_reach(ego.length, ego.width, sv.length, sv.width)
+    return reach + 0.5 * (ego.length + sv.length) + NEAR_MARGIN_M
+
+
+def _outline(values: Subscribed, length: float, width: float) -> Outline:
     """A vehicle's rectangle from its subscribed front position and angle."""
-    x, y = values[libsumo.VAR_POSITION]  # type: ignore[misc]
+    x, y = values[libsumo.VAR_POSITION]
     # SUMO: front bumper, degrees clockwise from north -> radians from east.
-    psi = math.radians(90.0 - float(values[libsumo.VAR_ANGLE]))  # type: ignore[arg-type]
+    psi = math.radians(90.0 - float(values[libsumo.VAR_ANGLE]))
     return Outline.from_front(x, y, psi, length, width)
 
 
@@ -268,10 +284,7 @@ class SumoBackend:
                             for lane in libsumo.lane.getIDList()}  # fmt: skip
         self._lane_length = {lane: libsumo.lane.getLength(lane)
                              for lane in libsumo.lane.getIDList()}  # fmt: skip
-        ego, sv = scenario.ego, scenario.traffic
-        # Fronts of two touching vehicles are at most this far apart.
-        self._near_radius = (contact_reach(ego.length, ego.width, sv.length, sv.width)
-                             + 0.5 * (ego.length + sv.length) + NEAR_MARGIN_M)  # fmt: skip
+        self._near_radius = near_radius(scenario)
         self._min_lc_speed = lane_change_min_speed(junction.lane_width)
         self._max_sim_steps = scenario.episode.max_sim_steps
         self._shape = {lane: [tuple(p) for p in libsumo.lane.getShape(lane)]
@@ -279,7 +292,7 @@ class SumoBackend:
         self._braking: set[str] = set()
         """SVs stopping for the EV in the junction (their speed is commanded)."""
         self._sv_exit: dict[str, str] = {}
-        self._ego_now: dict[int, object] = {}
+        self._ego_now: Subscribed = {}
         """The EV's subscribed values after the last simulation step it was in."""
         self._commanded = 0.0
         self._svs: list[str] = []
@@ -463,7 +476,7 @@ class SumoBackend:
         road, index = lane.rsplit("_", 1)
         if road.startswith(":"):
             return None  # inside the junction: no lane change
-        if float(ego[libsumo.VAR_SPEED]) < self._min_lc_speed:  # type: ignore[arg-type]
+        if float(ego[libsumo.VAR_SPEED]) < self._min_lc_speed:
             return None  # too slow to move sideways by a lane in the manoeuvre's time
         if abs(libsumo.vehicle.getLateralLanePosition(EGO_ID)) > LATERAL_EPS_M:
             return None  # a change is still under way
@@ -487,7 +500,7 @@ class SumoBackend:
             abs(libsumo.vehicle.getLateralLanePosition(EGO_ID)) > LATERAL_EPS_M
         )
 
-    def _touches(self, near: dict[str, dict[int, object]]) -> bool:
+    def _touches(self, near: dict[str, Subscribed]) -> bool:
         """Whether the EV's rectangle overlaps a near vehicle's after this step."""
         if len(near) < 2:
             return False
@@ -506,7 +519,7 @@ class SumoBackend:
         lane = str(ego[libsumo.VAR_LANE_ID])
         assert self._ego_move is not None
         following = self._next_lane.get((lane, self._ego_move.edges[1]))
-        distance = self._lane_length[lane] - float(ego[libsumo.VAR_LANEPOSITION])  # type: ignore[arg-type]
+        distance = self._lane_length[lane] - float(ego[libsumo.VAR_LANEPOSITION])
         speed = capped_speed(
             target,
             self._lane_limit[lane],
@@ -559,7 +572,7 @@ class SumoBackend:
         return StepEvents(
             outcome=outcome,  # type: ignore[arg-type]
             lane_changed=lane_changed,
-            ego_speed=float(self._ego_now[libsumo.VAR_SPEED]),  # type: ignore[arg-type]
+            ego_speed=float(self._ego_now[libsumo.VAR_SPEED]),
             elapsed=self._sim_steps * self.scenario.episode.step_length,
         )
 
@@ -567,10 +580,10 @@ class SumoBackend:
         """Points of a vehicle's path from its lane position on, through the junction."""
         shape = self._shape[lane]
         # Lane positions run along the lane's length, which may differ from its drawn shape.
-        geometric = sum(math.dist(a, b) for a, b in zip(shape, shape[1:], strict=False))
+        geometric = sum(math.dist(a, b) for a, b in itertools.pairwise(shape))
         s = pos * geometric / max(self._lane_length[lane], 1e-9)
         points: list[tuple[float, float]] = []
-        for a, b in zip(shape, shape[1:], strict=False):
+        for a, b in itertools.pairwise(shape):
             seg = math.dist(a, b)
             if points:
                 points.append(b)
@@ -585,7 +598,7 @@ class SumoBackend:
         following = self._next_lane.get((lane, exit_edge))
         while following is not None and length < REACTION_HORIZON_M:
             nxt = self._shape[following]
-            length += sum(math.dist(a, b) for a, b in zip(nxt, nxt[1:], strict=False))
+            length += sum(math.dist(a, b) for a, b in itertools.pairwise(nxt))
             points.extend(nxt)
             following = self._next_lane.get((following, exit_edge))
         return points
@@ -608,7 +621,7 @@ class SumoBackend:
         ego_cfg, traffic = self.scenario.ego, self.scenario.traffic
         box = _outline(self._ego_now, ego_cfg.length, ego_cfg.width)
         ego_dir = (math.cos(box.psi), math.sin(box.psi))
-        ego_speed = float(self._ego_now[libsumo.VAR_SPEED])  # type: ignore[arg-type]
+        ego_speed = float(self._ego_now[libsumo.VAR_SPEED])
         # Where the EV is and where it will be: a driver sees a car moving into their path.
         boxes = [dataclasses.replace(box, x=box.x + ego_speed * t * ego_dir[0],
                                      y=box.y + ego_speed * t * ego_dir[1])
@@ -624,8 +637,11 @@ class SumoBackend:
                 continue
             path = self._path_ahead(lane, vehicle.getLanePosition(sv), self._sv_exit[sv])
             inflate = 0.5 * traffic.width + REACTION_CLEARANCE_M
-            entries = [e for box in boxes
-                       if (e := path_entry(path, box, inflate, REACTION_HORIZON_M)) is not None]
+            entries = [
+                e
+                for box in boxes
+                if (e := path_entry(path, box, inflate, REACTION_HORIZON_M)) is not None
+            ]
             if not entries:
                 continue
             entry = min(entries)
@@ -657,8 +673,11 @@ class SumoBackend:
         self._braking = self._braking - svs
 
     def _arrive(self) -> None:
-        """The EV reached its goal within this step, and SUMO removed it: its state then is
-        the last one carried on by one step at its speed (the exit lane is straight)."""
+        """The EV reached its goal within this step, and SUMO removed it.
+
+        Its state then is the last one carried on by one step at its speed (the exit lane is
+        straight).
+        """
         self._ego_gone = True
         state = self._state_of(self._ego_now, self.scenario.ego.length)
         dt = self.scenario.episode.step_length
@@ -701,10 +720,10 @@ class SumoBackend:
         return out
 
     @staticmethod
-    def _state_of(values: dict[int, object], length: float) -> np.ndarray:
+    def _state_of(values: Subscribed, length: float) -> np.ndarray:
         """Centre x, y, speed, psi from subscribed front position, angle and speed."""
         outline = _outline(values, length, 0.0)
-        return np.array([outline.x, outline.y, float(values[libsumo.VAR_SPEED]), outline.psi])  # type: ignore[arg-type]
+        return np.array([outline.x, outline.y, float(values[libsumo.VAR_SPEED]), outline.psi])
 
     def ego_state(self) -> np.ndarray:
         """The EV's centre x, y [m], speed [m/s], heading psi [rad] in the world frame."""

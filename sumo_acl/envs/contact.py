@@ -9,6 +9,7 @@ a contact ends the episode in the step it happens, on SUMO as on highway-env.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -69,7 +70,7 @@ def path_entry(
     c, s = math.cos(box.psi), math.sin(box.psi)
     hx, hy = 0.5 * box.length + inflate, 0.5 * box.width + inflate
     travelled = 0.0
-    for (x0, y0), (x1, y1) in zip(points, points[1:], strict=False):
+    for (x0, y0), (x1, y1) in itertools.pairwise(points):
         seg = math.hypot(x1 - x0, y1 - y0)
         if seg == 0.0:
             continue

@@ -47,7 +47,11 @@ def approach_speed(next_limit: float, distance: float, decel: float, dt: float) 
 
 
 def capped_speed(
-    target: float, limit: float, next_limit: float | None, distance: float, decel: float,
+    target: float,
+    limit: float,
+    next_limit: float | None,
+    distance: float,
+    decel: float,
     dt: float,
 ) -> float:
     """``target`` capped by this lane's ``limit`` and the approach to the next lane's."""

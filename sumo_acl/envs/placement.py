@@ -182,6 +182,9 @@ class PlacementDrawer:
 
 
 def _brake_from(end_speed: float, room: float, decel: float, tau: float) -> float:
-    """Highest speed from which reacting for ``tau`` s and braking at ``decel`` reaches
-    ``end_speed`` within ``room`` m: the root of v tau + (v^2 - v_end^2) / 2b = room."""
+    """Highest speed that reaches ``end_speed`` within ``room`` m.
+
+    Reacting for ``tau`` s, then braking at ``decel``: the root of
+    v tau + (v^2 - v_end^2) / 2b = room.
+    """
     return max(-decel * tau + math.sqrt((decel * tau) ** 2 + end_speed**2 + 2 * decel * room), 0.0)
