@@ -173,21 +173,33 @@ def reaction(episodes: int) -> None:
 
 
 def _ego_probe_sumo() -> tuple[float, float, float, float, float, str] | None:
+    """EV front x, y, speed, its lane's limit, the lane's direction (rad), road id."""
     import libsumo
 
     v = libsumo.vehicle
     if "ego" not in v.getIDList():
         return None
     x, y = v.getPosition("ego")
-    psi = math.radians(90.0 - v.getAngle("ego"))
     lane = v.getLaneID("ego")
-    return x, y, v.getSpeed("ego"), libsumo.lane.getMaxSpeed(lane), psi, lane.rsplit("_", 1)[0]
+    (x0, y0), (x1, y1) = libsumo.lane.getShape(lane)[:2]
+    road = lane.rsplit("_", 1)[0]
+    return (
+        x,
+        y,
+        v.getSpeed("ego"),
+        libsumo.lane.getMaxSpeed(lane),
+        math.atan2(y1 - y0, x1 - x0),
+        road,
+    )
 
 
 def _ego_probe_highway(backend: Any) -> tuple[float, float, float, float, float, str]:
     ev = backend.ego
-    road = f"{ev.lane_index[0]}>{ev.lane_index[1]}"
-    return ev.position[0], -ev.position[1], ev.speed, ev.lane.speed_limit, -ev.heading, road
+    lane = ev.followed_lane()
+    road = f"{ev.target_lane_index[0]}>{ev.target_lane_index[1]}"
+    s, _ = lane.local_coordinates(ev.position)
+    heading = -float(lane.heading_at(s))  # highway-env's plane has y down
+    return ev.position[0], -ev.position[1], ev.speed, lane.speed_limit, heading, road
 
 
 def _hook(backend: str, env: gym.Env, sink: list[Any]) -> Any:
@@ -228,7 +240,8 @@ def _hook(backend: str, env: gym.Env, sink: list[Any]) -> Any:
 
 
 def _lane_change_profile(samples: list[Any], start: int) -> list[float] | None:
-    """Sideways offsets (m) of the EV from the step before a change, while on the same road."""
+    """Sideways offsets (m) of the EV from the step before a change, across its lane's
+    direction, while on the same (straight) road."""
     if start == 0 or start >= len(samples):
         return None
     x0, y0, _, _, psi0, road0 = samples[start - 1]

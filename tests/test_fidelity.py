@@ -77,8 +77,8 @@ def ev_probe(backend: str, env: gym.Env) -> Callable[[], tuple[float, ...] | Non
     backend_obj = env.unwrapped.backend
 
     def highway() -> tuple[float, ...]:
-        ev = backend_obj.ego
-        return ev.position[0], -ev.position[1], ev.speed, ev.lane.speed_limit
+        ev = backend_obj.ego  # the lane it follows: inside the junction paths overlap
+        return ev.position[0], -ev.position[1], ev.speed, ev.followed_lane().speed_limit
 
     return highway
 

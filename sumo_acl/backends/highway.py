@@ -400,28 +400,32 @@ class EgoVehicle(_NearbyLaneSearch, MDPVehicle):
         self.lane_change_offset = float(lane.local_coordinates(self.position)[1])
         self.target_lane_index = target
 
-    def _next_lane(self) -> AbstractLane | None:
-        """The lane after the current one on the route.
+    def followed_lane(self) -> AbstractLane:
+        """The lane the EV drives along.
 
-        highway-env drops passed entries, and the current one already when it retargets the
-        next near the end of a lane.
+        Not highway-env's closest lane: inside the junction that may be another path which
+        overlaps this one.
         """
-        road = self.lane_index[:2]
+        return self.road.network.get_lane(self.target_lane_index)
+
+    def _next_lane(self) -> AbstractLane | None:
+        """The lane after the followed one on the route (highway-env drops passed entries)."""
+        road = self.target_lane_index[:2]
         route = self.route or []
         for i, index in enumerate(route):
             if index[:2] == road:
                 return self.road.network.get_lane(route[i + 1]) if i + 1 < len(route) else None
-        return self.road.network.get_lane(route[0]) if route else None
+        return None
 
     def speed_control(self, target_speed: float) -> float:
         """Acceleration that reaches the capped target as fast as the limits allow, m/s^2."""
-        following = self._next_lane()
-        s, _ = self.lane.local_coordinates(self.position)
+        lane, following = self.followed_lane(), self._next_lane()
+        s, _ = lane.local_coordinates(self.position)
         # highway-env moves a step at the current speed before the new one applies.
-        distance = self.lane.length - s - 0.5 * self.LENGTH - self.speed * self.dt
+        distance = lane.length - s - 0.5 * self.LENGTH - self.speed * self.dt
         target = capped_speed(
             target_speed,
-            self.lane.speed_limit,
+            lane.speed_limit,
             None if following is None else following.speed_limit,
             distance,
             self.decel,

@@ -9,12 +9,22 @@ SUMO control modes of the EV (see SUMO's TraCI docs, "speed mode" and "lane chan
 * speed mode :data:`EGO_SPEED_MODE` = 6: the acceleration and deceleration limits are kept
   (so a new target speed is reached by a ramp, not a jump), while the safe-speed and
   right-of-way checks are off, so the EV does what the policy says and can really collide.
+  SUMO then ignores the lanes' speed limits too: the backend commands the ladder speed capped
+  by the limit of the EV's lane and by its approach to the next lane's
+  (:func:`~sumo_acl.envs.physics.capped_speed`), before every simulation step.
 * lane change mode :data:`EGO_LANE_CHANGE_MODE` = 0: SUMO makes no lane change of its own
   (strategic, cooperative, speed-gain, keep-right all off) and carries out the policy's
   requested changes without regard for other drivers, so a bad lane change can collide. The
   EV stays able to follow its route because a lane change on an approach is only accepted onto
   a lane that connects to the EV's exit (otherwise it is a no-op), and inside the junction
-  lane changes are no-ops.
+  lane changes are no-ops. ``--lanechange.duration`` makes every change a sideways manoeuvre
+  of :data:`~sumo_acl.envs.physics.LANE_CHANGE_DURATION_S`.
+
+Contacts are the backend's own: after every simulation step it reads the EV and the vehicles
+near it (one context subscription) and tests their rectangles
+(:func:`~sumo_acl.envs.contact.rectangles_overlap`); SUMO's collision check is off. SVs keep
+SUMO's IDM and junction model, and the backend adds what that model leaves out: an SV whose
+path the EV blocks inside the junction brakes (:meth:`SumoBackend._react`).
 
 SUMO draws nothing at random here: the vehicle types have no driver imperfection (sigma 0) and
 no speed deviation, and every vehicle is inserted at an explicit lane, position and speed drawn

@@ -24,22 +24,31 @@ class HighwayIntersectionEnv(IntersectionEnv):
 
     ## Action Space
     ``Discrete(5)``, the paper's order, each held for ``episode.action_period`` (1 s of
-    0.1 s highway-env steps by default):
+    0.1 s highway-env steps by default; the last period is cut short at ``episode.t_max``):
 
     | Num | Action      | highway-env command                                                 |
     |-----|-------------|---------------------------------------------------------------------|
-    | 0   | lane left   | steer to the lane on the left; a no-op inside the junction, with no |
-    |     |             | lane there, or onto an approach lane that does not lead to the task |
+    | 0   | lane left   | steer to the lane on the left over about 1.5 s; a no-op inside the  |
+    |     |             | junction, with no lane there, onto an approach lane that does not   |
+    |     |             | lead to the task, below 3.3 m/s, or while a change is under way     |
     | 1   | keep        | nothing: lane and target speed are kept                             |
     | 2   | lane right  | as 0, to the right                                                  |
     | 3   | decelerate  | target speed one rung down ``ego.target_speeds`` (0/4.5/9/13.5 m/s) |
     | 4   | accelerate  | target speed one rung up                                            |
 
-    The EV ramps to its target speed at ``ego.accel`` / ``ego.decel``, as on SUMO. It never
-    yields by itself (highway-env's priority rules do not apply to it), so it can collide. A
-    lane change is highway-env's lane-keeping controller steering onto the neighbouring lane
-    (it takes longer than one action period; a second request the same way while it is under
-    way goes one lane further, as on SUMO).
+    What the EV can do, and cannot, as on SUMO (``tests/test_fidelity.py`` runs both):
+
+    * It ramps to its target at ``ego.accel`` / ``ego.decel``; the target is capped by its
+      lane's speed limit and by the speed from which it can brake, at half ``ego.decel``, to
+      the next lane's (lower on turns): no simulation step above its lane's limit (before
+      issue 13: 966 of 46,655 over 250 random-policy episodes).
+    * A lane change is highway-env's kinematic car steered along a sideways profile of
+      constant speed that eases into the new lane; it comes within 0.1 m of the new lane's
+      centre in 1.3-1.4 s at 4.5-12 m/s (SUMO: 1.5 s; its sideways offset is at most 0.81 m
+      off SUMO's at any step; before issue 13 highway-env's lane keeping took 0.8-12 s).
+      Below 3.3 m/s it is a no-op (a car cannot move sideways at the needed speed).
+    * It never yields by itself (highway-env's priority rules do not apply to it), so it can
+      collide.
 
     ## Observation Space
     ``Box(-inf, inf, (7, 6), float32)``. Row 0 the EV, rows 1-6 the SVs nearest the EV first,
@@ -60,8 +69,8 @@ class HighwayIntersectionEnv(IntersectionEnv):
     r = r_S + r_C + r_TO + r_OfR + r_LC + r_l (paper Eq. 8-9), each term in
     ``info["reward_terms"]`` every step: success ``alpha1 f(t_c) N_sv^2 + alpha2`` with
     f(t_c) = 1 - t_c/t_max by default (``reward.efficiency``); collision
-    ``alpha3 v_EV N_sv^2 + alpha4``; constants for time-out, off-road and each accepted lane
-    change; ``living`` for every step that does not end in a collision or off the road.
+    ``alpha3 v_EV N_sv^2 + alpha4``; constants for time-out, off-road and each lane change
+    begun; ``living`` for every step that does not end in a collision or off the road.
 
     ## Starting State
     As on SUMO, from the same draws of the same seed (so the same scene, vehicle for vehicle):
@@ -73,15 +82,18 @@ class HighwayIntersectionEnv(IntersectionEnv):
     SVs are highway-env IDM vehicles with the scenario's IDM constants (set on each vehicle,
     exponent 4, no lane changes of their own), desired speed the lane's limit (lower on
     turns, as SUMO's), and they yield by highway-env's ``RegulatedRoad`` rules: left-turn
-    paths have lower priority; otherwise the vehicle behind yields. None is added during the
-    episode; an SV leaves only at the end of its exit arm.
+    paths have lower priority; otherwise the vehicle behind yields. They do not get the SUMO
+    backend's braking for an EV blocking their path in the junction. None is added during
+    the episode; an SV leaves only at the end of its exit arm.
 
     ## Episode End
     Terminated on ``"success"`` (the EV's front within ``ego.goal_margin`` m of the end of
-    its exit arm), ``"collision"`` (highway-env's ``crashed``: any contact involving the EV,
-    checked every simulation step) or ``"offroad"`` (the EV's centre off every lane).
-    Truncated on ``"timeout"`` at ``episode.t_max``. ``info["outcome"]`` names it on the
-    final step.
+    its exit arm), ``"collision"`` (the EV's rectangle overlaps another vehicle's, tested
+    after every simulation step by the rule the SUMO backend uses; highway-env's own test,
+    which also flagged the overlap it predicted for the next step, is off: before issue 13 it
+    ended 77 of 1,000 random-policy episodes without any contact) or ``"offroad"`` (the EV's
+    centre off every lane). Truncated on ``"timeout"`` at ``episode.t_max``.
+    ``info["outcome"]`` names it on the final step.
 
     ## Arguments
     ``gymnasium.make("sumo_acl/HighwayIntersection-v0", scenario=None, render_mode=None)``:
@@ -91,7 +103,8 @@ class HighwayIntersectionEnv(IntersectionEnv):
     of instances may share a process.
 
     ## Version History
-    * v0: initial version.
+    * v0: initial version; issue 13 (same id): contacts by the rectangle each step, curve
+      speeds and lane-change durations as on SUMO.
     """
 
     def __init__(

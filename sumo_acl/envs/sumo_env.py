@@ -21,21 +21,34 @@ class SumoIntersectionEnv(IntersectionEnv):
 
     ## Action Space
     ``Discrete(5)``, the paper's order, each held for ``episode.action_period`` (1 s of
-    0.1 s SUMO steps by default):
+    0.1 s SUMO steps by default; the last period is cut short at ``episode.t_max``):
 
     | Num | Action      | SUMO command                                                        |
     |-----|-------------|---------------------------------------------------------------------|
-    | 0   | lane left   | ``changeLane`` one lane left; a no-op inside the junction, with no  |
-    |     |             | lane there, or onto an approach lane that does not lead to the task |
+    | 0   | lane left   | ``changeLane`` one lane left, a 1.5 s sideways manoeuvre; a no-op   |
+    |     |             | inside the junction, with no lane there, onto an approach lane that |
+    |     |             | does not lead to the task, below 3.3 m/s, or while a change is on   |
     | 1   | keep        | nothing: lane and target speed are kept                             |
     | 2   | lane right  | as 0, to the right                                                  |
     | 3   | decelerate  | target speed one rung down ``ego.target_speeds`` (0/4.5/9/13.5 m/s) |
     | 4   | accelerate  | target speed one rung up                                            |
 
-    The EV ramps to its target speed at ``ego.accel`` / ``ego.decel`` (SUMO speed mode 6:
-    acceleration limits kept, safe-speed and right-of-way checks off, so it can collide).
-    SUMO lane change mode 0: no lane change of SUMO's own; requested ones are made
-    regardless of other vehicles.
+    What the EV can do, and cannot (measured with ``scripts/fidelity_audit.py physics`` over
+    250 random-policy episodes, and pinned by ``tests/test_fidelity.py``):
+
+    * It ramps to its target at ``ego.accel`` / ``ego.decel`` (SUMO speed mode 6). The target
+      is capped by the speed limit of its lane and by the speed from which it can still brake,
+      at half ``ego.decel``, to the next lane's limit, which is lower on turns (cross4: 6.62
+      m/s right, 9.55 m/s left): no simulation step above its lane's limit (before issue 13:
+      1,016 of 46,055, the right turn taken at 13.5 m/s).
+    * A lane change moves it sideways at a constant 2.33 m/s for
+      :data:`~sumo_acl.envs.physics.LANE_CHANGE_DURATION_S` = 1.5 s (at most 0.24 m per
+      0.1 s step; before: a 3.5 m jump in one step, also from standstill). Below 3.3 m/s
+      (2.33 m/s at a 45-degree heading) it cannot make that sideways speed, and the request is
+      a no-op. ``info["lane_changed"]`` (and its penalty) is True only when SUMO began the
+      change. SUMO makes no lane change of its own (lane change mode 0).
+    * It neither yields nor brakes for vehicles ahead (safe-speed and right-of-way checks
+      off): the policy alone decides, and it can collide.
 
     ## Observation Space
     ``Box(-inf, inf, (7, 6), float32)``. Row 0 the EV, rows 1-6 the SVs nearest the EV first,
@@ -56,8 +69,8 @@ class SumoIntersectionEnv(IntersectionEnv):
     r = r_S + r_C + r_TO + r_OfR + r_LC + r_l (paper Eq. 8-9), each term in
     ``info["reward_terms"]`` every step: success ``alpha1 f(t_c) N_sv^2 + alpha2`` with
     f(t_c) = 1 - t_c/t_max by default (``reward.efficiency``); collision
-    ``alpha3 v_EV N_sv^2 + alpha4``; constants for time-out, off-road and each accepted lane
-    change; ``living`` for every step that does not end in a collision.
+    ``alpha3 v_EV N_sv^2 + alpha4``; constants for time-out, off-road and each lane change
+    begun; ``living`` for every step that does not end in a collision.
 
     ## Starting State
     The EV on the ``network.ego_arm`` approach (south), heading north, its front bumper
@@ -66,18 +79,37 @@ class SumoIntersectionEnv(IntersectionEnv):
     Exactly ``n_sv`` SVs (``options["n_sv"]`` in 0..6, or drawn from
     ``traffic.n_sv_min..n_sv_max``) on the other arms' approaches at drawn lanes, positions,
     speeds and legal movements, at least ``traffic.min_spacing`` apart on a lane; a placement
-    SUMO refuses to insert is drawn again, never dropped. SVs use SUMO's IDM and SUMO's
-    junction right-of-way model, so they react to the EV. All draws come from the reset seed;
-    SUMO itself draws nothing (no driver imperfection, no speed deviation).
+    SUMO refuses to insert is drawn again, never dropped (drawn speeds are capped so that it
+    accepts them: measured, no reset of 1,000 at N_sv = 6 needed a second round). All draws
+    come from the reset seed; SUMO itself draws nothing (no driver imperfection, no speed
+    deviation).
+
+    What the SVs do: SUMO's IDM car-following and junction right-of-way model (they yield to
+    vehicles with priority, and on the major road drive through). That model lets a vehicle
+    with right of way drive on into a car that cut in front of it; so while the EV is inside
+    the junction, an SV whose path the EV covers, or will cover within the next second at its
+    speed and heading, brakes (up to its emergency deceleration) to stop 1 m short of it, or
+    keeps behind it where the EV drives along its path. Measured by paired runs (each of 300
+    seeds at N_sv = 6 with the EV always accelerating, and again with it stopping before the
+    junction; ``scripts/fidelity_audit.py reaction``): of the collisions, those where the hit
+    SV drove on at its speed without the EV though it could have stopped were REACTION_AFTER
+    (before: 31 of 81, 38%). SVs do not react to an EV that is still on its approach.
 
     ## Episode End
     Terminated on ``"success"`` (the EV within ``ego.goal_margin`` m of the end of its exit
-    arm) or ``"collision"`` (any contact involving the EV, inside the junction included,
-    detected in the SUMO step it happens). Truncated on ``"timeout"`` at ``episode.t_max``.
-    ``info["outcome"]`` names it on the final step. ``"offroad"`` cannot happen on SUMO:
-    vehicles are always on a lane. With ``ssm=True`` the final step's info also has
-    ``info["ssm"]``, a :class:`~sumo_acl.backends.sumo.SafetyMeasures` (the EV's minimum
-    time-to-collision and post-encroachment time over the episode, NaN where SUMO measured none).
+    arm; the final observation shows it there) or ``"collision"``: the EV's rectangle
+    (``ego.length`` x ``ego.width`` about its centre, at its heading) overlaps another
+    vehicle's, inside the junction included. The backend tests this after every 0.1 s SUMO
+    step from SUMO's positions and angles, the same rule as on highway-env (SUMO's own check,
+    with its smaller passenger-car outline, is off). Measured with an independent rectangle
+    recorder (``scripts/fidelity_audit.py contacts``, 1,000 random-policy episodes at N_sv =
+    0..6): every contact reported in the step it happened (before issue 13: of 147 contacts,
+    8 missed and 22 reported 1-18 steps late). Truncated on ``"timeout"`` at
+    ``episode.t_max``. ``info["outcome"]`` names it on the final step. ``"offroad"`` cannot
+    happen on SUMO: vehicles are always on a lane. With ``ssm=True`` the final step's info
+    also has ``info["ssm"]``, a :class:`~sumo_acl.backends.sumo.SafetyMeasures` (the EV's
+    minimum time-to-collision and post-encroachment time over the episode, NaN where SUMO
+    measured none).
 
     ## Arguments
     ``gymnasium.make("sumo_acl/SumoIntersection-v0", scenario=None, render_mode=None,
@@ -87,7 +119,8 @@ class SumoIntersectionEnv(IntersectionEnv):
     safety measures for evaluation; it does not change the simulation, but costs time per step).
 
     ## Version History
-    * v0: initial version.
+    * v0: initial version; issue 13 (same id): contacts by the rectangle each step, SVs that
+      brake for the EV in the junction, curve speeds and lane-change durations.
     """
 
     def __init__(
