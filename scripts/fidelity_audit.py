@@ -325,13 +325,14 @@ def small(episodes: int) -> None:
 
     env = gym.make(sumo_acl.SUMO_ENV_ID)
     backend = env.unwrapped.backend
-    lanes: list[str] = []
+    seen: list[tuple[str, float]] = []
     original = libsumo.simulationStep
 
     def step(*args: Any) -> Any:
         result = original(*args)
         if "ego" in libsumo.vehicle.getIDList():
-            lanes.append(libsumo.vehicle.getLaneID("ego"))
+            lat = libsumo.vehicle.getLateralLanePosition("ego")
+            seen.append((libsumo.vehicle.getLaneID("ego"), lat))
         return result
 
     stale = successes = spurious = accepted = multi_round = 0
@@ -346,12 +347,16 @@ def small(episodes: int) -> None:
             prev = obs
             while True:
                 lane0 = libsumo.vehicle.getLaneID("ego")
-                lanes.clear()
+                seen.clear()
                 obs, _, te, tr, info = env.step(policy(obs))
                 if info["lane_changed"]:
                     accepted += 1
                     edge0 = lane0.rsplit("_", 1)[0]
-                    if not any(ln != lane0 and ln.rsplit("_", 1)[0] == edge0 for ln in lanes):
+                    # A change happened if the EV reached the other lane or moved sideways.
+                    if not any(
+                        (ln != lane0 and ln.rsplit("_", 1)[0] == edge0) or abs(lat) > 1e-3
+                        for ln, lat in seen
+                    ):
                         spurious += 1
                 if te or tr:
                     if info["outcome"] == "success":
@@ -364,10 +369,14 @@ def small(episodes: int) -> None:
     env.close()
     print(f"[sumo] {episodes} random-policy episodes, N_sv = episode % 7")
     print(f"  success steps whose EV row repeats the previous step's: {stale} of {successes}")
-    print(f"  lane_changed True though the EV never reached the other lane of its road: "
-          f"{spurious} of {accepted}")  # fmt: skip
-    print(f"  resets at N_sv = 6 that needed more than one insertion round: {multi_round} of "
-          f"{len(range(6, episodes, 7))}")  # fmt: skip
+    print(
+        f"  lane_changed True though the EV neither reached the other lane of its road nor "
+        f"moved sideways: {spurious} of {accepted}"
+    )
+    print(
+        f"  resets at N_sv = 6 that needed more than one insertion round: {multi_round} of "
+        f"{len(range(6, episodes, 7))}"
+    )
 
 
 def main() -> None:
