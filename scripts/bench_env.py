@@ -67,14 +67,17 @@ def run_floor(scenes: list) -> tuple[float, int, float]:
     """The same simulation steps and state reads, with no env around them.
 
     Per SUMO step the env reads the EV and the vehicles near it (one context subscription)
-    and whether the EV arrived; while the EV is inside the junction, each SV's lane, lane
-    position and speed (the SVs' reaction to it); per action the SVs' states.
+    and whether the EV arrived; while the EV is inside the junction, every reaction period,
+    each SV's lane and, unless it is past the junction, its lane position and, within the
+    reaction horizon, its speed (the SVs' reaction to it); per action the SVs' states.
     """
     import libsumo
 
     from sumo_acl.backends.sumo import (
         EGO_ID,
         NEAR_VARS,
+        REACTION_HORIZON_M,
+        REACTION_PERIOD_S,
         _quiet_stderr,
         _sumo_command,
         near_radius,
@@ -89,6 +92,8 @@ def run_floor(scenes: list) -> tuple[float, int, float]:
     total, steps = 0.0, 0
     vehicle, simulation = libsumo.vehicle, libsumo.simulation
     radius = near_radius(scenario)
+    every = max(round(REACTION_PERIOD_S / scenario.episode.step_length), 1)
+    lengths = {lane: libsumo.lane.getLength(lane) for lane in libsumo.lane.getIDList()}
     for placements, n in scenes:
         for v in vehicle.getIDList():
             vehicle.remove(v)
@@ -99,9 +104,10 @@ def run_floor(scenes: list) -> tuple[float, int, float]:
         with _quiet_stderr():
             libsumo.simulationStep()
         vehicle.subscribeContext(EGO_ID, libsumo.CMD_GET_VEHICLE_VARIABLE, radius, NEAR_VARS)
-        svs = [p.vehicle for p in placements if p.vehicle != EGO_ID]
+        svs = [(p.vehicle, p.movement.edges[1]) for p in placements if p.vehicle != EGO_ID]
         t = time.perf_counter()
         gone = False
+        due = 0
         for _ in range(n):
             for _ in range(k):
                 libsumo.simulationStep()
@@ -110,15 +116,24 @@ def run_floor(scenes: list) -> tuple[float, int, float]:
                 if gone:
                     break
                 near = vehicle.getContextSubscriptionResults(EGO_ID)
-                if str(near[EGO_ID][libsumo.VAR_LANE_ID]).startswith(":"):
-                    present = set(vehicle.getIDList())
-                    for v in svs:
-                        if v in present:
-                            vehicle.getLaneID(v)
-                            vehicle.getLanePosition(v)
-                            vehicle.getSpeed(v)
+                if not str(near[EGO_ID][libsumo.VAR_LANE_ID]).startswith(":"):
+                    due = 0
+                    continue
+                due -= 1
+                if due > 0:
+                    continue
+                due = every
+                present = set(vehicle.getIDList())
+                for v, exit_edge in svs:
+                    if v not in present:
+                        continue
+                    lane = vehicle.getLaneID(v)
+                    if lane.rsplit("_", 1)[0] == exit_edge:
+                        continue
+                    if lengths[lane] - vehicle.getLanePosition(v) <= REACTION_HORIZON_M:
+                        vehicle.getSpeed(v)
             present = set(vehicle.getIDList())
-            for v in svs:
+            for v, _ in svs:
                 if v in present:
                     vehicle.getPosition(v)
                     vehicle.getSpeed(v)

@@ -50,7 +50,7 @@ from typing import Any
 import libsumo
 import numpy as np
 
-from sumo_acl.envs.contact import Outline, contact_reach, path_entry, rectangles_overlap
+from sumo_acl.envs.contact import Frame, Outline, contact_reach, overlap_by_axes, path_entry
 from sumo_acl.envs.intersection import SimulatorFault
 from sumo_acl.envs.physics import LANE_CHANGE_DURATION_S, capped_speed, lane_change_min_speed
 from sumo_acl.envs.placement import EGO_ID, Placement, PlacementDrawer, links_of
@@ -83,11 +83,14 @@ NEAR_MARGIN_M = 1.0
 #: Lateral offset, m, from the lane centre beyond which the EV is mid-way through a change.
 LATERAL_EPS_M = 1e-6
 #: Path ahead of an SV, m, searched for the EV inside the junction (more than the stopping
-#: distance from the speed limit at the comfortable deceleration, about 21 m).
-REACTION_HORIZON_M = 40.0
-#: Times ahead, s, at which the EV's outline is carried on along its heading at its speed:
+#: distance from the speed limit at the comfortable deceleration, 21 m).
+REACTION_HORIZON_M = 30.0
+#: Time ahead, s, over which the EV's outline is carried on along its heading at its speed:
 #: the space it will cross within the next second blocks an SV's path too.
-REACTION_PREDICT_S = (0.0, 0.25, 0.5, 0.75, 1.0)
+REACTION_PREDICT_S = 1.0
+#: How often an SV looks again at the EV in the junction, s: its braking is set for this long.
+#: Drivers take longer to react (0.7-1.5 s); the EV's next second is foreseen besides.
+REACTION_PERIOD_S = 0.3
 #: Room kept in front of the EV by an SV that stops for it, m.
 REACTION_STOP_GAP_M = 1.0
 #: Lateral clearance, m, below which an SV passing the EV counts as blocked by it.
@@ -178,6 +181,15 @@ def near_radius(scenario: Scenario) -> float:
     ego, sv = scenario.ego, scenario.traffic
     reach = contact_reach(ego.length, ego.width, sv.length, sv.width)
     return reach + 0.5 * (ego.length + sv.length) + NEAR_MARGIN_M
+
+
+def _frame(values: Subscribed, half: tuple[float, float]) -> Frame:
+    """A vehicle's rectangle for the separating-axes test, from its subscribed values."""
+    x, y = values[libsumo.VAR_POSITION]
+    # SUMO: front bumper, degrees clockwise from north -> centre, radians from east.
+    psi = math.radians(90.0 - values[libsumo.VAR_ANGLE])
+    c, s = math.cos(psi), math.sin(psi)
+    return x - half[0] * c, y - half[0] * s, c, s, half[0], half[1]
 
 
 def _outline(values: Subscribed, length: float, width: float) -> Outline:
@@ -295,10 +307,22 @@ class SumoBackend:
         self._lane_length = {lane: libsumo.lane.getLength(lane)
                              for lane in libsumo.lane.getIDList()}  # fmt: skip
         self._near_radius = near_radius(scenario)
+        ego_cfg, sv_cfg = scenario.ego, scenario.traffic
+        self._ego_half = (0.5 * ego_cfg.length, 0.5 * ego_cfg.width)
+        self._sv_half = (0.5 * sv_cfg.length, 0.5 * sv_cfg.width)
+        self._reach = contact_reach(ego_cfg.length, ego_cfg.width, sv_cfg.length, sv_cfg.width)
         self._min_lc_speed = lane_change_min_speed(junction.lane_width)
         self._max_sim_steps = scenario.episode.max_sim_steps
+        self._steps_per_action = scenario.episode.steps_per_action
         self._shape = {lane: [tuple(p) for p in libsumo.lane.getShape(lane)]
                        for lane in libsumo.lane.getIDList()}  # fmt: skip
+        self._shape_length = {
+            lane: sum(math.dist(a, b) for a, b in itertools.pairwise(shape))
+            for lane, shape in self._shape.items()
+        }
+        self._slowest: dict[tuple[str, str], float] = {}
+        self._reaction_steps = max(round(REACTION_PERIOD_S / scenario.episode.step_length), 1)
+        self._reaction_due = 0
         self._braking: set[str] = set()
         """SVs stopping for the EV in the junction (their speed is commanded)."""
         self._sv_exit: dict[str, str] = {}
@@ -311,6 +335,7 @@ class SumoBackend:
         """SUMO steps since the reset: elapsed time from an integer count, not a subtraction
         of absolute times, so that it does not depend on how long the simulation has run."""
         self._ego_move: Movement | None = None
+        self._ego_exit = ""
         self._speed_index = 0
         self._goal_pos = 0.0
         self._lane_shapes: list[LaneShape] | None = None
@@ -457,7 +482,9 @@ class SumoBackend:
         self._placements = placed
         self._sv_exit = {p.vehicle: p.movement.edges[1] for p in placed}
         self._braking = set()
+        self._reaction_due = 0
         self._ego_move = ego.movement
+        self._ego_exit = ego.movement.edges[1]
         libsumo.vehicle.setSpeedMode(EGO_ID, EGO_SPEED_MODE)
         libsumo.vehicle.setLaneChangeMode(EGO_ID, EGO_LANE_CHANGE_MODE)
         self._speed_index = ego_cfg.start_speed_index
@@ -511,33 +538,51 @@ class SumoBackend:
         )
 
     def _touches(self, near: dict[str, Subscribed]) -> bool:
-        """Whether the EV's rectangle overlaps a near vehicle's after this step."""
-        if len(near) < 2:
-            return False
-        ego_cfg, sv_cfg = self.scenario.ego, self.scenario.traffic
-        ego = _outline(near[EGO_ID], ego_cfg.length, ego_cfg.width)
-        return any(
-            rectangles_overlap(ego, _outline(values, sv_cfg.length, sv_cfg.width))
-            for vid, values in near.items()
-            if vid != EGO_ID
-        )
+        """Whether the EV's rectangle overlaps a near vehicle's after this step.
+
+        The rule of :func:`~sumo_acl.envs.contact.rectangles_overlap`, written out on SUMO's
+        values: it runs every simulation step a vehicle is near.
+        """
+        ego = near[EGO_ID]
+        ego_frame = _frame(ego, self._ego_half)
+        for vid, values in near.items():
+            if vid == EGO_ID:
+                continue
+            frame = _frame(values, self._sv_half)
+            if math.hypot(
+                frame[0] - ego_frame[0], frame[1] - ego_frame[1]
+            ) <= self._reach and overlap_by_axes(ego_frame, frame):
+                return True
+        return False
+
+    def _slowest_ahead(self, lane: str, exit_edge: str) -> float:
+        """Lowest speed limit of ``lane`` and the lanes after it to ``exit_edge``, m/s."""
+        key = (lane, exit_edge)
+        if key not in self._slowest:
+            following = self._next_lane.get(key)
+            ahead = math.inf if following is None else self._slowest_ahead(following, exit_edge)
+            self._slowest[key] = min(self._lane_limit[lane], ahead)
+        return self._slowest[key]
 
     def _cap_speed(self) -> None:
         """Command the ladder speed, capped by this lane's and the next lane's limits."""
         ego, ego_cfg = self._ego_now, self.scenario.ego
         target = ego_cfg.target_speeds[self._speed_index]
         lane = str(ego[libsumo.VAR_LANE_ID])
-        assert self._ego_move is not None
-        following = self._next_lane.get((lane, self._ego_move.edges[1]))
-        distance = self._lane_length[lane] - float(ego[libsumo.VAR_LANEPOSITION])
-        speed = capped_speed(
-            target,
-            self._lane_limit[lane],
-            None if following is None else self._lane_limit[following],
-            distance,
-            ego_cfg.decel,
-            self.scenario.episode.step_length,
-        )
+        exit_edge = self._ego_exit
+        if target <= self._slowest_ahead(lane, exit_edge):
+            speed = target  # no limit ahead binds: nothing to compute
+        else:
+            following = self._next_lane.get((lane, exit_edge))
+            distance = self._lane_length[lane] - float(ego[libsumo.VAR_LANEPOSITION])
+            speed = capped_speed(
+                target,
+                self._lane_limit[lane],
+                None if following is None else self._lane_limit[following],
+                distance,
+                ego_cfg.decel,
+                self.scenario.episode.step_length,
+            )
         if speed != self._commanded:
             self._commanded = speed
             libsumo.vehicle.setSpeed(EGO_ID, speed)
@@ -553,32 +598,43 @@ class SumoBackend:
         elif action in (3, 4):
             index = self._speed_index + (1 if action == 4 else -1)
             self._speed_index = min(max(index, 0), len(ego_cfg.target_speeds) - 1)
-        simulation = libsumo.simulation
+        simulation, step, near_of = (
+            libsumo.simulation,
+            libsumo.simulationStep,
+            libsumo.vehicle.getContextSubscriptionResults,
+        )
         outcome = None
         # The last period is cut at t_max, so that an episode never runs past it.
-        steps = min(self.scenario.episode.steps_per_action, self._max_sim_steps - self._sim_steps)
+        steps = min(self._steps_per_action, self._max_sim_steps - self._sim_steps)
         lane_changed = False
+        # The cap can bind this period only if a lane ahead is slower than the target.
+        target = ego_cfg.target_speeds[self._speed_index]
+        capping = target > self._slowest_ahead(start_lane, self._ego_exit)
+        if not capping and self._commanded != target:
+            self._commanded = target
+            libsumo.vehicle.setSpeed(EGO_ID, target)
         for k in range(steps):
-            if not self._ego_gone:
+            if capping:
                 self._cap_speed()
-            libsumo.simulationStep()
+            step()
             self._sim_steps += 1
             if simulation.getArrivedNumber() and EGO_ID in simulation.getArrivedIDList():
                 outcome = "success"
                 self._arrive()
                 break
-            near = libsumo.vehicle.getContextSubscriptionResults(EGO_ID)
+            near = near_of(EGO_ID)
             self._ego_now = near[EGO_ID]
             if k == 0 and target_lane is not None:
                 lane_changed = self._lane_change_started(start_lane)
-            if self._touches(near):
+            if len(near) > 1 and self._touches(near):
                 outcome = "collision"
                 if self.ssm:
                     self._poll_ssm()
                 break
             if self.ssm:
                 self._poll_ssm()
-            self._react()
+            if self._braking or str(self._ego_now[libsumo.VAR_LANE_ID]).startswith(":"):
+                self._react()
         return StepEvents(
             outcome=outcome,  # type: ignore[arg-type]
             lane_changed=lane_changed,
@@ -590,26 +646,26 @@ class SumoBackend:
         """Points of a vehicle's path from its lane position on, through the junction."""
         shape = self._shape[lane]
         # Lane positions run along the lane's length, which may differ from its drawn shape.
-        geometric = sum(math.dist(a, b) for a, b in itertools.pairwise(shape))
-        s = pos * geometric / max(self._lane_length[lane], 1e-9)
+        start = pos * self._shape_length[lane] / max(self._lane_length[lane], 1e-9)
+        s = start
         points: list[tuple[float, float]] = []
         for a, b in itertools.pairwise(shape):
-            seg = math.dist(a, b)
             if points:
                 points.append(b)
-            elif s <= seg:
+                continue
+            seg = math.dist(a, b)
+            if s <= seg:
                 t = s / seg if seg else 0.0
                 points.extend(((a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])), b))
             else:
                 s -= seg
         if not points:
             points.append(shape[-1])
-        length = 0.0
+        length = self._shape_length[lane] - start
         following = self._next_lane.get((lane, exit_edge))
         while following is not None and length < REACTION_HORIZON_M:
-            nxt = self._shape[following]
-            length += sum(math.dist(a, b) for a, b in itertools.pairwise(nxt))
-            points.extend(nxt)
+            points.extend(self._shape[following])
+            length += self._shape_length[following]
             following = self._next_lane.get((following, exit_edge))
         return points
 
@@ -626,16 +682,28 @@ class SumoBackend:
         if self._ego_gone or not str(self._ego_now[libsumo.VAR_LANE_ID]).startswith(":"):
             if self._braking:
                 self._release(self._braking)
+            self._reaction_due = 0
             return
+        # Drivers look again every reaction period, from the step the EV entered on.
+        self._reaction_due -= 1
+        if self._reaction_due > 0:
+            return
+        self._reaction_due = self._reaction_steps
         vehicle = libsumo.vehicle
         ego_cfg, traffic = self.scenario.ego, self.scenario.traffic
         box = _outline(self._ego_now, ego_cfg.length, ego_cfg.width)
         ego_dir = (math.cos(box.psi), math.sin(box.psi))
         ego_speed = float(self._ego_now[libsumo.VAR_SPEED])
         # Where the EV is and where it will be: a driver sees a car moving into their path.
-        boxes = [dataclasses.replace(box, x=box.x + ego_speed * t * ego_dir[0],
-                                     y=box.y + ego_speed * t * ego_dir[1])
-                 for t in REACTION_PREDICT_S]  # fmt: skip
+        # The outline carried on along its heading sweeps one longer rectangle.
+        ahead = ego_speed * REACTION_PREDICT_S
+        swept = dataclasses.replace(
+            box,
+            x=box.x + 0.5 * ahead * ego_dir[0],
+            y=box.y + 0.5 * ahead * ego_dir[1],
+            length=box.length + ahead,
+        )
+        inflate = 0.5 * traffic.width + REACTION_CLEARANCE_M
         dt = self.scenario.episode.step_length
         present = set(vehicle.getIDList())
         blocked: set[str] = set()
@@ -643,20 +711,18 @@ class SumoBackend:
             if sv not in present:
                 continue
             lane = vehicle.getLaneID(sv)
-            if lane not in self._shape:
-                continue
-            path = self._path_ahead(lane, vehicle.getLanePosition(sv), self._sv_exit[sv])
-            inflate = 0.5 * traffic.width + REACTION_CLEARANCE_M
-            entries = [
-                e
-                for box in boxes
-                if (e := path_entry(path, box, inflate, REACTION_HORIZON_M)) is not None
-            ]
-            if not entries:
-                continue
-            entry = min(entries)
-            distance, ux, uy = entry
+            exit_edge = self._sv_exit[sv]
+            if (lane, exit_edge) not in self._next_lane:
+                continue  # on its exit lane: past the junction
+            pos = vehicle.getLanePosition(sv)
+            if self._lane_length[lane] - pos > REACTION_HORIZON_M:
+                continue  # the junction is beyond its horizon
             speed = vehicle.getSpeed(sv)
+            entry = path_entry(self._path_ahead(lane, pos, exit_edge), swept, inflate,
+                               REACTION_HORIZON_M)  # fmt: skip
+            if entry is None:
+                continue
+            distance, ux, uy = entry
             # Along the path (a merge), the EV is a leader to keep behind; across it, a car to
             # stop short of.
             along = ux * ego_dir[0] + uy * ego_dir[1]
@@ -669,7 +735,8 @@ class SumoBackend:
                 decel = min(decel, (speed * speed - leader_speed * leader_speed) / (2.0 * room))
             if sv not in self._braking:
                 vehicle.setSpeedMode(sv, SV_BRAKING_SPEED_MODE)
-            vehicle.setSpeed(sv, max(speed - decel * dt, 0.0))
+            period = self._reaction_steps * dt
+            vehicle.slowDown(sv, max(speed - decel * period, 0.0), period)
             blocked.add(sv)
         self._release(self._braking - blocked, present)
         self._braking = blocked

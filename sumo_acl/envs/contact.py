@@ -44,12 +44,24 @@ def contact_reach(a_length: float, a_width: float, b_length: float, b_width: flo
 
 def rectangles_overlap(a: Outline, b: Outline) -> bool:
     """True if the rectangles overlap by more than :data:`CONTACT_TOLERANCE_M`."""
-    dx, dy = b.x - a.x, b.y - a.y
-    if math.hypot(dx, dy) > contact_reach(a.length, a.width, b.length, b.width):
+    if math.hypot(b.x - a.x, b.y - a.y) > contact_reach(a.length, a.width, b.length, b.width):
         return False
-    ca, sa, cb, sb = math.cos(a.psi), math.sin(a.psi), math.cos(b.psi), math.sin(b.psi)
-    ha_l, ha_w, hb_l, hb_w = 0.5 * a.length, 0.5 * a.width, 0.5 * b.length, 0.5 * b.width
-    # Separating axes: the two sides' directions of each rectangle.
+    return overlap_by_axes(
+        (a.x, a.y, math.cos(a.psi), math.sin(a.psi), 0.5 * a.length, 0.5 * a.width),
+        (b.x, b.y, math.cos(b.psi), math.sin(b.psi), 0.5 * b.length, 0.5 * b.width),
+    )
+
+
+#: A rectangle as the separating-axes test takes it: centre x, y, cos and sin of the heading,
+#: half length and half width.
+Frame = tuple[float, float, float, float, float, float]
+
+
+def overlap_by_axes(a: Frame, b: Frame) -> bool:
+    """The separating-axes test of two rectangles (the two sides' directions of each)."""
+    ax, ay, ca, sa, ha_l, ha_w = a
+    bx, by, cb, sb, hb_l, hb_w = b
+    dx, dy = bx - ax, by - ay
     for ux, uy in ((ca, sa), (-sa, ca), (cb, sb), (-sb, cb)):
         reach_a = ha_l * abs(ca * ux + sa * uy) + ha_w * abs(-sa * ux + ca * uy)
         reach_b = hb_l * abs(cb * ux + sb * uy) + hb_w * abs(-sb * ux + cb * uy)
@@ -69,10 +81,17 @@ def path_entry(
     """
     c, s = math.cos(box.psi), math.sin(box.psi)
     hx, hy = 0.5 * box.length + inflate, 0.5 * box.width + inflate
+    radius = math.hypot(hx, hy)
     travelled = 0.0
     for (x0, y0), (x1, y1) in itertools.pairwise(points):
         seg = math.hypot(x1 - x0, y1 - y0)
         if seg == 0.0:
+            continue
+        # A segment whose middle is farther from the box than both half-extents cannot meet it.
+        if math.hypot(0.5 * (x0 + x1) - box.x, 0.5 * (y0 + y1) - box.y) > 0.5 * seg + radius:
+            travelled += seg
+            if travelled > horizon:
+                return None
             continue
         # The segment in the box's frame, clipped against the box (Liang-Barsky).
         ax, ay = (x0 - box.x) * c + (y0 - box.y) * s, -(x0 - box.x) * s + (y0 - box.y) * c
