@@ -1,10 +1,12 @@
 """Benchmark the SUMO env against the bare libsumo loop it drives, and the highway-env envs.
 
     .venv/bin/python scripts/bench_env.py [--episodes 200] [--n-sv 6] [--highway-episodes 30]
+        [--repeat 3]
 
 Prints env steps/s and reset ms, and as the floor a bare libsumo loop that replays the same
-episodes' vehicle placements and does the same simulation steps and state reads per action,
-plus the cost of the alternative reset (``simulation.load``). Then, in the same run, the
+episodes' vehicle placements, gives the env's libsumo commands at the same steps (so the same
+trajectories are simulated) and does the same simulation steps and state reads, plus the cost
+of the alternative reset (``simulation.load``). Then, in the same run, the
 highway-env backend on the first ``--highway-episodes`` of the same seeds and action draws, and
 highway-env's stock ``intersection-v0`` (its own scene and 3 actions, 15 Hz) as a reference.
 Compare ratios: machines are noisy.
@@ -13,6 +15,7 @@ Compare ratios: machines are noisy.
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import platform
 import statistics
@@ -34,6 +37,11 @@ def machine() -> str:
     return f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}"
 
 
+#: The libsumo commands the SUMO env gives; the floor gives the same, at the same steps, so
+#: that it simulates the same trajectories.
+COMMANDS = ("setSpeed", "slowDown", "changeLane", "setSpeedMode", "setLaneChangeMode")
+
+
 def run_env(
     episodes: int, n_sv: int, env_id: str = sumo_acl.SUMO_ENV_ID
 ) -> tuple[list, list[float], float, int]:
@@ -41,35 +49,65 @@ def run_env(
     rng = np.random.default_rng(0)
     scenes, reset_s = [], []
     step_s, steps = 0.0, 0
+    commands: list[tuple[int, str, tuple]] = []
+    stepping = [False]
+    undo = []
+    if env_id == sumo_acl.SUMO_ENV_ID:
+        import libsumo
+
+        backend = env.unwrapped.backend
+        for name in COMMANDS:
+            original = getattr(libsumo.vehicle, name)
+
+            def recorded(*args, _name=name, _original=original):  # type: ignore[no-untyped-def]
+                # Before the first step of an episode, index -1; then the steps done so far.
+                commands.append((backend._sim_steps if stepping[0] else -1, _name, args))
+                return _original(*args)
+
+            setattr(libsumo.vehicle, name, recorded)
+            undo.append((name, original))
     for ep in range(episodes):
+        commands.clear()
+        stepping[0] = False
         t = time.perf_counter()
         env.reset(seed=ep, options={"n_sv": n_sv})
         reset_s.append(time.perf_counter() - t)
-        backend = env.unwrapped.backend
-        placements = backend.placements
-        n = 0
+        stepping[0] = True
+        unwrapped = env.unwrapped.backend
+        placements = unwrapped.placements
+        periods = []
+        done = 0
         t = time.perf_counter()
         while True:
             # Mostly keep and faster, so that episodes reach the junction like a policy's.
             action = int(rng.choice(5, p=[0.05, 0.45, 0.05, 0.1, 0.35]))
-            _, _, terminated, truncated, _ = env.step(action)
-            n += 1
+            _, _, terminated, truncated, info = env.step(action)
+            sim_steps = round(info["time"] / env.unwrapped.scenario.episode.step_length)
+            periods.append(sim_steps - done)
+            done = sim_steps
             if terminated or truncated:
                 break
         step_s += time.perf_counter() - t
-        steps += n
-        scenes.append((placements, n))
+        steps += len(periods)
+        scenes.append((placements, periods, list(commands)))
+    if undo:
+        import libsumo
+
+        for name, original in undo:
+            setattr(libsumo.vehicle, name, original)
     env.close()
     return scenes, reset_s, step_s, steps
 
 
 def run_floor(scenes: list) -> tuple[float, int, float]:
-    """The same simulation steps and state reads, with no env around them.
+    """The same simulation steps, commands and state reads, with no env around them.
 
-    Per SUMO step the env reads the EV and the vehicles near it (one context subscription)
-    and whether the EV arrived; while the EV is inside the junction, every reaction period,
-    each SV's lane and, unless it is past the junction, its lane position and, within the
-    reaction horizon, its speed (the SVs' reaction to it); per action the SVs' states.
+    The env's libsumo commands are given again at the same steps, so the vehicles drive the
+    same trajectories. Per SUMO step the env reads the EV and the vehicles near it (one context
+    subscription) and whether the EV arrived; while the EV is inside the junction, every
+    reaction period, each SV's lane and, unless it is past the junction, its lane position
+    and, within the reaction horizon, its speed (the SVs' reaction to it); per action the SVs'
+    states.
     """
     import libsumo
 
@@ -78,42 +116,52 @@ def run_floor(scenes: list) -> tuple[float, int, float]:
         NEAR_VARS,
         REACTION_HORIZON_M,
         REACTION_PERIOD_S,
+        SumoBackend,
         _quiet_stderr,
         _sumo_command,
         near_radius,
     )
-    from sumo_acl.netgen import network_files
+    from sumo_acl.netgen import load_spec, network_files
     from sumo_acl.scenario import load_scenario
 
     scenario = load_scenario()
-    cmd = _sumo_command(scenario, network_files(scenario.network.dir).sumocfg, gui=False)
-    libsumo.start(cmd)
-    k = scenario.episode.steps_per_action
+    files = network_files(scenario.network.dir)
+    cmd = _sumo_command(scenario, files.sumocfg, gui=False)
+    # The env's simulation, vehicle types included; the loop below uses libsumo alone.
+    owner = SumoBackend(scenario, load_spec(files.spec))
     total, steps = 0.0, 0
     vehicle, simulation = libsumo.vehicle, libsumo.simulation
     radius = near_radius(scenario)
     every = max(round(REACTION_PERIOD_S / scenario.episode.step_length), 1)
     lengths = {lane: libsumo.lane.getLength(lane) for lane in libsumo.lane.getIDList()}
-    for placements, n in scenes:
+    for placements, periods, commands in scenes:
         for v in vehicle.getIDList():
             vehicle.remove(v)
         for p in placements:
-            vehicle.add(p.vehicle, p.movement.route_id, typeID="ego" if p.vehicle == EGO_ID
-                        else "sv", depart="now", departLane=str(p.lane), departPos=str(p.pos),
-                        departSpeed=str(p.speed))  # fmt: skip
+            ego = p.vehicle == EGO_ID
+            goal = lengths[f"{p.movement.edges[1]}_0"] - scenario.ego.goal_margin
+            vehicle.add(p.vehicle, p.movement.route_id, typeID="ego" if ego else "sv",
+                        depart="now", departLane=str(p.lane), departPos=f"{p.pos:.6f}",
+                        departSpeed=f"{p.speed:.6f}",
+                        arrivalPos=f"{goal:.6f}" if ego else "max")  # fmt: skip
         with _quiet_stderr():
             libsumo.simulationStep()
+        at: dict[int, list[tuple[str, tuple]]] = {}
+        for index, name, args in commands:
+            at.setdefault(index, []).append((name, args))
+        for name, args in at.pop(-1, []):
+            getattr(vehicle, name)(*args)
         vehicle.subscribeContext(EGO_ID, libsumo.CMD_GET_VEHICLE_VARIABLE, radius, NEAR_VARS)
         svs = [(p.vehicle, p.movement.edges[1]) for p in placements if p.vehicle != EGO_ID]
         t = time.perf_counter()
-        gone = False
-        due = 0
-        for _ in range(n):
-            for _ in range(k):
+        due = sim = 0
+        for period in periods:
+            for _ in range(period):
+                for name, args in at.get(sim, ()):
+                    getattr(vehicle, name)(*args)
                 libsumo.simulationStep()
+                sim += 1
                 if simulation.getArrivedNumber() and EGO_ID in simulation.getArrivedIDList():
-                    gone = True
-                if gone:
                     break
                 near = vehicle.getContextSubscriptionResults(EGO_ID)
                 if not str(near[EGO_ID][libsumo.VAR_LANE_ID]).startswith(":"):
@@ -139,13 +187,13 @@ def run_floor(scenes: list) -> tuple[float, int, float]:
                     vehicle.getSpeed(v)
                     vehicle.getAngle(v)
         total += time.perf_counter() - t
-        steps += n
+        steps += len(periods)
     loads = []
     for _ in range(20):
         t = time.perf_counter()
         simulation.load(cmd[1:])
         loads.append(time.perf_counter() - t)
-    libsumo.close()
+    owner.close()
     return total, steps, statistics.median(loads)
 
 
@@ -181,9 +229,18 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=200)
     parser.add_argument("--n-sv", type=int, default=6)
     parser.add_argument("--highway-episodes", type=int, default=30)
+    parser.add_argument(
+        "--repeat", type=int, default=3, help="env and floor runs, alternating; best of each"
+    )
     args = parser.parse_args()
-    scenes, reset_s, env_s, env_steps = run_env(args.episodes, args.n_sv)
-    floor_s, floor_steps, load_s = run_floor(scenes)
+    # A shared machine slows either run at times: the best of several alternating runs of
+    # each is the figure least disturbed (as timeit takes the minimum).
+    env_s = floor_s = math.inf
+    for _ in range(args.repeat):
+        scenes, reset_s, run_s, env_steps = run_env(args.episodes, args.n_sv)
+        env_s = min(env_s, run_s)
+        run_s, floor_steps, load_s = run_floor(scenes)
+        floor_s = min(floor_s, run_s)
     _, hw_reset_s, hw_s, hw_steps = run_env(
         args.highway_episodes, args.n_sv, sumo_acl.HIGHWAY_ENV_ID
     )
@@ -192,6 +249,7 @@ def main() -> None:
     print(f"machine: {machine()}")
     print(f"scene: default scenario, N_sv = {args.n_sv}, {args.episodes} episodes, "
           f"{env_steps} env steps of 1 s (10 SUMO steps)")  # fmt: skip
+    print(f"best of {args.repeat} alternating runs of each")
     print(f"{'':34s}{'steps/s':>10s}{'ms/step':>10s}")
     print(f"{'floor: bare libsumo loop':34s}{floor_rate:10.0f}{1e3 / floor_rate:10.3f}")
     print(f"{'env: SumoIntersection-v0':34s}{env_rate:10.0f}{1e3 / env_rate:10.3f}")

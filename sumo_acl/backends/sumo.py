@@ -633,8 +633,15 @@ class SumoBackend:
                 break
             if self.ssm:
                 self._poll_ssm()
-            if self._braking or str(self._ego_now[libsumo.VAR_LANE_ID]).startswith(":"):
-                self._react()
+            if str(self._ego_now[libsumo.VAR_LANE_ID]).startswith(":"):
+                # Drivers look again every reaction period, from the step the EV entered on.
+                self._reaction_due -= 1
+                if self._reaction_due <= 0:
+                    self._reaction_due = self._reaction_steps
+                    self._react()
+            elif self._reaction_due or self._braking:
+                self._reaction_due = 0
+                self._release(self._braking)
         return StepEvents(
             outcome=outcome,  # type: ignore[arg-type]
             lane_changed=lane_changed,
@@ -675,20 +682,10 @@ class SumoBackend:
         SUMO's junction model lets a vehicle with right of way drive on when a yielding one
         cuts in: it brakes only for foes that entered the junction before it. A driver brakes
         for a car across their path, or about to cross it, while they can; this feeds SUMO
-        that: each step, the nearest point at which the SV's path meets the EV's outline now
-        or within the next second, and a speed that stops the SV short of it (or keeps it
-        behind the EV where the EV drives along its path).
+        that: every reaction period, the nearest point at which the SV's path meets the EV's
+        outline now or within the next second, and a deceleration for the period that stops
+        the SV short of it (or keeps it behind the EV where the EV drives along its path).
         """
-        if self._ego_gone or not str(self._ego_now[libsumo.VAR_LANE_ID]).startswith(":"):
-            if self._braking:
-                self._release(self._braking)
-            self._reaction_due = 0
-            return
-        # Drivers look again every reaction period, from the step the EV entered on.
-        self._reaction_due -= 1
-        if self._reaction_due > 0:
-            return
-        self._reaction_due = self._reaction_steps
         vehicle = libsumo.vehicle
         ego_cfg, traffic = self.scenario.ego, self.scenario.traffic
         box = _outline(self._ego_now, ego_cfg.length, ego_cfg.width)
@@ -799,8 +796,12 @@ class SumoBackend:
     @staticmethod
     def _state_of(values: Subscribed, length: float) -> np.ndarray:
         """Centre x, y, speed, psi from subscribed front position, angle and speed."""
-        outline = _outline(values, length, 0.0)
-        return np.array([outline.x, outline.y, float(values[libsumo.VAR_SPEED]), outline.psi])
+        x, y = values[libsumo.VAR_POSITION]
+        psi = math.radians(90.0 - values[libsumo.VAR_ANGLE])
+        half = 0.5 * length
+        return np.array(
+            [x - half * math.cos(psi), y - half * math.sin(psi), values[libsumo.VAR_SPEED], psi]
+        )
 
     def ego_state(self) -> np.ndarray:
         """The EV's centre x, y [m], speed [m/s], heading psi [rad] in the world frame."""
