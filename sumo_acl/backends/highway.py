@@ -7,9 +7,13 @@ SUMO backend, and advances highway-env's road one action period at a time.
 
 What it takes from highway-env and what it does not:
 
-* The road, lane geometry, vehicle kinematics, lane-keeping controller, collision test
-  (``crashed``), IDM car-following and the junction right-of-way rules of
-  ``RegulatedRoad`` (lane priorities; on a tie the vehicle behind yields) are highway-env's.
+* The road, lane geometry, vehicle kinematics, lane-keeping controller, IDM car-following
+  and the junction right-of-way rules of ``RegulatedRoad`` (lane priorities; on a tie the
+  vehicle behind yields) are highway-env's.
+* Not its collision test: contacts are the rectangle rule shared with the SUMO backend
+  (:mod:`sumo_acl.envs.contact`), tested after every step; highway-env's also flagged the
+  overlap it predicted for the next step and pushed the vehicles apart. Nor its EV's
+  lateral control in a lane change: the EV is steered along SUMO's lane-change duration.
 * Not its intersection env: that one spawns vehicles at random and during the episode,
   removes vehicles near the EV and rewrites IDM constants on the vehicle class for the whole
   process. Here exactly ``n_sv`` SVs are placed at reset, none is added later, an SV leaves

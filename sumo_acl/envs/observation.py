@@ -8,6 +8,8 @@ velocities by the velocity scale.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from sumo_acl.scenario.schema import MAX_SV, ObservationSettings
@@ -19,29 +21,26 @@ COLUMNS = ("x", "y", "vx", "vy", "sin_psi", "cos_psi")
 N_COLS = len(COLUMNS)
 
 
-def kinematic_rows(states: np.ndarray) -> np.ndarray:
-    """Turn (n, 4) rows of centre x, y [m], speed [m/s], heading psi [rad] into (n, 6) rows."""
-    x, y, speed, psi = states.T
-    cos, sin = np.cos(psi), np.sin(psi)
-    return np.stack([x, y, speed * cos, speed * sin, sin, cos], axis=1)
-
-
 def build_observation(
     ego: np.ndarray, svs: np.ndarray, settings: ObservationSettings
 ) -> np.ndarray:
     """The float32 (7, 6) observation from the EV's and the SVs' (x, y, speed, psi) states.
 
-    ``ego`` has shape (4,), ``svs`` shape (n, 4) with n <= 6, in any order.
+    ``ego`` has shape (4,), ``svs`` shape (n, 4) with n <= 6, in any order. Built row by row
+    in plain Python: at 7 x 6, numpy's per-call cost outweighs its arithmetic (measured: about
+    30 us a call with array operations, a third of that this way).
     """
     if svs.shape[0] > MAX_SV:
         raise ValueError(f"{svs.shape[0]} SVs given; the observation holds at most {MAX_SV}")
+    ps, vs = settings.position_scale, settings.velocity_scale
+    ex, ey, ev, epsi = ego.tolist()
+    others = svs.tolist()
+    # Stable sort: ties keep the backend's order, so the observation is deterministic.
+    others.sort(key=lambda r: math.hypot(r[0] - ex, r[1] - ey))
+    rows = []
+    for x, y, speed, psi in [(ex, ey, ev, epsi), *others]:
+        cos, sin = math.cos(psi), math.sin(psi)
+        rows.append((x / ps, y / ps, speed * cos / vs, speed * sin / vs, sin, cos))
     obs = np.zeros((N_ROWS, N_COLS), dtype=np.float32)
-    rows = kinematic_rows(np.vstack([ego[None, :], svs]))
-    if svs.shape[0]:
-        dist = np.hypot(svs[:, 0] - ego[0], svs[:, 1] - ego[1])
-        # Stable sort: ties keep the backend's order, so the observation is deterministic.
-        rows[1:] = rows[1:][np.argsort(dist, kind="stable")]
-    rows[:, 0:2] /= settings.position_scale
-    rows[:, 2:4] /= settings.velocity_scale
-    obs[: rows.shape[0]] = rows
+    obs[: len(rows)] = rows
     return obs

@@ -3,18 +3,20 @@
 * Speed: the commanded (ladder) speed is capped by the speed limit of the lane the EV is on and
   by the speed from which it can still brake to the next lane's limit (a turn's limit is lower:
   it stands for the curvature) at :data:`CURVE_DECEL_FRACTION` of its deceleration.
-* Lane changes: a sideways move of one lane width at a constant lateral speed, over
-  :data:`LANE_CHANGE_DURATION_S` (SUMO's ``--lanechange.duration``; the highway backend steers
-  the same lateral speed). A car cannot move sideways faster than its speed times the sine of
-  its heading offset, so a change is refused (a no-op) below :func:`lane_change_min_speed`.
+* Lane changes: a sideways move of one lane width over :data:`LANE_CHANGE_DURATION_S`: at a
+  constant lateral speed on SUMO (``--lanechange.duration``); on highway-env the kinematic car
+  is steered along a profile of the same duration that eases into the new lane. A car cannot
+  move sideways faster than its speed times the sine of its heading offset, so a change is
+  refused (a no-op) below :func:`lane_change_min_speed`.
 """
 
 from __future__ import annotations
 
 import math
 
-#: Duration of a lane change, s. About highway-env's own (it steers most of a lane width in
-#: about a second); longer than one 0.1 s step, so a change is a manoeuvre, not a jump.
+#: Duration of a lane change, s: a manoeuvre, not SUMO's former 3.5 m jump in one 0.1 s step;
+#: a little quicker than highway-env's former lane keeping (a median 1.9 s to within 0.1 m of
+#: the new lane, measured by ``scripts/fidelity_audit.py physics``).
 LANE_CHANGE_DURATION_S = 1.5
 #: Largest angle between the EV's heading and its lane during a lane change, rad
 #: (highway-env's controller clips its heading command at the same pi/4).
