@@ -45,7 +45,8 @@ class HighwayIntersectionEnv(IntersectionEnv):
     * A lane change is highway-env's kinematic car steered along a sideways profile of
       constant speed that eases into the new lane; it comes within 0.1 m of the new lane's
       centre in 1.3-1.4 s at 4.5-12 m/s (SUMO: 1.5 s; its sideways offset is at most 0.81 m
-      off SUMO's at any step; before issue 13 highway-env's lane keeping took 0.8-12 s).
+      off SUMO's at any step), median 1.3 s (1.0-7.2 s) over 274 changes in random-policy
+      episodes; before issue 13 highway-env's lane keeping took a median 1.9 s (0.8-12 s).
       Below 3.3 m/s it is a no-op (a car cannot move sideways at the needed speed).
     * It never yields by itself (highway-env's priority rules do not apply to it), so it can
       collide.

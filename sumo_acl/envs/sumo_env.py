@@ -46,7 +46,8 @@ class SumoIntersectionEnv(IntersectionEnv):
       0.1 s step; before: a 3.5 m jump in one step, also from standstill). Below 3.3 m/s
       (2.33 m/s at a 45-degree heading) it cannot make that sideways speed, and the request is
       a no-op. ``info["lane_changed"]`` (and its penalty) is True only when SUMO began the
-      change. SUMO makes no lane change of its own (lane change mode 0).
+      change; one begun near the stop line is finished inside the junction. SUMO makes no
+      lane change of its own (lane change mode 0).
     * It neither yields nor brakes for vehicles ahead (safe-speed and right-of-way checks
       off): the policy alone decides, and it can collide.
 
@@ -92,8 +93,8 @@ class SumoIntersectionEnv(IntersectionEnv):
     keeps behind it where the EV drives along its path. Measured by paired runs (each of 300
     seeds at N_sv = 6 with the EV always accelerating, and again with it stopping before the
     junction; ``scripts/fidelity_audit.py reaction``): of the collisions, those where the hit
-    SV drove on at its speed without the EV though it could have stopped were REACTION_AFTER
-    (before: 31 of 81, 38%). SVs do not react to an EV that is still on its approach.
+    SV drove on at its speed without the EV though it could have stopped were 1 of 53 (2%;
+    before: 31 of 81, 38%). SVs do not react to an EV that is still on its approach.
 
     ## Episode End
     Terminated on ``"success"`` (the EV within ``ego.goal_margin`` m of the end of its exit
@@ -104,7 +105,7 @@ class SumoIntersectionEnv(IntersectionEnv):
     with its smaller passenger-car outline, is off). Measured with an independent rectangle
     recorder (``scripts/fidelity_audit.py contacts``, 1,000 random-policy episodes at N_sv =
     0..6): every contact reported in the step it happened (before issue 13: of 147 contacts,
-    8 missed and 22 reported 1-18 steps late). Truncated on ``"timeout"`` at
+    8 missed and 22 reported 1-18 steps late, and 1 collision reported without contact). Truncated on ``"timeout"`` at
     ``episode.t_max``. ``info["outcome"]`` names it on the final step. ``"offroad"`` cannot
     happen on SUMO: vehicles are always on a lane. With ``ssm=True`` the final step's info
     also has ``info["ssm"]``, a :class:`~sumo_acl.backends.sumo.SafetyMeasures` (the EV's
