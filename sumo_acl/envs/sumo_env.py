@@ -106,8 +106,8 @@ class SumoIntersectionEnv(IntersectionEnv):
     recorder (``scripts/fidelity_audit.py contacts``, 1,000 random-policy episodes at N_sv =
     0..6): every contact reported in the step it happened (before issue 13: of 147 contacts,
     8 missed and 22 reported 1-18 steps late, and 1 collision reported without contact).
-    Truncated on ``"timeout"`` at ``episode.t_max``. ``info["outcome"]`` names it on the final step. ``"offroad"`` cannot
-    happen on SUMO: vehicles are always on a lane. With ``ssm=True`` the final step's info
+    Truncated on ``"timeout"`` at ``episode.t_max``. ``info["outcome"]`` names it on the
+    final step. ``"offroad"`` cannot happen on SUMO: vehicles are always on a lane. With ``ssm=True`` the final step's info
     also has ``info["ssm"]``, a :class:`~sumo_acl.backends.sumo.SafetyMeasures` (the EV's
     minimum time-to-collision and post-encroachment time over the episode, NaN where SUMO
     measured none).
