@@ -97,20 +97,20 @@ class SumoIntersectionEnv(IntersectionEnv):
     before: 31 of 81, 38%). SVs do not react to an EV that is still on its approach.
 
     ## Episode End
-    Terminated on ``"success"`` (the EV within ``ego.goal_margin`` m of the end of its exit
-    arm; the final observation shows it there) or ``"collision"``: the EV's rectangle
-    (``ego.length`` x ``ego.width`` about its centre, at its heading) overlaps another
-    vehicle's, inside the junction included. The backend tests this after every 0.1 s SUMO
-    step from SUMO's positions and angles, the same rule as on highway-env (SUMO's own check,
-    with its smaller passenger-car outline, is off). Measured with an independent rectangle
-    recorder (``scripts/fidelity_audit.py contacts``, 1,000 random-policy episodes at N_sv =
-    0..6): every contact reported in the step it happened (before issue 13: of 147 contacts,
-    8 missed and 22 reported 1-18 steps late, and 1 collision reported without contact).
-    Truncated on ``"timeout"`` at ``episode.t_max``. ``info["outcome"]`` names it on the
-    final step. ``"offroad"`` cannot happen on SUMO: vehicles are always on a lane. With ``ssm=True`` the final step's info
-    also has ``info["ssm"]``, a :class:`~sumo_acl.backends.sumo.SafetyMeasures` (the EV's
-    minimum time-to-collision and post-encroachment time over the episode, NaN where SUMO
-    measured none).
+    Terminated on ``"success"`` (the EV within ``ego.goal_margin`` m of the end of its exit arm;
+    the final observation shows it there) or ``"collision"``: the EV's rectangle (``ego.length``
+    x ``ego.width`` about its centre, at its heading) overlaps another vehicle's, inside the
+    junction included. The backend tests this after every 0.1 s SUMO step from SUMO's positions
+    and angles, the same rule as on highway-env (SUMO's own check, with its smaller
+    passenger-car outline, is off). Measured with an independent rectangle recorder
+    (``scripts/fidelity_audit.py contacts``, 1,000 random-policy episodes at N_sv = 0..6): every
+    contact reported in the step it happened (before issue 13: of 147 contacts, 8 missed and 22
+    reported 1-18 steps late, and 1 collision reported without contact). Truncated on
+    ``"timeout"`` at ``episode.t_max``. ``info["outcome"]`` names it on the final step.
+    ``"offroad"`` cannot happen on SUMO: vehicles are always on a lane. With ``ssm=True`` the
+    final step's info also has ``info["ssm"]``, a
+    :class:`~sumo_acl.backends.sumo.SafetyMeasures` (the EV's minimum time-to-collision and
+    post-encroachment time over the episode, NaN where SUMO measured none).
 
     ## Arguments
     ``gymnasium.make("sumo_acl/SumoIntersection-v0", scenario=None, render_mode=None,
