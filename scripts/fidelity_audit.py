@@ -19,6 +19,8 @@
   EV is within ``SETTLED_M`` of the new lane's centre.
 * ``small``: stale EV row at success, ``lane_changed`` without a change, resets that needed
   more than one insertion round.
+* ``sv-contacts``: random-policy episodes at N_sv = 6 on SUMO with any two SVs' rectangles
+  overlapping (the env ends only on the EV's contacts).
 """
 
 from __future__ import annotations
@@ -379,9 +381,37 @@ def small(episodes: int) -> None:
     )
 
 
+def sv_contacts(episodes: int) -> None:
+    import itertools
+
+    from contact_recorder import after_each_step, overlap_depth, sumo_boxes
+
+    env = gym.make(sumo_acl.SUMO_ENV_ID)
+    hit: set[int] = set()
+    current = [0]
+
+    def check() -> None:
+        boxes = [b for vid, b in sumo_boxes() if vid != "ego"]
+        if any(overlap_depth(a, b) > 1e-6 for a, b in itertools.combinations(boxes, 2)):
+            hit.add(current[0])
+
+    with after_each_step("sumo", check):
+        for ep in range(episodes):
+            current[0] = ep
+            policy = random_policy(ep)
+            obs, _ = env.reset(seed=ep, options={"n_sv": 6})
+            while True:
+                obs, _, te, tr, _ = env.step(policy(obs))
+                if te or tr:
+                    break
+    env.close()
+    print(f"[sumo] {episodes} random-policy episodes at N_sv = 6: episodes with an SV-SV "
+          f"overlap of rectangles: {len(hit)} {sorted(hit)[:10]}")  # fmt: skip
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("item", choices=["contacts", "reaction", "physics", "small"])
+    parser.add_argument("item", choices=["contacts", "reaction", "physics", "small", "sv-contacts"])
     parser.add_argument("--episodes", type=int, default=1000)
     parser.add_argument("--backend", choices=["sumo", "highway", "both"], default="both")
     args = parser.parse_args()
@@ -392,8 +422,10 @@ def main() -> None:
         reaction(args.episodes)
     elif args.item == "physics":
         physics(args.episodes, backends)
-    else:
+    elif args.item == "small":
         small(args.episodes)
+    else:
+        sv_contacts(args.episodes)
 
 
 if __name__ == "__main__":

@@ -308,3 +308,30 @@ def test_major_road_svs_are_not_capped_to_stop() -> None:
     assert speeds["major"] and speeds["minor"]
     assert all(v == pytest.approx(10.0) for v in speeds["major"])
     assert all(v < 7.0 for v in speeds["minor"])
+
+
+#: Seeds (uniform random policy, N_sv = 6) in which two SVs' rectangles overlapped while SUMO
+#: still made lane changes of its own for them (continuous, 1.5 s).
+SV_OVERLAP_SEEDS = [89, 179, 211]
+
+
+def test_svs_do_not_run_into_each_other() -> None:
+    import itertools
+
+    from contact_recorder import overlap_depth, sumo_boxes
+
+    env = gym.make(BACKENDS["sumo"])
+    depths: list[float] = []
+
+    def check() -> None:
+        boxes = [b for vid, b in sumo_boxes() if vid != "ego"]
+        depths.extend(overlap_depth(a, b) for a, b in itertools.combinations(boxes, 2))
+
+    try:
+        with after_each_step("sumo", check):
+            for seed in [*SV_OVERLAP_SEEDS, *range(20)]:
+                rng = np.random.default_rng(seed)
+                run(env, lambda obs, r=rng: int(r.integers(5)), seed=seed, options={"n_sv": 6})
+    finally:
+        env.close()
+    assert depths and max(depths) <= 1e-6

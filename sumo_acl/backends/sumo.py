@@ -65,6 +65,10 @@ SV_TYPE = "sv"
 EGO_TYPE = "ego"
 EGO_SPEED_MODE = 6
 EGO_LANE_CHANGE_MODE = 0
+#: SVs keep the lane they were placed on (it serves their movement), as on highway-env: with
+#: lane changes lasting ``--lanechange.duration``, SUMO's own changes of an SV slid it into a
+#: neighbour in 2 of 300 random-policy episodes at N_sv = 6.
+SV_LANE_CHANGE_MODE = 0
 #: Insertion rounds before a reset gives up on a scene that SUMO will not accept.
 MAX_INSERTION_ROUNDS = 50
 #: SUMO's insertion checks minus "junction": that one refuses a vehicle that could not stop
@@ -487,6 +491,8 @@ class SumoBackend:
         self._ego_exit = ego.movement.edges[1]
         libsumo.vehicle.setSpeedMode(EGO_ID, EGO_SPEED_MODE)
         libsumo.vehicle.setLaneChangeMode(EGO_ID, EGO_LANE_CHANGE_MODE)
+        for sv in self._svs:
+            libsumo.vehicle.setLaneChangeMode(sv, SV_LANE_CHANGE_MODE)
         self._speed_index = ego_cfg.start_speed_index
         self._commanded = ego_cfg.target_speeds[self._speed_index]
         libsumo.vehicle.setSpeed(EGO_ID, self._commanded)

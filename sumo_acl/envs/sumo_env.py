@@ -86,7 +86,8 @@ class SumoIntersectionEnv(IntersectionEnv):
     deviation).
 
     What the SVs do: SUMO's IDM car-following and junction right-of-way model (they yield to
-    vehicles with priority, and on the major road drive through). That model lets a vehicle
+    vehicles with priority, and on the major road drive through); they keep the lane they
+    were placed on (it serves their movement), as on highway-env. That model lets a vehicle
     with right of way drive on into a car that cut in front of it; so while the EV is inside
     the junction, an SV whose path the EV covers, or will cover within the next second at its
     speed and heading, brakes (up to its emergency deceleration) to stop 1 m short of it, or
