@@ -94,7 +94,7 @@ class SumoIntersectionEnv(IntersectionEnv):
     keeps behind it where the EV drives along its path. Measured by paired runs (each of 300
     seeds at N_sv = 6 with the EV always accelerating, and again with it stopping before the
     junction; ``scripts/fidelity_audit.py reaction``): of the collisions, those where the hit
-    SV drove on at its speed without the EV though it could have stopped were 1 of 53 (2%;
+    SV drove on at its speed without the EV though it could have stopped were 1 of 52 (2%;
     before: 31 of 81, 38%). SVs do not react to an EV that is still on its approach.
 
     ## Episode End
