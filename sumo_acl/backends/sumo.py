@@ -9,12 +9,22 @@ SUMO control modes of the EV (see SUMO's TraCI docs, "speed mode" and "lane chan
 * speed mode :data:`EGO_SPEED_MODE` = 6: the acceleration and deceleration limits are kept
   (so a new target speed is reached by a ramp, not a jump), while the safe-speed and
   right-of-way checks are off, so the EV does what the policy says and can really collide.
+  SUMO then ignores the lanes' speed limits too: the backend commands the ladder speed capped
+  by the limit of the EV's lane and by its approach to the next lane's
+  (:func:`~sumo_acl.envs.physics.capped_speed`), before every simulation step.
 * lane change mode :data:`EGO_LANE_CHANGE_MODE` = 0: SUMO makes no lane change of its own
   (strategic, cooperative, speed-gain, keep-right all off) and carries out the policy's
   requested changes without regard for other drivers, so a bad lane change can collide. The
   EV stays able to follow its route because a lane change on an approach is only accepted onto
   a lane that connects to the EV's exit (otherwise it is a no-op), and inside the junction
-  lane changes are no-ops.
+  lane changes are no-ops. ``--lanechange.duration`` makes every change a sideways manoeuvre
+  of :data:`~sumo_acl.envs.physics.LANE_CHANGE_DURATION_S`.
+
+Contacts are the backend's own: after every simulation step it reads the EV and the vehicles
+near it (one context subscription) and tests their rectangles
+(:func:`~sumo_acl.envs.contact.rectangles_overlap`); SUMO's collision check is off. SVs keep
+SUMO's IDM and junction model, and the backend adds what that model leaves out: an SV whose
+path the EV blocks inside the junction brakes (:meth:`SumoBackend._react`).
 
 SUMO draws nothing at random here: the vehicle types have no driver imperfection (sigma 0) and
 no speed deviation, and every vehicle is inserted at an explicit lane, position and speed drawn
@@ -26,6 +36,8 @@ remove and re-add vehicles instead of reloading the simulation (measured in
 from __future__ import annotations
 
 import contextlib
+import dataclasses
+import itertools
 import math
 import os
 import sys
@@ -33,14 +45,18 @@ import tempfile
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import libsumo
 import numpy as np
 
+from sumo_acl.envs.contact import Frame, Outline, contact_reach, overlap_by_axes, path_entry
 from sumo_acl.envs.intersection import SimulatorFault
-from sumo_acl.envs.placement import EGO_ID, Placement, PlacementDrawer
+from sumo_acl.envs.physics import LANE_CHANGE_DURATION_S, capped_speed, lane_change_min_speed
+from sumo_acl.envs.placement import EGO_ID, Placement, PlacementDrawer, links_of
 from sumo_acl.envs.reward import StepEvents
 from sumo_acl.netgen import JunctionSpec, Movement, movements, network_files
+from sumo_acl.netgen.layout import read_layout
 from sumo_acl.netgen.spec import in_edge, out_edge
 from sumo_acl.scenario.schema import Scenario
 from sumo_acl.sumo_home import binary
@@ -49,6 +65,10 @@ SV_TYPE = "sv"
 EGO_TYPE = "ego"
 EGO_SPEED_MODE = 6
 EGO_LANE_CHANGE_MODE = 0
+#: SVs keep the lane they were placed on (it serves their movement), as on highway-env: with
+#: lane changes lasting ``--lanechange.duration``, SUMO's own changes of an SV slid it into a
+#: neighbour in 2 of 300 random-policy episodes at N_sv = 6.
+SV_LANE_CHANGE_MODE = 0
 #: Insertion rounds before a reset gives up on a scene that SUMO will not accept.
 MAX_INSERTION_ROUNDS = 50
 #: SUMO's insertion checks minus "junction": that one refuses a vehicle that could not stop
@@ -58,6 +78,37 @@ INSERTION_CHECKS = "leaderGap followerGap stop arrivalSpeed speedLimit"
 EGO_EMERGENCY_DECEL = 20.0
 #: Surrogate safety measures the EV's SSM device computes (SUMO's names).
 SSM_MEASURES = "TTC PET"
+#: What the backend reads of the EV and of the vehicles near it after every simulation step
+#: (one context subscription: SUMO picks the near vehicles in C++).
+NEAR_VARS = (libsumo.VAR_POSITION, libsumo.VAR_ANGLE, libsumo.VAR_SPEED, libsumo.VAR_LANE_ID,
+             libsumo.VAR_LANEPOSITION)  # fmt: skip
+#: Margin, m, added to the front-to-front distance within which two vehicles can touch.
+NEAR_MARGIN_M = 1.0
+#: Lateral offset, m, from the lane centre beyond which the EV is mid-way through a change.
+LATERAL_EPS_M = 1e-6
+#: Path ahead of an SV, m, searched for the EV inside the junction (more than the stopping
+#: distance from the speed limit at the comfortable deceleration, 21 m).
+REACTION_HORIZON_M = 30.0
+#: Time ahead, s, over which the EV's outline is carried on along its heading at its speed:
+#: the space it will cross within the next second blocks an SV's path too.
+REACTION_PREDICT_S = 1.0
+#: How often an SV looks again at the EV in the junction, s: its braking is set for this long.
+#: Drivers take longer to react (0.7-1.5 s); the EV's next second is foreseen besides.
+REACTION_PERIOD_S = 0.3
+#: Room kept in front of the EV by an SV that stops for it, m.
+REACTION_STOP_GAP_M = 1.0
+#: Lateral clearance, m, below which an SV passing the EV counts as blocked by it.
+REACTION_CLEARANCE_M = 0.25
+#: The EV counts as a leader to keep behind (its speed along the path is kept), not a car to
+#: stop short of, when it drives along the SV's path within this angle, rad.
+REACTION_ALONG_RAD = math.radians(30.0)
+#: SUMO's default speed mode, and the same without its deceleration bound (bit 2): an SV
+#: stopping for the EV may brake up to its emergency deceleration.
+SV_SPEED_MODE = 31
+SV_BRAKING_SPEED_MODE = SV_SPEED_MODE & ~4
+
+#: One vehicle's subscribed values, by libsumo variable id.
+Subscribed = dict[int, Any]
 
 _owner: SumoBackend | None = None
 
@@ -125,6 +176,34 @@ def _faults(during: str) -> Iterator[None]:
         raise SimulationError(f"SUMO failed during {during}: {err}") from None
 
 
+def near_radius(scenario: Scenario) -> float:
+    """Radius, m, of the EV's context subscription.
+
+    Fronts of two touching vehicles are at most their contact reach plus half of each length
+    apart.
+    """
+    ego, sv = scenario.ego, scenario.traffic
+    reach = contact_reach(ego.length, ego.width, sv.length, sv.width)
+    return reach + 0.5 * (ego.length + sv.length) + NEAR_MARGIN_M
+
+
+def _frame(values: Subscribed, half: tuple[float, float]) -> Frame:
+    """A vehicle's rectangle for the separating-axes test, from its subscribed values."""
+    x, y = values[libsumo.VAR_POSITION]
+    # SUMO: front bumper, degrees clockwise from north -> centre, radians from east.
+    psi = math.radians(90.0 - values[libsumo.VAR_ANGLE])
+    c, s = math.cos(psi), math.sin(psi)
+    return x - half[0] * c, y - half[0] * s, c, s, half[0], half[1]
+
+
+def _outline(values: Subscribed, length: float, width: float) -> Outline:
+    """A vehicle's rectangle from its subscribed front position and angle."""
+    x, y = values[libsumo.VAR_POSITION]
+    # SUMO: front bumper, degrees clockwise from north -> radians from east.
+    psi = math.radians(90.0 - float(values[libsumo.VAR_ANGLE]))
+    return Outline.from_front(x, y, psi, length, width)
+
+
 @dataclass(frozen=True)
 class LaneShape:
     """A lane's centre line and width, for drawing."""
@@ -150,11 +229,13 @@ def _sumo_command(scenario: Scenario, sumocfg: Path, gui: bool, ssm: bool = Fals
     return [str(binary("sumo-gui" if gui else "sumo")), *gui_args, *ssm_args,
         "-c", str(sumocfg),
         "--step-length", repr(scenario.episode.step_length),
-        # Contact only (not a violated minGap) counts, also inside the junction; the env ends the
-        # episode at the EV's collision, SV-only contacts are left to carry on ("warn").
-        "--collision.check-junctions", "true",
-        "--collision.mingap-factor", "0",
-        "--collision.action", "warn",
+        # The backend checks the EV's contacts itself, by the rectangle outline each step
+        # (SUMO's passenger-car outline is smaller and missed contacts); SUMO's own check would
+        # only cost time, and SV-only contacts carry on as before.
+        "--collision.check-junctions", "false",
+        "--collision.action", "none",
+        # Lane changes are manoeuvres of this duration, not 3.5 m jumps within one step.
+        "--lanechange.duration", repr(LANE_CHANGE_DURATION_S),
         # No teleports: a vehicle must never vanish from a scene.
         "--time-to-teleport", "-1",
         "--seed", "0",
@@ -221,18 +302,49 @@ class SumoBackend:
         self._lane_count = {e: libsumo.edge.getLaneNumber(e) for e in self._edge_ids()}
         self._edge_length = {e: libsumo.lane.getLength(f"{e}_0") for e in self._edge_ids()}
         self._lanes_to = self._connected_lanes()
-        self._drawer = PlacementDrawer(scenario, self._lanes_to, self._edge_length)
+        self._drawer = PlacementDrawer(
+            scenario, self._lanes_to, self._edge_length, links_of(read_layout(files.net))
+        )
+        self._next_lane = self._lane_successors()
+        self._lane_limit = {lane: libsumo.lane.getMaxSpeed(lane)
+                            for lane in libsumo.lane.getIDList()}  # fmt: skip
+        self._lane_length = {lane: libsumo.lane.getLength(lane)
+                             for lane in libsumo.lane.getIDList()}  # fmt: skip
+        self._near_radius = near_radius(scenario)
+        ego_cfg, sv_cfg = scenario.ego, scenario.traffic
+        self._ego_half = (0.5 * ego_cfg.length, 0.5 * ego_cfg.width)
+        self._sv_half = (0.5 * sv_cfg.length, 0.5 * sv_cfg.width)
+        self._reach = contact_reach(ego_cfg.length, ego_cfg.width, sv_cfg.length, sv_cfg.width)
+        self._min_lc_speed = lane_change_min_speed(junction.lane_width)
+        self._max_sim_steps = scenario.episode.max_sim_steps
+        self._steps_per_action = scenario.episode.steps_per_action
+        self._shape = {lane: [tuple(p) for p in libsumo.lane.getShape(lane)]
+                       for lane in libsumo.lane.getIDList()}  # fmt: skip
+        self._shape_length = {
+            lane: sum(math.dist(a, b) for a, b in itertools.pairwise(shape))
+            for lane, shape in self._shape.items()
+        }
+        self._slowest: dict[tuple[str, str], float] = {}
+        self._reaction_steps = max(round(REACTION_PERIOD_S / scenario.episode.step_length), 1)
+        self._reaction_due = 0
+        self._braking: set[str] = set()
+        """SVs stopping for the EV in the junction (their speed is commanded)."""
+        self._sv_exit: dict[str, str] = {}
+        self._ego_now: Subscribed = {}
+        """The EV's subscribed values after the last simulation step it was in."""
+        self._commanded = 0.0
         self._svs: list[str] = []
         self._placements: list[Placement] = []
         self._sim_steps = 0
         """SUMO steps since the reset: elapsed time from an integer count, not a subtraction
         of absolute times, so that it does not depend on how long the simulation has run."""
         self._ego_move: Movement | None = None
+        self._ego_exit = ""
         self._speed_index = 0
         self._goal_pos = 0.0
         self._lane_shapes: list[LaneShape] | None = None
         self._ego_gone = False
-        self._last_ego = np.zeros(4)
+        self._arrival_state: np.ndarray | None = None
         #: SV placements SUMO refused and that were drawn again, over the backend's life.
         self.insertion_retries = 0
         self.ssm = ssm
@@ -291,6 +403,27 @@ class SumoBackend:
                     to_edge = link[0].rsplit("_", 1)[0]
                     result.setdefault((edge, to_edge), []).append(index)
         return {k: tuple(sorted(set(v))) for k, v in result.items()}
+
+    def _lane_successors(self) -> dict[tuple[str, str], str]:
+        """(lane, exit edge) -> the next lane on the way to that exit (junction lanes too)."""
+        out: dict[tuple[str, str], str] = {}
+        for arm in self.spec.arms:
+            edge = in_edge(arm.name)
+            for index in range(self._lane_count[edge]):
+                lane = f"{edge}_{index}"
+                for link in libsumo.lane.getLinks(lane):
+                    to_lane, via = link[0], link[4]
+                    exit_edge = to_lane.rsplit("_", 1)[0]
+                    current, following = lane, via or to_lane
+                    # Through the junction's internal lanes, one after the other.
+                    while True:
+                        out[(current, exit_edge)] = following
+                        if following == to_lane:
+                            break
+                        current = following
+                        links = libsumo.lane.getLinks(current)
+                        following = (links[0][4] or links[0][0]) if links else to_lane
+        return out
 
     # -- reset ----------------------------------------------------------------------------
 
@@ -351,13 +484,25 @@ class SumoBackend:
             )
         self._svs = [f"sv{i}" for i in range(n_sv)]
         self._placements = placed
+        self._sv_exit = {p.vehicle: p.movement.edges[1] for p in placed}
+        self._braking = set()
+        self._reaction_due = 0
         self._ego_move = ego.movement
+        self._ego_exit = ego.movement.edges[1]
         libsumo.vehicle.setSpeedMode(EGO_ID, EGO_SPEED_MODE)
         libsumo.vehicle.setLaneChangeMode(EGO_ID, EGO_LANE_CHANGE_MODE)
+        for sv in self._svs:
+            libsumo.vehicle.setLaneChangeMode(sv, SV_LANE_CHANGE_MODE)
         self._speed_index = ego_cfg.start_speed_index
-        libsumo.vehicle.setSpeed(EGO_ID, ego_cfg.target_speeds[self._speed_index])
+        self._commanded = ego_cfg.target_speeds[self._speed_index]
+        libsumo.vehicle.setSpeed(EGO_ID, self._commanded)
+        libsumo.vehicle.subscribeContext(
+            EGO_ID, libsumo.CMD_GET_VEHICLE_VARIABLE, self._near_radius, NEAR_VARS
+        )
+        self._ego_now = libsumo.vehicle.getContextSubscriptionResults(EGO_ID)[EGO_ID]
         self._sim_steps = 0
         self._ego_gone = False
+        self._arrival_state = None
         self._min_ttc = self._min_pet = math.inf
 
     # -- step -----------------------------------------------------------------------------
@@ -367,61 +512,258 @@ class SumoBackend:
         with _faults("a step"):
             return self._step(action)
 
-    def _lane_change(self, direction: int) -> bool:
-        road = libsumo.vehicle.getRoadID(EGO_ID)
+    def _lane_change(self, direction: int) -> int | None:
+        """Request a change one lane over; the target lane index, or None for a no-op."""
+        ego = self._ego_now
+        lane = str(ego[libsumo.VAR_LANE_ID])
+        road, index = lane.rsplit("_", 1)
         if road.startswith(":"):
-            return False  # inside the junction: no lane change
-        target = libsumo.vehicle.getLaneIndex(EGO_ID) + direction
+            return None  # inside the junction: no lane change
+        if float(ego[libsumo.VAR_SPEED]) < self._min_lc_speed:
+            return None  # too slow to move sideways by a lane in the manoeuvre's time
+        if abs(libsumo.vehicle.getLateralLanePosition(EGO_ID)) > LATERAL_EPS_M:
+            return None  # a change is still under way
+        target = int(index) + direction
         assert self._ego_move is not None
         if road == self._ego_move.edges[0]:
             allowed = self._lanes_to[self._ego_move.edges]
         else:
             allowed = tuple(range(self._lane_count[road]))
         if target not in allowed:
-            return False
+            return None
         libsumo.vehicle.changeLane(EGO_ID, target, self.scenario.episode.action_period)
-        return True
+        return target
+
+    def _lane_change_started(self, start_lane: str) -> bool:
+        """Whether SUMO began the requested change (it may not, e.g. at the stop line)."""
+        if self._ego_gone:
+            return False
+        lane = str(self._ego_now[libsumo.VAR_LANE_ID])
+        return lane != start_lane or (
+            abs(libsumo.vehicle.getLateralLanePosition(EGO_ID)) > LATERAL_EPS_M
+        )
+
+    def _touches(self, near: dict[str, Subscribed]) -> bool:
+        """Whether the EV's rectangle overlaps a near vehicle's after this step.
+
+        The rule of :func:`~sumo_acl.envs.contact.rectangles_overlap`, written out on SUMO's
+        values: it runs every simulation step a vehicle is near.
+        """
+        ego = near[EGO_ID]
+        ego_frame = _frame(ego, self._ego_half)
+        for vid, values in near.items():
+            if vid == EGO_ID:
+                continue
+            frame = _frame(values, self._sv_half)
+            if math.hypot(
+                frame[0] - ego_frame[0], frame[1] - ego_frame[1]
+            ) <= self._reach and overlap_by_axes(ego_frame, frame):
+                return True
+        return False
+
+    def _slowest_ahead(self, lane: str, exit_edge: str) -> float:
+        """Lowest speed limit of ``lane`` and the lanes after it to ``exit_edge``, m/s."""
+        key = (lane, exit_edge)
+        if key not in self._slowest:
+            following = self._next_lane.get(key)
+            ahead = math.inf if following is None else self._slowest_ahead(following, exit_edge)
+            self._slowest[key] = min(self._lane_limit[lane], ahead)
+        return self._slowest[key]
+
+    def _cap_speed(self) -> None:
+        """Command the ladder speed, capped by this lane's and the next lane's limits."""
+        ego, ego_cfg = self._ego_now, self.scenario.ego
+        target = ego_cfg.target_speeds[self._speed_index]
+        lane = str(ego[libsumo.VAR_LANE_ID])
+        exit_edge = self._ego_exit
+        if target <= self._slowest_ahead(lane, exit_edge):
+            speed = target  # no limit ahead binds: nothing to compute
+        else:
+            following = self._next_lane.get((lane, exit_edge))
+            distance = self._lane_length[lane] - float(ego[libsumo.VAR_LANEPOSITION])
+            speed = capped_speed(
+                target,
+                self._lane_limit[lane],
+                None if following is None else self._lane_limit[following],
+                distance,
+                ego_cfg.decel,
+                self.scenario.episode.step_length,
+            )
+        if speed != self._commanded:
+            self._commanded = speed
+            libsumo.vehicle.setSpeed(EGO_ID, speed)
 
     def _step(self, action: int) -> StepEvents:
         ego_cfg = self.scenario.ego
-        lane_changed = False
+        target_lane: int | None = None
+        start_lane = str(self._ego_now[libsumo.VAR_LANE_ID])
         if action == 0:
-            lane_changed = self._lane_change(+1)  # SUMO lane indices grow to the left
+            target_lane = self._lane_change(+1)  # SUMO lane indices grow to the left
         elif action == 2:
-            lane_changed = self._lane_change(-1)
+            target_lane = self._lane_change(-1)
         elif action in (3, 4):
             index = self._speed_index + (1 if action == 4 else -1)
-            index = min(max(index, 0), len(ego_cfg.target_speeds) - 1)
-            if index != self._speed_index:
-                self._speed_index = index
-                libsumo.vehicle.setSpeed(EGO_ID, ego_cfg.target_speeds[index])
-        vehicle, simulation = libsumo.vehicle, libsumo.simulation
+            self._speed_index = min(max(index, 0), len(ego_cfg.target_speeds) - 1)
+        simulation, step, near_of = (
+            libsumo.simulation,
+            libsumo.simulationStep,
+            libsumo.vehicle.getContextSubscriptionResults,
+        )
         outcome = None
-        speed = 0.0  # stays 0 only if the EV has left the network
-        for _ in range(self.scenario.episode.steps_per_action):
-            libsumo.simulationStep()
+        # The last period is cut at t_max, so that an episode never runs past it.
+        steps = min(self._steps_per_action, self._max_sim_steps - self._sim_steps)
+        lane_changed = False
+        # The cap can bind this period only if a lane ahead is slower than the target.
+        target = ego_cfg.target_speeds[self._speed_index]
+        capping = target > self._slowest_ahead(start_lane, self._ego_exit)
+        if not capping and self._commanded != target:
+            self._commanded = target
+            libsumo.vehicle.setSpeed(EGO_ID, target)
+        for k in range(steps):
+            if capping:
+                self._cap_speed()
+            step()
             self._sim_steps += 1
-            if simulation.getCollidingVehiclesNumber() and EGO_ID in (
-                simulation.getCollidingVehiclesIDList()
-            ):
+            if simulation.getArrivedNumber() and EGO_ID in simulation.getArrivedIDList():
+                outcome = "success"
+                self._arrive()
+                break
+            near = near_of(EGO_ID)
+            self._ego_now = near[EGO_ID]
+            if k == 0 and target_lane is not None:
+                lane_changed = self._lane_change_started(start_lane)
+            if len(near) > 1 and self._touches(near):
                 outcome = "collision"
                 if self.ssm:
                     self._poll_ssm()
                 break
-            if simulation.getArrivedNumber() and EGO_ID in simulation.getArrivedIDList():
-                outcome = "success"
-                self._ego_gone = True
-                break
-            if self.ssm:  # the EV is still in the simulation
+            if self.ssm:
                 self._poll_ssm()
-        if not self._ego_gone:
-            speed = vehicle.getSpeed(EGO_ID)
+            if str(self._ego_now[libsumo.VAR_LANE_ID]).startswith(":"):
+                # Drivers look again every reaction period, from the step the EV entered on.
+                self._reaction_due -= 1
+                if self._reaction_due <= 0:
+                    self._reaction_due = self._reaction_steps
+                    self._react()
+            elif self._reaction_due or self._braking:
+                self._reaction_due = 0
+                self._release(self._braking)
         return StepEvents(
             outcome=outcome,  # type: ignore[arg-type]
             lane_changed=lane_changed,
-            ego_speed=speed,
+            ego_speed=float(self._ego_now[libsumo.VAR_SPEED]),
             elapsed=self._sim_steps * self.scenario.episode.step_length,
         )
+
+    def _path_ahead(self, lane: str, pos: float, exit_edge: str) -> list[tuple[float, float]]:
+        """Points of a vehicle's path from its lane position on, through the junction."""
+        shape = self._shape[lane]
+        # Lane positions run along the lane's length, which may differ from its drawn shape.
+        start = pos * self._shape_length[lane] / max(self._lane_length[lane], 1e-9)
+        s = start
+        points: list[tuple[float, float]] = []
+        for a, b in itertools.pairwise(shape):
+            if points:
+                points.append(b)
+                continue
+            seg = math.dist(a, b)
+            if s <= seg:
+                t = s / seg if seg else 0.0
+                points.extend(((a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])), b))
+            else:
+                s -= seg
+        if not points:
+            points.append(shape[-1])
+        length = self._shape_length[lane] - start
+        following = self._next_lane.get((lane, exit_edge))
+        while following is not None and length < REACTION_HORIZON_M:
+            points.extend(self._shape[following])
+            length += self._shape_length[following]
+            following = self._next_lane.get((following, exit_edge))
+        return points
+
+    def _react(self) -> None:
+        """SVs whose path the EV blocks inside the junction brake to stop short of it.
+
+        SUMO's junction model lets a vehicle with right of way drive on when a yielding one
+        cuts in: it brakes only for foes that entered the junction before it. A driver brakes
+        for a car across their path, or about to cross it, while they can; this feeds SUMO
+        that: every reaction period, the nearest point at which the SV's path meets the EV's
+        outline now or within the next second, and a deceleration for the period that stops
+        the SV short of it (or keeps it behind the EV where the EV drives along its path).
+        """
+        vehicle = libsumo.vehicle
+        ego_cfg, traffic = self.scenario.ego, self.scenario.traffic
+        box = _outline(self._ego_now, ego_cfg.length, ego_cfg.width)
+        ego_dir = (math.cos(box.psi), math.sin(box.psi))
+        ego_speed = float(self._ego_now[libsumo.VAR_SPEED])
+        # Where the EV is and where it will be: a driver sees a car moving into their path.
+        # The outline carried on along its heading sweeps one longer rectangle.
+        ahead = ego_speed * REACTION_PREDICT_S
+        swept = dataclasses.replace(
+            box,
+            x=box.x + 0.5 * ahead * ego_dir[0],
+            y=box.y + 0.5 * ahead * ego_dir[1],
+            length=box.length + ahead,
+        )
+        inflate = 0.5 * traffic.width + REACTION_CLEARANCE_M
+        dt = self.scenario.episode.step_length
+        present = set(vehicle.getIDList())
+        blocked: set[str] = set()
+        for sv in self._svs:
+            if sv not in present:
+                continue
+            lane = vehicle.getLaneID(sv)
+            exit_edge = self._sv_exit[sv]
+            if (lane, exit_edge) not in self._next_lane:
+                continue  # on its exit lane: past the junction
+            pos = vehicle.getLanePosition(sv)
+            if self._lane_length[lane] - pos > REACTION_HORIZON_M:
+                continue  # the junction is beyond its horizon
+            speed = vehicle.getSpeed(sv)
+            entry = path_entry(self._path_ahead(lane, pos, exit_edge), swept, inflate,
+                               REACTION_HORIZON_M)  # fmt: skip
+            if entry is None:
+                continue
+            distance, ux, uy = entry
+            # Along the path (a merge), the EV is a leader to keep behind; across it, a car to
+            # stop short of.
+            along = ux * ego_dir[0] + uy * ego_dir[1]
+            leader_speed = ego_speed * along if along > math.cos(REACTION_ALONG_RAD) else 0.0
+            if speed <= leader_speed:
+                continue
+            room = distance - REACTION_STOP_GAP_M
+            decel = traffic.idm.emergency_decel
+            if room > 0.0:
+                decel = min(decel, (speed * speed - leader_speed * leader_speed) / (2.0 * room))
+            if sv not in self._braking:
+                vehicle.setSpeedMode(sv, SV_BRAKING_SPEED_MODE)
+            period = self._reaction_steps * dt
+            vehicle.slowDown(sv, max(speed - decel * period, 0.0), period)
+            blocked.add(sv)
+        self._release(self._braking - blocked, present)
+        self._braking = blocked
+
+    def _release(self, svs: set[str], present: set[str] | None = None) -> None:
+        """Hand the SVs' speed back to SUMO's car-following model."""
+        present = set(libsumo.vehicle.getIDList()) if present is None else present
+        for sv in svs & present:
+            libsumo.vehicle.setSpeed(sv, -1)
+            libsumo.vehicle.setSpeedMode(sv, SV_SPEED_MODE)
+        self._braking = self._braking - svs
+
+    def _arrive(self) -> None:
+        """The EV reached its goal within this step, and SUMO removed it.
+
+        Its state then is the last one carried on by one step at its speed (the exit lane is
+        straight).
+        """
+        self._ego_gone = True
+        state = self._state_of(self._ego_now, self.scenario.ego.length)
+        dt = self.scenario.episode.step_length
+        state[0] += state[2] * dt * math.cos(state[3])
+        state[1] += state[2] * dt * math.sin(state[3])
+        self._arrival_state = state
 
     def _poll_ssm(self) -> None:
         # The device reports only its open encounters, which close (and are forgotten) as the
@@ -457,12 +799,21 @@ class SumoBackend:
                         vehicle.getSpeed(vid), psi)  # fmt: skip
         return out
 
+    @staticmethod
+    def _state_of(values: Subscribed, length: float) -> np.ndarray:
+        """Centre x, y, speed, psi from subscribed front position, angle and speed."""
+        x, y = values[libsumo.VAR_POSITION]
+        psi = math.radians(90.0 - values[libsumo.VAR_ANGLE])
+        half = 0.5 * length
+        return np.array(
+            [x - half * math.cos(psi), y - half * math.sin(psi), values[libsumo.VAR_SPEED], psi]
+        )
+
     def ego_state(self) -> np.ndarray:
         """The EV's centre x, y [m], speed [m/s], heading psi [rad] in the world frame."""
-        if not self._ego_gone:  # after arrival SUMO has removed it: report its last state
-            with _faults("reading the EV's state"):
-                self._last_ego = self._centre_states([EGO_ID], self.scenario.ego.length)[0]
-        return self._last_ego
+        if self._arrival_state is not None:  # SUMO has removed it within the arrival step
+            return self._arrival_state.copy()
+        return self._state_of(self._ego_now, self.scenario.ego.length)
 
     def sv_states(self) -> np.ndarray:
         """(n, 4) states of the SVs still in the simulation, in SV id order."""

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sumo_acl.netgen import Movement
+from sumo_acl.netgen.layout import NetLayout
 from sumo_acl.scenario.schema import Scenario
 
 EGO_ID = "ego"
@@ -21,6 +22,38 @@ EGO_ID = "ego"
 MAX_PLACEMENT_DRAWS = 1000
 #: Distance, m, an SV placed near a junction keeps for stopping before the stop line.
 STOP_MARGIN = 1.0
+#: Gap, m, an SV placed behind another keeps beyond the bound below: SUMO's IDM secure gap at
+#: insertion is larger than it (measured at N_sv = 6: without it 19 of 300 resets needed a
+#: second insertion round, with 1 m 6 of 600, with 2 m none of 1000).
+FOLLOW_MARGIN = 2.0
+#: A vehicle on a priority link that turns onto a slower junction lane is inserted by SUMO
+#: (1.28, IDM) above that lane's limit only from this far before the stop line, m, and then
+#: as if slowing at :data:`TURN_APPROACH_DECEL_SHARE` of its deceleration (measured by
+#: bisecting the highest insertable speed at 1.5-60 m: 6.62 m/s up to 12 m, 7.35 at 15 m,
+#: 9.15 at 20 m, 12.17 at 30 m on the cross4 right turn; v^2 grows by 6.26 m^2/s^2 per m).
+TURN_APPROACH_M = 14.0
+#: See :data:`TURN_APPROACH_M` (0.65 * 2 * 4.5 = 5.85 m/s^2, below the measured 6.26).
+TURN_APPROACH_DECEL_SHARE = 0.65
+
+
+@dataclass(frozen=True)
+class Link:
+    """What a vehicle must be able to do at the end of an approach lane for its exit."""
+
+    speed: float
+    """Speed limit of the junction lane, m/s (lower on tight turns)."""
+    major: bool
+    """A priority link: the vehicle never has to stop at the stop line."""
+
+
+#: (approach edge, lane index, exit edge) -> the link through the junction.
+Links = dict[tuple[str, int, str], Link]
+
+
+def links_of(layout: NetLayout) -> Links:
+    """Every approach lane's link to each exit it serves, from the generated network."""
+    return {(c.from_edge, c.from_lane, c.to_edge): Link(c.speed, c.major)
+            for c in layout.connections}  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -44,10 +77,12 @@ class PlacementDrawer:
         scenario: Scenario,
         lanes_to: dict[tuple[str, str], tuple[int, ...]],
         edge_length: dict[str, float],
+        links: Links,
     ) -> None:
         self.scenario = scenario
         self.lanes_to = lanes_to
         self.edge_length = edge_length
+        self.links = links
 
     def draw(
         self,
@@ -109,11 +144,12 @@ class PlacementDrawer:
         return self.scenario.ego.length if p.vehicle == EGO_ID else self.scenario.traffic.length
 
     def cap_speeds(self, placed: list[Placement]) -> list[Placement]:
-        """Lower drawn SV speeds to what a driver could still stop from.
+        """Lower drawn SV speeds to what a driver could still brake from.
 
-        Front to back on each lane, a speed is capped so that the SV can stop before the stop
-        line, and follow its leader, within one IDM headway of reaction plus braking at the
-        comfortable deceleration (the bounds SUMO checks at insertion, with a margin).
+        Front to back on each lane, a speed is capped so that the SV can stop at the stop line
+        (within one IDM headway of reaction plus braking at the comfortable deceleration) if
+        its link must yield, or else slow to its junction lane's limit (a turn's), and can
+        follow its leader: the bounds SUMO checks at insertion, with a margin.
         """
         idm = self.scenario.traffic.idm
         b, tau = idm.decel, idm.tau
@@ -126,14 +162,29 @@ class PlacementDrawer:
             for p in sorted(group, key=lambda q: -q.pos):
                 v = p.speed
                 if p.vehicle != EGO_ID:
-                    room = max(self.edge_length[edge] - p.pos - STOP_MARGIN, 0.0)
-                    v = min(v, b * (-tau + math.sqrt(tau * tau + 2.0 * room / b)))
+                    link = self.links[(edge, p.lane, p.movement.edges[1])]
+                    to_stop = self.edge_length[edge] - p.pos
+                    if link.major:  # no stop needed: only the junction lane's limit
+                        room = max(to_stop - TURN_APPROACH_M, 0.0)
+                        a = TURN_APPROACH_DECEL_SHARE * b
+                        v = min(v, max(link.speed, math.sqrt(link.speed**2 + 2 * a * room)))
+                    else:
+                        room = max(to_stop - STOP_MARGIN, 0.0)
+                        v = min(v, _brake_from(0.0, room, b, tau))
                     if leader is not None:
-                        gap = max(leader.pos - self.length(leader) - p.pos - idm.min_gap, 0.0)
-                        v_safe = -b * tau + math.sqrt(
-                            (b * tau) ** 2 + leader.speed**2 + 2 * b * gap
-                        )
-                        v = min(v, max(v_safe, 0.0))
+                        gap = leader.pos - self.length(leader) - p.pos - idm.min_gap
+                        # SUMO's IDM secure gap is a little larger than this bound.
+                        gap = max(gap - FOLLOW_MARGIN, 0.0)
+                        v = min(v, _brake_from(leader.speed, gap, b, tau))
                 capped[p.vehicle] = dataclasses.replace(p, speed=v)
                 leader = capped[p.vehicle]
         return [capped[p.vehicle] for p in placed]
+
+
+def _brake_from(end_speed: float, room: float, decel: float, tau: float) -> float:
+    """Highest speed that reaches ``end_speed`` within ``room`` m.
+
+    Reacting for ``tau`` s, then braking at ``decel``: the root of
+    v tau + (v^2 - v_end^2) / 2b = room.
+    """
+    return max(-decel * tau + math.sqrt((decel * tau) ** 2 + end_speed**2 + 2 * decel * room), 0.0)
