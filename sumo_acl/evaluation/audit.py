@@ -13,14 +13,14 @@ the paper's return-driven bandit) to be steered towards interaction:
 from __future__ import annotations
 
 import itertools
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from sumo_acl.envs import ENV_IDS
 from sumo_acl.envs.reward import OUTCOMES
-from sumo_acl.evaluation.episodes import evaluate
+from sumo_acl.evaluation.episodes import Policy, evaluate
 from sumo_acl.scenario import Scenario
 
 #: Two mean returns closer than this are a tie, not an ordering (per-episode units).
@@ -45,7 +45,7 @@ class AuditRow:
 
 def run_audit(
     scenario: Scenario,
-    drivers: dict[str, object],
+    drivers: Mapping[str, Policy],
     backends: Sequence[str],
     n_sv_values: Sequence[int],
     episodes: int,
@@ -57,8 +57,7 @@ def run_audit(
     for backend in backends:
         for name, driver in drivers.items():
             records = evaluate(
-                driver,  # type: ignore[arg-type]
-                ENV_IDS[backend], scenario, n_sv_values, episodes, seed,
+                driver, ENV_IDS[backend], scenario, n_sv_values, episodes, seed,
                 gamma=scenario.ppo.gamma, split=split,
             )  # fmt: skip
             for n_sv in n_sv_values:

@@ -153,8 +153,9 @@ def evaluate(
                 measures = info.get("ssm")
                 record = EpisodeRecord(
                     n_sv, task, int(env_seed), info["outcome"], info["time"], total,
-                    *((measures.min_ttc, measures.min_pet) if measures else (math.nan, math.nan)),
-                    discounted if gamma is not None else math.nan,
+                    min_ttc=measures.min_ttc if measures else math.nan,
+                    min_pet=measures.min_pet if measures else math.nan,
+                    discounted=discounted if gamma is not None else math.nan,
                 )  # fmt: skip
                 records.append(record)
                 if on_episode is not None:

@@ -193,7 +193,7 @@ class Trainer:
             done, steps, wall_before = state["episodes"], state["steps"], state["wall_s"]
             faults = state["faults"]
             episodes = [_Episode(**e) for e in state["running"]]
-            last_snapshot = state["last_snapshot"]
+            last_snapshot = state.get("last_snapshot", done)  # none kept before this version
         outcomes: deque[bool] = deque(maxlen=TAIL_EPISODES)
         if state is not None:
             rows = read_metrics(self.folder / METRICS_FILE)[:done]
