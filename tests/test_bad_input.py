@@ -154,8 +154,10 @@ def test_backend_not_installed_from_the_cli(tmp_path: Path) -> None:
     assert not out.exists()
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture
 def sumo_env() -> gym.Env:
+    # Per test, not per module: an env left open would make the next in-process SUMO of any
+    # other test in this module fail (libsumo: one simulation per process), in some orders.
     env = gym.make(sumo_acl.SUMO_ENV_ID)
     yield env
     env.close()

@@ -30,6 +30,7 @@ def run(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 def test_each_snapshot_tested_like_evaluate_would(run: Path, tmp_path: Path) -> None:
+    (run / EVALS_FILE).unlink(missing_ok=True)  # the run is shared: start from no evaluation
     scenario = load_scenario()
     out = evaluate_snapshots(run, SUMO_ENV_ID, scenario, (0, 5), 3, seed=0, jobs=2)
     points = read_evals(out)
