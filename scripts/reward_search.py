@@ -155,6 +155,8 @@ def main() -> int:
     parser.add_argument("--sampler-seed", type=int, default=0)
     parser.add_argument("--out", default=str(ROOT / "runs" / "reward_search"))
     parser.add_argument("--summary", type=Path, default=ROOT / "reports" / "reward_search.md")
+    parser.add_argument("--summary-only", action="store_true",
+                        help="write the summary of the study in --out and stop")  # fmt: skip
     parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
     parser.add_argument("--worker-index", type=int, default=0, help=argparse.SUPPRESS)
     args = parser.parse_args()
@@ -169,18 +171,24 @@ def main() -> int:
         study_name=STUDY, storage=args.storage, direction="maximize", load_if_exists=True,
         sampler=optuna.samplers.TPESampler(seed=args.sampler_seed),
     )  # fmt: skip
+    if args.summary_only:
+        return _write_summary(args)
     argv = sys.argv[1:]
     procs = [
         subprocess.Popen([sys.executable, __file__, *argv, "--worker", "--worker-index", str(i)])
         for i in range(args.jobs)
     ]
     codes = [p.wait() for p in procs]
+    return max(_write_summary(args), *codes)
+
+
+def _write_summary(args: argparse.Namespace) -> int:
     text = summary(args)
     tmp = args.summary.with_name(f".{args.summary.name}.tmp")
     tmp.write_text(text)
     os.replace(tmp, args.summary)
     print(text)
-    return max(codes)
+    return 0
 
 
 if __name__ == "__main__":
