@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import json
 import math
 from pathlib import Path
 
@@ -22,19 +23,24 @@ T95_1DF = 12.706  # Student's t, 97.5% quantile, 1 degree of freedom
 Z = 1.959963984540054
 
 
-def write_eval(root: Path, seed: int) -> None:
-    folder = root / "sumo" / "fixed-ppo" / f"seed{seed}"
+def put_eval(folder: Path, outcomes: list[tuple[int, str]], **settings: object) -> None:
+    """An evaluation folder as ``evaluate`` writes it: (N_sv, outcome) episodes, eval.toml."""
     folder.mkdir(parents=True)
-    lines = ["n_sv,task,seed,outcome,time,return,min_ttc,min_pet"]
-    for (s, n_sv), outcomes in EPISODES.items():
-        if s == seed:
-            lines += [f"{n_sv},left,{2**31 + i},{o},12.0,1.0,," for i, o in enumerate(outcomes)]
-    (folder / "episodes.csv").write_text("\n".join(lines) + "\n")
+    rows = [f"{n},left,{2**31 + i},{o},12.0,1.0,," for i, (n, o) in enumerate(outcomes)]
+    header = "n_sv,task,seed,outcome,time,return,min_ttc,min_pet"
+    (folder / "episodes.csv").write_text("\n".join([header, *rows]) + "\n")
+    values = {"policy": "p.pt", "backend": "sumo", "episodes": 1,
+              "n_sv": sorted({n for n, _ in outcomes}), "seed": 0, "ssm": False,
+              "scenario": "s.toml", **settings}  # fmt: skip
     (folder / "eval.toml").write_text(
-        f'policy = "p.pt"\nbackend = "sumo"\nepisodes = 10\nn_sv = [0, 3]\nseed = 0\n'
-        f'ssm = false\nscenario = "s.toml"\nmethod = "fixed-ppo"\ntrain_seed = {seed}\n'
-        'train_backend = "sumo"\n'
+        "".join(f"{k} = {json.dumps(v)}\n" for k, v in values.items())  # JSON scalars are TOML
     )
+
+
+def write_eval(root: Path, seed: int) -> None:
+    mine = [(n, o) for (s, n), outcomes in EPISODES.items() if s == seed for o in outcomes]
+    put_eval(root / "sumo" / "fixed-ppo" / f"seed{seed}", mine, episodes=10,
+             method="fixed-ppo", train_seed=seed, train_backend="sumo")  # fmt: skip
 
 
 @pytest.fixture
@@ -113,16 +119,8 @@ def test_tables_csv_and_the_success_table_carry_the_hand_values(
 def test_reference_drivers_follow_the_methods_in_every_table_of_their_test_backend(
     evals: Path, tmp_path: Path
 ) -> None:
-    folder = evals / "drivers" / "gap"
-    folder.mkdir(parents=True)
-    rows = [f"3,left,{2**31 + i},{o},20.0,1.0,," for i, o in enumerate(["success"] * 4)]
-    (folder / "episodes.csv").write_text(
-        "n_sv,task,seed,outcome,time,return,min_ttc,min_pet\n" + "\n".join(rows) + "\n"
-    )
-    (folder / "eval.toml").write_text(
-        'policy = "driver:gap"\nbackend = "sumo"\nepisodes = 4\nn_sv = [3]\nseed = 0\n'
-        'ssm = false\nscenario = "s.toml"\ndriver = "gap"\n'
-    )
+    put_eval(evals / "drivers" / "gap", [(3, "success")] * 4, policy="driver:gap", episodes=4,
+             driver="gap")  # fmt: skip
     results, _ = discover([evals])
     groups = group(results)
     assert list(groups) == [("sumo", "sumo")]
@@ -138,17 +136,8 @@ def test_reference_drivers_follow_the_methods_in_every_table_of_their_test_backe
 
 def test_groups_same_backend_pairs_first_then_the_crossed_ones(tmp_path: Path) -> None:
     def put(train: str, test: str, method: str, seed: int) -> None:
-        folder = tmp_path / f"{train}-{test}-{method}-{seed}"
-        folder.mkdir()
-        (folder / "episodes.csv").write_text(
-            "n_sv,task,seed,outcome,time,return,min_ttc,min_pet\n"
-            f"2,left,{2**31},success,12.0,1.0,,\n"
-        )
-        (folder / "eval.toml").write_text(
-            f'policy = "p.pt"\nbackend = "{test}"\nepisodes = 1\nn_sv = [2]\nseed = 0\n'
-            f'ssm = false\nscenario = "s.toml"\nmethod = "{method}"\ntrain_seed = {seed}\n'
-            f'train_backend = "{train}"\n'
-        )
+        put_eval(tmp_path / f"{train}-{test}-{method}-{seed}", [(2, "success")], backend=test,
+                 method=method, train_seed=seed, train_backend=train)  # fmt: skip
 
     for train, test in (("highway", "sumo"), ("sumo", "highway"), ("highway", "highway"),
                         ("sumo", "sumo")):  # fmt: skip
@@ -170,17 +159,8 @@ def test_groups_same_backend_pairs_first_then_the_crossed_ones(tmp_path: Path) -
 
 def test_a_backend_trained_on_but_never_tested_on_orders_its_pairs(tmp_path: Path) -> None:
     for train in ("highway", "sumo"):
-        folder = tmp_path / train
-        folder.mkdir()
-        (folder / "episodes.csv").write_text(
-            "n_sv,task,seed,outcome,time,return,min_ttc,min_pet\n"
-            f"2,left,{2**31},success,12.0,1.0,,\n"
-        )
-        (folder / "eval.toml").write_text(
-            'policy = "p.pt"\nbackend = "sumo"\nepisodes = 1\nn_sv = [2]\nseed = 0\n'
-            'ssm = false\nscenario = "s.toml"\nmethod = "fixed-ppo"\ntrain_seed = 0\n'
-            f'train_backend = "{train}"\n'
-        )
+        put_eval(tmp_path / train, [(2, "success")], method="fixed-ppo", train_seed=0,
+                 train_backend=train)  # fmt: skip
     results, _ = discover([tmp_path])
     assert list(group(results)) == [("sumo", "sumo"), ("highway", "sumo")]
 
@@ -189,16 +169,8 @@ def test_reference_drivers_in_their_order_and_a_backend_only_they_were_tested_on
     tmp_path: Path,
 ) -> None:
     def put(name: str, backend: str) -> None:
-        folder = tmp_path / f"{name}-{backend}"
-        folder.mkdir()
-        (folder / "episodes.csv").write_text(
-            "n_sv,task,seed,outcome,time,return,min_ttc,min_pet\n"
-            f"1,left,{2**31},success,12.0,1.0,,\n"
-        )
-        (folder / "eval.toml").write_text(
-            f'policy = "driver:{name}"\nbackend = "{backend}"\nepisodes = 1\nn_sv = [1]\n'
-            f'seed = 0\nssm = false\nscenario = "s.toml"\ndriver = "{name}"\n'
-        )
+        put_eval(tmp_path / f"{name}-{backend}", [(1, "success")], policy=f"driver:{name}",
+                 backend=backend, driver=name)  # fmt: skip
 
     for name in ("gap", "zigzag", "keep", "faster"):
         put(name, "sumo")
