@@ -17,6 +17,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from contact_recorder import after_each_step
+from episode_runner import run_episode
 
 import sumo_acl
 from sumo_acl.envs.physics import LANE_CHANGE_DURATION_S
@@ -49,16 +50,6 @@ def scene(ego_distance: float, sv_distance: float, sv_speed: float, **episode: A
         ),
         episode=dataclasses.replace(s.episode, **episode),
     )
-
-
-def run(env: gym.Env, policy: Callable[[np.ndarray], int], **reset: Any) -> list[tuple]:
-    obs, _ = env.reset(**reset)
-    steps = []
-    while True:
-        obs, reward, terminated, truncated, info = env.step(policy(obs))
-        steps.append((obs, reward, terminated, truncated, info))
-        if terminated or truncated:
-            return steps
 
 
 def ev_probe(backend: str, env: gym.Env) -> Callable[[], tuple[float, ...] | None]:
@@ -115,7 +106,7 @@ def test_sv_brakes_for_the_ev_blocking_its_path_in_the_junction() -> None:
 
             with after_each_step("sumo", sv_speed):
                 options = {"n_sv": 1, "task": "straight"}
-                steps = run(env, lambda obs, a=action: a, seed=seed, options=options)
+                steps = run_episode(env, lambda obs, a=action: a, seed=seed, options=options)
             runs[action] = (steps[-1][4]["outcome"], np.array(speeds))
     finally:
         env.close()
@@ -137,7 +128,9 @@ def test_ev_keeps_to_the_lane_speed_limits(backend: str) -> None:
         with after_each_step(backend, lambda: samples.append(p) if (p := probe()) else None):
             for task in ("right", "left"):
                 for seed in range(3):
-                    run(env, lambda obs: FASTER, seed=seed, options={"n_sv": 0, "task": task})
+                    run_episode(
+                        env, lambda obs: FASTER, seed=seed, options={"n_sv": 0, "task": task}
+                    )
     finally:
         env.close()
     speed, limit = np.array([s[2] for s in samples]), np.array([s[3] for s in samples])
@@ -212,7 +205,7 @@ def test_success_step_observes_the_ev_at_its_goal(backend: str) -> None:
     s = env.unwrapped.scenario
     try:
         for seed in range(4):
-            steps = run(env, lambda obs: FASTER, seed=seed,
+            steps = run_episode(env, lambda obs: FASTER, seed=seed,
                         options={"n_sv": 3, "task": "straight"})  # fmt: skip
             (obs, _, _, _, info), prev = steps[-1], steps[-2][0]
             if info["outcome"] != "success":
@@ -272,7 +265,7 @@ def test_t_max_between_action_periods_is_not_overrun(backend: str) -> None:
     s = scene(45.0, 30.0, 5.0, t_max=2.5)
     env = gym.make(BACKENDS[backend], scenario=s)
     try:
-        steps = run(env, lambda obs: SLOWER, seed=0, options={"n_sv": 0, "task": "left"})
+        steps = run_episode(env, lambda obs: SLOWER, seed=0, options={"n_sv": 0, "task": "left"})
     finally:
         env.close()
     assert len(steps) == 3
@@ -331,7 +324,9 @@ def test_svs_do_not_run_into_each_other() -> None:
         with after_each_step("sumo", check):
             for seed in [*SV_OVERLAP_SEEDS, *range(20)]:
                 rng = np.random.default_rng(seed)
-                run(env, lambda obs, r=rng: int(r.integers(5)), seed=seed, options={"n_sv": 6})
+                run_episode(
+                    env, lambda obs, r=rng: int(r.integers(5)), seed=seed, options={"n_sv": 6}
+                )
     finally:
         env.close()
     assert depths and max(depths) <= 1e-6

@@ -10,6 +10,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 import pytest
+from episode_runner import run_episode
 from gymnasium.utils.env_checker import check_env
 
 import sumo_acl
@@ -31,16 +32,6 @@ def env() -> Iterator[gym.Env]:
     e = gym.make(ENV_ID)
     yield e
     e.close()
-
-
-def run_episode(env: gym.Env, policy, **reset_kwargs):  # type: ignore[no-untyped-def]
-    obs, info = env.reset(**reset_kwargs)
-    steps = []
-    while True:
-        obs, reward, terminated, truncated, info = env.step(policy(obs))
-        steps.append((obs, reward, terminated, truncated, info))
-        if terminated or truncated:
-            return steps
 
 
 def rollout(env: gym.Env, seed: int, n_sv: int = 6) -> list:

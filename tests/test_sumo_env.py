@@ -11,6 +11,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from contact_recorder import overlap_depth, sumo_boxes
+from episode_runner import run_episode
 from gymnasium.utils.env_checker import check_env
 
 import sumo_acl
@@ -26,16 +27,6 @@ def env() -> Iterator[gym.Env]:
     e = gym.make(ENV_ID)
     yield e
     e.close()
-
-
-def run_episode(env: gym.Env, policy, **reset_kwargs):  # type: ignore[no-untyped-def]
-    obs, info = env.reset(**reset_kwargs)
-    steps = []
-    while True:
-        obs, reward, terminated, truncated, info = env.step(policy(obs))
-        steps.append((obs, reward, terminated, truncated, info))
-        if terminated or truncated:
-            return steps
 
 
 def test_registration_is_idempotent() -> None:

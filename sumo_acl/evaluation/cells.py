@@ -11,6 +11,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from sumo_acl.drivers import DRIVERS
 from sumo_acl.evaluation.episodes import EpisodeRecord
 from sumo_acl.evaluation.output import EvalSettings
 from sumo_acl.evaluation.paper import PAPER_NAMES
@@ -133,7 +134,5 @@ def group(evals: Sequence[EvalResult]) -> dict[tuple[str, str], list[Group]]:
 
 def driver_rank(method: str) -> tuple[int, str]:
     """Reference drivers in the order of ``sumo_acl.drivers.DRIVERS``, unknown ones after."""
-    from sumo_acl.drivers import DRIVERS
-
     name = method.removeprefix(DRIVER_PREFIX)
     return (DRIVERS.index(name) if name in DRIVERS else len(DRIVERS), name)

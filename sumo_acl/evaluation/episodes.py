@@ -133,7 +133,8 @@ def evaluate(
     range instead of the test scenes (for tuning).
     """
     act = as_callable(policy)
-    split_seeds(split, seed, 0, 0)  # a bad split fails before any simulator starts
+    if split not in SPLITS:  # before any simulator starts
+        raise ValueError(f"split {split!r}: allowed: {', '.join(SPLITS)}")
     env = make_eval_env(env_id, scenario, ssm=ssm)
     records: list[EpisodeRecord] = []
     try:
