@@ -9,6 +9,10 @@ processes (libsumo holds one simulation per process) sharing one SQLite study, s
 search resumes where it was. The summary goes to ``--summary`` (markdown).
 
     .venv/bin/python scripts/reward_search.py --trials 24 --episodes 12000 --jobs 2
+
+``--study reward`` (with ``--space first``) is the first search, in ``reports/reward_search.md``;
+the default ``reward2`` widens the collision prices, adds the entropy bonus, prunes on the
+discounted audit as well, and starts from the best trial of ``--warm-start`` (a study.db).
 """
 
 from __future__ import annotations
@@ -23,25 +27,63 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-STUDY = "reward"
-#: The search space: (low, high) of each [ours] reward constant.
-SPACE = {
-    "alpha1": (0.5, 5.0),
-    "alpha2": (5.0, 30.0),
-    "alpha3": (-1.0, 0.0),
-    "alpha4": (-150.0, -10.0),
-    "timeout": (-30.0, -1.0),
-    "living": (0.0, 0.5),
+#: The search spaces: (low, high, log scale) of each [ours] value searched. "first" is the
+#: first search's; "wide" (the second) lets collisions cost up to ten times more (the first
+#: search's best trials sat at its alpha3 bound) and searches PPO's entropy bonus too.
+SPACES = {
+    "first": {
+        "alpha1": (0.5, 5.0, False),
+        "alpha2": (5.0, 30.0, False),
+        "alpha3": (-1.0, 0.0, False),
+        "alpha4": (-150.0, -10.0, False),
+        "timeout": (-30.0, -1.0, False),
+        "living": (0.0, 0.5, False),
+    },
+    "wide": {
+        "alpha1": (0.2, 5.0, True),
+        "alpha2": (5.0, 40.0, False),
+        "alpha3": (-4.0, 0.0, False),
+        "alpha4": (-500.0, -20.0, False),
+        "timeout": (-30.0, -1.0, False),
+        "living": (0.0, 0.3, False),
+        "entropy_coef": (0.001, 0.03, True),
+        "frame": ("world", "ego"),
+    },
 }
+#: Values searched that belong to [ppo] and to [observation]; the rest are [reward]'s.
+PPO_KEYS = ("entropy_coef",)
+OBSERVATION_KEYS = ("frame",)
+#: Audit flags that prune a trial, per space: the first search pruned on the undiscounted
+#: ordering only; the second also on the discounted one (what PPO maximises with gamma 0.9).
+PRUNE_ON = {"first": ("safety", "dense"), "wide": ("safety", "safety-discounted", "dense")}
 
 
 def scenario_with(params: dict[str, float]):  # type: ignore[no-untyped-def]
-    """The default scenario with the trial's reward (off-road priced as a collision)."""
+    """The default scenario with the trial's values (off-road priced as a collision)."""
     from sumo_acl.scenario import load_scenario
 
     base = load_scenario()
-    reward = dataclasses.replace(base.reward, **params, offroad=params["alpha4"])
-    return dataclasses.replace(base, reward=reward)
+    ppo_params = {k: v for k, v in params.items() if k in PPO_KEYS}
+    obs_params = {k: v for k, v in params.items() if k in OBSERVATION_KEYS}
+    reward_params = {
+        k: v for k, v in params.items() if k not in PPO_KEYS and k not in OBSERVATION_KEYS
+    }
+    reward = dataclasses.replace(base.reward, **reward_params, offroad=params["alpha4"])
+    ppo = dataclasses.replace(base.ppo, **ppo_params)
+    observation = dataclasses.replace(base.observation, **obs_params)
+    return dataclasses.replace(base, reward=reward, ppo=ppo, observation=observation)
+
+
+def suggest(trial, space: dict) -> dict:  # type: ignore[no-untyped-def,type-arg]
+    """The trial's values: a float range (low, high, log) or a tuple of string choices."""
+    out = {}
+    for key, spec in space.items():
+        if all(isinstance(c, str) for c in spec):
+            out[key] = trial.suggest_categorical(key, list(spec))
+        else:
+            lo, hi, log = spec
+            out[key] = trial.suggest_float(key, lo, hi, log=log)
+    return out
 
 
 def objective(trial, args: argparse.Namespace) -> float:  # type: ignore[no-untyped-def]
@@ -55,11 +97,11 @@ def objective(trial, args: argparse.Namespace) -> float:  # type: ignore[no-unty
     from sumo_acl.ppo import load_policy
     from sumo_acl.typedconfig import dumps
 
-    params = {k: trial.suggest_float(k, lo, hi) for k, (lo, hi) in SPACE.items()}
+    params = suggest(trial, SPACES[args.space])
     scenario = scenario_with(params)
     drivers = {name: make_driver(name, scenario) for name in DRIVERS}
     rows = run_audit(scenario, drivers, ["sumo"], range(7), args.audit_episodes, 0, "validation")
-    flags = [f for f in audit_flags(rows) if f.kind in ("safety", "dense")]
+    flags = [f for f in audit_flags(rows) if f.kind in PRUNE_ON[args.space]]
     trial.set_user_attr("audit_flags", len(flags))
     if flags:
         raise optuna.TrialPruned(f"{len(flags)} audit flags: {flags[0].message}")
@@ -96,7 +138,7 @@ def worker(args: argparse.Namespace) -> None:
     # Each worker its own seeded sampler; with parallel workers the order of trials (and so
     # the study) depends on timing: reproducible per worker, not as a whole.
     sampler = optuna.samplers.TPESampler(seed=args.sampler_seed + 1 + args.worker_index)
-    study = optuna.load_study(study_name=STUDY, storage=args.storage, sampler=sampler)
+    study = optuna.load_study(study_name=args.study, storage=args.storage, sampler=sampler)
     while True:
         done = [t for t in study.trials if t.state.is_finished()]
         if len(done) >= args.trials:
@@ -110,35 +152,41 @@ def summary(args: argparse.Namespace) -> str:
     """The study as markdown: every trial, best first."""
     import optuna
 
-    study = optuna.load_study(study_name=STUDY, storage=args.storage)
+    study = optuna.load_study(study_name=args.study, storage=args.storage)
+    space = SPACES[args.space]
     trials = [t for t in study.trials if t.state.is_finished()]
     complete = sorted((t for t in trials if t.value is not None), key=lambda t: -t.value)
     pruned = [t for t in trials if t.state == optuna.trial.TrialState.PRUNED]
     lines = [
         "# Reward search", "",
         f"`scripts/reward_search.py --trials {args.trials} --episodes {args.episodes} "
-        f"--jobs {args.jobs}`: Optuna TPE (seed {args.sampler_seed}) over {', '.join(SPACE)}; "
+        f"--jobs {args.jobs} --study {args.study} --space {args.space}`: Optuna TPE (seed "
+        f"{args.sampler_seed}) over {', '.join(space)}; "
         f"RD-ACPPO (Exp), training seed {args.train_seed}, {args.episodes} episodes per trial; "
         f"validation: {args.val_episodes} episodes per N_sv on training-range scenes. Score: "
         "worst success over N_sv minus the collision rate at N_sv = 6.", "",
         f"{len(trials)} trials: {len(complete)} trained, {len(pruned)} pruned by the reward "
-        "audit (a riskier driver earning more, or a safe one earning less on denser arms).", "",
+        f"audit (flags {', '.join(PRUNE_ON[args.space])}: a riskier driver earning more, or a "
+        "safe one earning less on denser arms).", "",
         "| trial | score | success % N_sv 0..6 | coll. % at 6 | "
-        + " | ".join(SPACE) + " | train s |",
-        "|---:|---:|---|---:|" + "---:|" * len(SPACE) + "---:|",
+        + " | ".join(space) + " | train s |",
+        "|---:|---:|---|---:|" + "---:|" * len(space) + "---:|",
     ]  # fmt: skip
     for t in complete:
         success = " / ".join(f"{100 * v:.0f}" for v in t.user_attrs.get("success", []))
         collision = 100 * t.user_attrs.get("collision6", 0.0)
         lines.append(
             f"| {t.number} | {t.value:.3f} | {success} | {collision:.1f} | "
-            + " | ".join(f"{t.params[k]:.3g}" for k in SPACE)
+            + " | ".join(_cell(t.params[k]) for k in space)
             + f" | {t.user_attrs.get('train_s', '')} |"
         )
     if complete:
         lines += [
             "",
-            "Best: " + json.dumps({k: round(v, 4) for k, v in complete[0].params.items()}),
+            "Best: "
+            + json.dumps(
+                {k: v if isinstance(v, str) else round(v, 4) for k, v in complete[0].params.items()}
+            ),
         ]
     return "\n".join(lines) + "\n"
 
@@ -153,13 +201,20 @@ def main() -> int:
     parser.add_argument("--val-episodes", type=int, default=60, help="validation episodes per N_sv")
     parser.add_argument("--audit-episodes", type=int, default=30, help="audit episodes per N_sv")
     parser.add_argument("--sampler-seed", type=int, default=0)
+    parser.add_argument("--study", default="reward2", help="study name in --out/study.db")
+    parser.add_argument("--space", choices=sorted(SPACES), default="wide")
+    parser.add_argument("--warm-start", type=Path, default=None,
+                        help="a study.db: a new study first tries its best values")  # fmt: skip
     parser.add_argument("--out", default=str(ROOT / "runs" / "reward_search"))
-    parser.add_argument("--summary", type=Path, default=ROOT / "reports" / "reward_search.md")
+    parser.add_argument("--summary", type=Path, default=None,
+                        help="markdown summary (default reports/STUDY_search.md)")  # fmt: skip
     parser.add_argument("--summary-only", action="store_true",
                         help="write the summary of the study in --out and stop")  # fmt: skip
     parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
     parser.add_argument("--worker-index", type=int, default=0, help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.summary is None:
+        args.summary = ROOT / "reports" / f"{args.study}_search.md"
     Path(args.out).mkdir(parents=True, exist_ok=True)
     args.storage = f"sqlite:///{Path(args.out) / 'study.db'}"
     if args.worker:
@@ -167,10 +222,12 @@ def main() -> int:
         return 0
     import optuna
 
-    optuna.create_study(
-        study_name=STUDY, storage=args.storage, direction="maximize", load_if_exists=True,
+    study = optuna.create_study(
+        study_name=args.study, storage=args.storage, direction="maximize", load_if_exists=True,
         sampler=optuna.samplers.TPESampler(seed=args.sampler_seed),
     )  # fmt: skip
+    if args.warm_start is not None and not study.trials and not args.summary_only:
+        study.enqueue_trial(warm_start(args.warm_start, SPACES[args.space]))
     if args.summary_only:
         return _write_summary(args)
     argv = sys.argv[1:]
@@ -180,6 +237,34 @@ def main() -> int:
     ]
     codes = [p.wait() for p in procs]
     return max(_write_summary(args), *codes)
+
+
+def _cell(value: float | str) -> str:
+    return value if isinstance(value, str) else f"{value:.3g}"
+
+
+def warm_start(db: Path, space: dict) -> dict:  # type: ignore[type-arg]
+    """The best values of the (only) study in ``db``, clipped into ``space``; values it did
+    not search take the default scenario's."""
+    import optuna
+
+    from sumo_acl.scenario import load_scenario
+
+    if not db.is_file():
+        raise SystemExit(f"--warm-start {db}: no such study file")
+    storage = f"sqlite:///{db}"
+    (name,) = optuna.get_all_study_names(storage)
+    best = optuna.load_study(study_name=name, storage=storage).best_params
+    base = load_scenario()
+    out = {}
+    for key, spec in space.items():
+        if key in OBSERVATION_KEYS:
+            out[key] = best.get(key, getattr(base.observation, key))
+            continue
+        lo, hi, _ = spec
+        default = getattr(base.ppo if key in PPO_KEYS else base.reward, key)
+        out[key] = min(max(best.get(key, default), lo), hi)
+    return out
 
 
 def _write_summary(args: argparse.Namespace) -> int:

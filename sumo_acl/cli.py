@@ -78,7 +78,8 @@ def _demo(args: argparse.Namespace) -> int:
               f"{'nearest SV/m':>12} {'reward':>7}")  # fmt: skip
         total = 0.0
         while True:
-            gaps = np.hypot(*(obs[1:, :2] - obs[0, :2]).T) * pos
+            relative = obs[1:, :2] - (obs[0, :2] if scenario.observation.frame == "world" else 0)
+            gaps = np.hypot(*relative.T) * pos
             present = np.abs(obs[1:]).sum(axis=1) > 0
             nearest = float(gaps[present].min()) if present.any() else float("inf")
             action = 3 if nearest < DEMO_SAFETY_GAP_M else 1

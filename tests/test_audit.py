@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import pytest
 
 from sumo_acl.cli import main
@@ -53,3 +55,29 @@ def test_reward_audit_command_runs_every_driver(capsys: pytest.CaptureFixture[st
 def test_reward_audit_bad_backend(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["reward-audit", "--backend", "carla"]) == 2
     assert "--backend 'carla': give one or more of highway, sumo" in capsys.readouterr().err
+
+
+def test_the_paper_scenario_ranks_safety_first_and_pays_dense_arms_on_sumo() -> None:
+    """Issue 14's acceptance: the reference drivers on SUMO under scenarios/paper.toml."""
+    from sumo_acl.drivers import DRIVERS, make_driver
+    from sumo_acl.evaluation.audit import run_audit
+    from sumo_acl.scenario import load_scenario
+
+    scenario = load_scenario()
+    drivers = {name: make_driver(name, scenario) for name in DRIVERS}
+    rows = run_audit(scenario, drivers, ["sumo"], range(7), 30, seed=0)
+    safest = safest_driver(rows)
+    assert safest == "gap"
+    for n_sv in range(7):
+        at = {r.driver: r for r in rows if r.n_sv == n_sv}
+        for other in at.values():
+            if other.rates["collision"] > at[safest].rates["collision"]:
+                # (a) on the return and on the discounted return PPO maximises with gamma
+                assert at[safest].mean_return > other.mean_return, (n_sv, other.driver)
+                assert at[safest].mean_discounted > other.mean_discounted, (n_sv, other.driver)
+    # The blind drivers do collide at N_sv >= 3 on these scenes, so (a) is not vacuous there.
+    assert all(r.rates["collision"] > 0 for r in rows if r.driver == "faster" and r.n_sv >= 3)
+    # (b) the safe driver's mean return rises with N_sv: the bandit can follow it to dense arms.
+    curve = [r.mean_return for r in sorted(rows, key=lambda r: r.n_sv) if r.driver == safest]
+    assert all(b > a for a, b in itertools.pairwise(curve)), curve
+    assert audit_flags(rows) == []

@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -11,6 +12,7 @@ from sumo_acl.curriculum import (
     BanditCurriculum,
     FixedCurriculum,
     ManualCurriculum,
+    ProgressCurriculum,
     RandomCurriculum,
     initial_weights,
     make_curriculum,
@@ -134,7 +136,7 @@ def test_state_round_trip_continues_identically(method: str) -> None:
 
 
 def test_make_curriculum_unknown_method() -> None:
-    allowed = "rd-acppo-exp, rd-acppo-equal, random-cppo, manual-cppo, fixed-ppo"
+    allowed = "rd-acppo-exp, rd-acppo-equal, random-cppo, manual-cppo, fixed-ppo, rd-acppo-lp"
     with pytest.raises(ValueError, match=f"^method 'ppo\\+\\+': allowed: {allowed}$"):
         make_curriculum("ppo++", CurriculumSettings(), 0)
 
@@ -164,6 +166,10 @@ def test_make_curriculum_passes_every_setting_on() -> None:
     manual = make_curriculum("manual-cppo", settings, 0)
     assert isinstance(manual, ManualCurriculum) and manual.schedule == ((0, 1), (4, 5))
     assert isinstance(make_curriculum("random-cppo", settings, 0), RandomCurriculum)
+    lp = make_curriculum("rd-acppo-lp", dataclasses.replace(settings, lp_window=9), 0)
+    assert isinstance(lp, ProgressCurriculum) and lp.window == 9
+    assert (lp.eta, lp.n_mab, lp.alpha, lp.k0, lp.k1) == (0.3, 7, 0.01, 0.5, 2.0)
+    np.testing.assert_array_equal(lp.weights, initial_weights("exp"))
 
 
 def test_bandit_defaults_are_the_scenario_defaults() -> None:
@@ -255,3 +261,84 @@ def test_inverse_cdf_sampling_at_the_ends_of_the_unit_interval() -> None:
     short = [0.1] * 6 + [0.4 - 1e-12]
     assert _Fixed(short, 1.0 - 1e-13).sample() == 6
     assert _Fixed([1 / 7] * 7, 0.5).sample() == 3
+
+
+def test_progress_bandit_against_hand_computed_steps() -> None:
+    """rd-acppo-lp: the paper's update, fed |mean(last W) - mean(W before)| of the arm."""
+    b = ProgressCurriculum(0, window=2, init="equal", eta=0.2, n_mab=100, alpha=0.1)
+    p = 1 / 7
+    # Arm 3 needs 2W = 4 returns before it has a progress: no signal, no weight change,
+    # nothing in Eq. 4's range (another arm's returns do not fill arm 3's windows).
+    for r in (1.0, 3.0, 5.0):
+        b.update(3, r)
+        b.update(5, 100.0)
+        assert b.progress(3) is None
+    np.testing.assert_array_equal(b.target_weights, np.ones(7))
+    assert (b.r_min, b.r_max) == (math.inf, -math.inf)
+    # Fourth return: windows (1, 3) and (5, 7): LP = |6 - 2| = 4. One value in the range: 0.
+    b.update(3, 7.0)
+    assert b.progress(3) == pytest.approx(4.0)
+    assert b.last_rescaled == 0.0 and b.target_weights[3] == 1.0
+    # Fifth: windows (3, 5), (7, 1): LP = |4 - 4| = 0 = R_min, R_max = 4 -> r_norm = -1.
+    b.update(3, 1.0)
+    assert b.progress(3) == 0.0
+    assert b.last_rescaled == pytest.approx(-1 / p)
+    assert b.target_weights[3] == pytest.approx(1 - 0.1 * 7)
+    # Sixth: windows (5, 7), (1, 11): LP = |6 - 6| = 0 again; seventh: (7, 1), (11, 11):
+    # LP = |11 - 4| = 7, the new R_max: r_norm = 1.
+    b.update(3, 11.0)
+    b.update(3, 11.0)
+    assert b.progress(3) == pytest.approx(7.0) and b.last_rescaled == pytest.approx(1 / p)
+    assert b.target_weights[3] == pytest.approx(1 - 0.7 - 0.7 + 0.7)
+    # The other arm has a constant return: its progress is 0 once it has two windows.
+    assert b.progress(5) is None
+    b.update(5, 100.0)
+    assert b.progress(5) == 0.0
+    assert b.target_weights[5] == pytest.approx(1 - 0.7)  # (0 - 0) / (7 - 0) -> -1
+
+
+def test_progress_bandit_moves_to_the_arm_that_is_still_improving() -> None:
+    """Arm 0 is mastered from the start (high constant return); arm 6's return climbs.
+
+    The paper's bandit, fed the same returns, prefers arm 0 (the highest return): the stall
+    that rd-acppo-lp exists for."""
+    lp = ProgressCurriculum(5, window=20, init="exp", n_mab=200, alpha=0.002)
+    paper = BanditCurriculum(5, init="exp", n_mab=200, alpha=0.002)
+    rng = np.random.default_rng(6)
+    for b in (lp, paper):
+        seen = np.zeros(7)
+        for _ in range(8000):
+            arm = b.sample()
+            seen[arm] += 1
+            climb = min(seen[arm] / 400.0, 1.0) if arm == 6 else 1.0  # arm 6 learns slowly
+            mean = 20.0 if arm == 0 else 5.0 * climb
+            b.update(arm, mean + 0.1 * float(rng.normal()))
+    assert lp.probabilities().argmax() != 0 and lp.probabilities()[0] < 0.2
+    assert paper.probabilities().argmax() == 0
+
+
+def test_progress_bandit_window_bounds_and_defaults() -> None:
+    with pytest.raises(ValueError, match=r"^window = 0: must be >= 1$"):
+        ProgressCurriculum(0, window=0)
+    b = ProgressCurriculum(0, window=1)  # one return per window: the last two compared
+    b.update(2, 1.0)
+    b.update(2, 4.0)
+    assert b.progress(2) == pytest.approx(3.0)
+    d, s = ProgressCurriculum(0), CurriculumSettings()
+    assert (d.window, d.eta, d.n_mab, d.alpha, d.k0, d.k1) == (
+        s.lp_window, s.eta, s.n_mab, s.alpha, s.k0, s.k1,
+    )  # fmt: skip
+    np.testing.assert_array_equal(d.weights, initial_weights("exp"))
+
+
+def test_progress_bandit_restored_keeps_only_its_last_two_windows() -> None:
+    a = ProgressCurriculum(0, window=2, init="equal", n_mab=3)
+    for r in (1.0, 2.0, 3.0, 4.0, 5.0):
+        a.update(1, r)
+    b = ProgressCurriculum(9, window=2, init="equal", n_mab=3)
+    b.load_state_dict(a.state_dict())
+    assert list(b.history[1]) == [2.0, 3.0, 4.0, 5.0]
+    for c in (a, b):
+        c.update(1, 20.0)  # windows (3, 4), (5, 20): LP = |12.5 - 3.5| = 9
+        assert c.progress(1) == pytest.approx(9.0)
+    np.testing.assert_array_equal(a.target_weights, b.target_weights)

@@ -99,3 +99,30 @@ def test_evaluate_takes_any_callable() -> None:
     assert plain == named and len(plain) == 3
     with pytest.raises(TypeError, match="an Actor or a callable obs -> action"):
         evaluate("faster", SUMO_ENV_ID, scenario, [2], 3, seed=1)  # type: ignore[arg-type]
+
+
+def test_the_gap_rule_drives_the_same_in_either_observation_frame() -> None:
+    """With frame = "ego" the rule undoes the offset: same actions, same episodes."""
+    import dataclasses
+
+    from sumo_acl.envs import SUMO_ENV_ID
+    from sumo_acl.evaluation import evaluate
+
+    scenario = load_scenario()
+    ego = dataclasses.replace(
+        scenario, observation=dataclasses.replace(scenario.observation, frame="ego")
+    )
+    assert make_driver("gap", ego) == GapAcceptanceDriver(
+        dataclasses.replace(make_driver("gap", scenario).settings, ego_frame=True)  # type: ignore[attr-defined]
+    )
+    world_runs = evaluate(make_driver("gap", scenario), SUMO_ENV_ID, scenario, [3, 6], 6, seed=2)
+    ego_runs = evaluate(make_driver("gap", ego), SUMO_ENV_ID, ego, [3, 6], 6, seed=2)
+    assert ego_runs == world_runs
+    assert {r.outcome for r in world_runs} == {"success"}
+    # A waiting EV's observation with an SV near the box: the rule sees the same SV.
+    sv = (-20.0, -1.75, 10.0, EAST)
+    world_obs = obs(EV_WAITING, sv)
+    ego_obs = world_obs.copy()
+    ego_obs[1, :4] -= world_obs[0, :4]
+    rule = GapAcceptanceDriver(dataclasses.replace(S, ego_frame=True))
+    assert GapAcceptanceDriver(S)(world_obs) == rule(ego_obs) == SLOWER

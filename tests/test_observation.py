@@ -75,3 +75,17 @@ def test_nearest_first_is_measured_from_the_ev_in_both_axes() -> None:
     )
     obs = build_observation(ego, svs, SCALES)
     np.testing.assert_allclose(obs[1:4, 0] * 100, [0.0, 20.0, -15.0], atol=1e-5)
+
+
+def test_ego_frame_rows_by_hand() -> None:
+    """frame = "ego": SV x, y, vx, vy minus the EV's; the EV row and headings as in world."""
+    ego = np.array([3.0, -4.0, 10.0, math.pi / 2])
+    sv = np.array([[1.0, 2.0, 5.0, math.pi / 6]])
+    world = build_observation(ego, sv, ObservationSettings(1.0, 1.0))
+    obs = build_observation(ego, sv, ObservationSettings(1.0, 1.0, frame="ego"))
+    np.testing.assert_array_equal(obs[0], world[0])
+    c, s = math.cos(math.pi / 6), math.sin(math.pi / 6)
+    np.testing.assert_allclose(obs[1], [-2.0, 6.0, 5 * c, 5 * s - 10.0, s, c], atol=1e-6)
+    np.testing.assert_array_equal(obs[2:], 0.0)  # absent rows stay zero
+    scaled = build_observation(ego, sv, ObservationSettings(2.0, 4.0, frame="ego"))
+    np.testing.assert_allclose(scaled[1, :4], obs[1, :4] / [2, 2, 4, 4], atol=1e-6)

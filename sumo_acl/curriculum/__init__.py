@@ -4,10 +4,14 @@ from __future__ import annotations
 
 from sumo_acl.curriculum.bandit import BanditCurriculum, initial_weights, mixed_softmax
 from sumo_acl.curriculum.base import N_ARMS, Curriculum
+from sumo_acl.curriculum.progress import ProgressCurriculum
 from sumo_acl.curriculum.schedules import FixedCurriculum, ManualCurriculum, RandomCurriculum
 from sumo_acl.scenario.schema import CurriculumSettings
 
-METHODS = ("rd-acppo-exp", "rd-acppo-equal", "random-cppo", "manual-cppo", "fixed-ppo")
+#: The paper's five methods, then ours (rd-acppo-lp: the bandit over learning progress).
+METHODS = (
+    "rd-acppo-exp", "rd-acppo-equal", "random-cppo", "manual-cppo", "fixed-ppo", "rd-acppo-lp",
+)  # fmt: skip
 
 __all__ = [
     "METHODS",
@@ -16,6 +20,7 @@ __all__ = [
     "Curriculum",
     "FixedCurriculum",
     "ManualCurriculum",
+    "ProgressCurriculum",
     "RandomCurriculum",
     "initial_weights",
     "make_curriculum",
@@ -29,6 +34,16 @@ def make_curriculum(method: str, settings: CurriculumSettings, seed: int) -> Cur
         return BanditCurriculum(
             seed,
             init="exp" if method == "rd-acppo-exp" else "equal",
+            eta=settings.eta,
+            n_mab=settings.n_mab,
+            alpha=settings.alpha,
+            k0=settings.k0,
+            k1=settings.k1,
+        )
+    if method == "rd-acppo-lp":
+        return ProgressCurriculum(
+            seed,
+            window=settings.lp_window,
             eta=settings.eta,
             n_mab=settings.n_mab,
             alpha=settings.alpha,

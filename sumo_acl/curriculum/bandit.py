@@ -73,11 +73,19 @@ class BanditCurriculum(Curriculum):
         return 2.0 * (episode_return - self.k0 * self.r_min) / denominator - 1.0
 
     def _update(self, arm: int, episode_return: float) -> None:
+        self._grow(arm, episode_return)
+        self._sync()
+
+    def _grow(self, arm: int, signal: float) -> None:
+        """Eq. (4)-(5): the target bandit's weight of ``arm`` grows by alpha r_hat."""
         p = self.probabilities()[arm]
-        self.r_min = min(self.r_min, episode_return)
-        self.r_max = max(self.r_max, episode_return)
-        self.last_rescaled = self.rescale(episode_return) / p
+        self.r_min = min(self.r_min, signal)
+        self.r_max = max(self.r_max, signal)
+        self.last_rescaled = self.rescale(signal) / p
         self.target_weights[arm] += self.alpha * self.last_rescaled
+
+    def _sync(self) -> None:
+        """Eq. (6): every n_mab episodes (counting the one being reported) the copy."""
         if (self.episodes + 1) % self.n_mab == 0:
             self.weights = self.target_weights.copy()
 

@@ -41,6 +41,7 @@ def gap_settings(scenario: Scenario) -> GapSettings:
         box_half=spec.arm_length - approach,
         position_scale=scenario.observation.position_scale,
         velocity_scale=scenario.observation.velocity_scale,
+        ego_frame=scenario.observation.frame == "ego",
         vehicle_length=scenario.ego.length,
         vehicle_width=scenario.ego.width,
         ev_accel=scenario.ego.accel,

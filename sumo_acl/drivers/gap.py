@@ -29,6 +29,8 @@ class GapSettings:
     """The observation's position scale, m (``observation.position_scale``)."""
     velocity_scale: float = 20.0
     """The observation's velocity scale, m/s (``observation.velocity_scale``)."""
+    ego_frame: bool = False
+    """The SV rows are relative to the EV (``observation.frame = "ego"``)."""
     vehicle_length: float = 5.0
     """Length of every vehicle, m."""
     vehicle_width: float = 2.0
@@ -60,8 +62,11 @@ class GapAcceptanceDriver:
     def __call__(self, obs: np.ndarray) -> int:
         """The action for one (7, 6) observation."""
         s = self.settings
-        rows = np.asarray(obs, dtype=np.float64).reshape(N_ROWS, N_COLS)
+        rows = np.array(obs, dtype=np.float64).reshape(N_ROWS, N_COLS)
         ego = rows[0]
+        if s.ego_frame:  # back to the world frame; absent rows stay zero
+            present = rows[1:].any(axis=1)
+            rows[1:][present, :4] += ego[:4]
         pos = ego[:2] * s.position_scale
         vel = ego[2:4] * s.velocity_scale
         speed = float(np.hypot(*vel))

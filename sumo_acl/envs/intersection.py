@@ -74,13 +74,14 @@ def observation_space(scenario: Scenario, junction: JunctionSpec) -> gym.spaces.
     fastest = max(
         junction.speed_limit, scenario.traffic.spawn_speed[1], max(scenario.ego.target_speeds)
     )
+    obs = scenario.observation
     row = np.array(
-        [extent / scenario.observation.position_scale] * 2
-        + [fastest / scenario.observation.velocity_scale] * 2
-        + [1.0, 1.0],
+        [extent / obs.position_scale] * 2 + [fastest / obs.velocity_scale] * 2 + [1.0, 1.0],
         dtype=np.float32,
     )
     high = np.tile(row, (N_ROWS, 1))
+    if obs.frame == "ego":  # a difference of two vehicles' positions or velocities
+        high[1:, :4] *= 2.0
     return gym.spaces.Box(low=-high, high=high, dtype=np.float32)
 
 

@@ -3,7 +3,9 @@
 Row 0 is the EV, rows 1..6 the SVs nearest the EV first, zero rows for absent vehicles.
 Columns: x, y, vx, vy, sin(psi), cos(psi) in the world frame (origin at the junction centre,
 x east, y north, psi counter-clockwise from east), positions divided by the position scale and
-velocities by the velocity scale.
+velocities by the velocity scale. With the [ours] option ``frame = "ego"``, the SV rows' x, y,
+vx, vy are those minus the EV's (relative position and velocity, as highway-env's kinematics
+observation with ``absolute=False``); the EV row and every heading stay in the world frame.
 """
 
 from __future__ import annotations
@@ -37,10 +39,17 @@ def build_observation(
     others = svs.tolist()
     # Stable sort: ties keep the backend's order, so the observation is deterministic.
     others.sort(key=lambda r: math.hypot(r[0] - ex, r[1] - ey))
-    rows = []
-    for x, y, speed, psi in [(ex, ey, ev, epsi), *others]:
+    cos, sin = math.cos(epsi), math.sin(epsi)
+    evx, evy = ev * cos, ev * sin
+    rows = [(ex / ps, ey / ps, evx / vs, evy / vs, sin, cos)]
+    # The origin of the SV rows: the junction centre, or the EV (position and velocity).
+    ox, oy, ovx, ovy = (ex, ey, evx, evy) if settings.frame == "ego" else (0.0, 0.0, 0.0, 0.0)
+    for x, y, speed, psi in others:
         cos, sin = math.cos(psi), math.sin(psi)
-        rows.append((x / ps, y / ps, speed * cos / vs, speed * sin / vs, sin, cos))
+        rows.append(
+            ((x - ox) / ps, (y - oy) / ps, (speed * cos - ovx) / vs, (speed * sin - ovy) / vs,
+             sin, cos)
+        )  # fmt: skip
     obs = np.zeros((N_ROWS, N_COLS), dtype=np.float32)
     obs[: len(rows)] = rows
     return obs

@@ -134,10 +134,14 @@ def _interval(s: SeedInterval) -> str:
     return f"{_pct(s.mean)} [{_pct(max(0.0, s.low))}, {_pct(min(1.0, s.high))}]"
 
 
+#: Display names of the methods that are ours, not the paper's.
+OUR_NAMES = {"rd-acppo-lp": "RD-ACPPO (LP, ours)"}
+
+
 def _name(method: str) -> str:
     if method.startswith(DRIVER_PREFIX):
         return f"*{method.removeprefix(DRIVER_PREFIX)}* driver (reference)"
-    return PAPER_NAMES.get(method, method)
+    return PAPER_NAMES.get(method) or OUR_NAMES.get(method, method)
 
 
 def _markdown(header: Sequence[str], rows: Sequence[Sequence[str]], right_from: int = 1) -> str:
@@ -463,14 +467,15 @@ def _figures(
                f"Savitzky-Golay smoothed (window {figures.SMOOTH_WINDOW} episodes, order "
                f"{figures.SMOOTH_ORDER}), mean over seeds; the band spans the seeds.", "",
                f"![reward curves]({path.name})", ""]  # fmt: skip
-        for number, method in ((3, "rd-acppo-exp"), (4, "rd-acppo-equal")):
+        for number, method in (("3", "rd-acppo-exp"), ("4", "rd-acppo-equal"), ("", "rd-acppo-lp")):
             probs = [r.probs for r in chosen if r.method == method]
             if not probs:
                 continue
-            path = out / f"fig{number}_probs_{method.removeprefix('rd-acppo-')}_{backend}.png"
+            stem = f"fig{number or 'X'}_probs_{method.removeprefix('rd-acppo-')}_{backend}"
             title = f"{_name(method)}: arm probabilities, training on {label}"
-            figures.arm_probabilities(probs, path, title)
-            md += [f"## {title} (paper Fig. {number})", "", f"![arm probabilities]({path.name})",
+            figures.arm_probabilities(probs, out / f"{stem}.png", title)
+            source = f"paper Fig. {number}" if number else "ours, no paper figure"
+            md += [f"## {title} ({source})", "", f"![arm probabilities]({stem}.png)",
                    ""]  # fmt: skip
     if options.trace:
         policy = options.trace_policy or _trace_policy(evals, runs)

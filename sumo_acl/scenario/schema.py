@@ -18,6 +18,7 @@ MAX_SV = 6
 
 Efficiency = Literal["remaining", "elapsed"]
 Activation = Literal["tanh", "relu"]
+Frame = Literal["world", "ego"]
 
 
 def _ordered(name: str, pair: tuple[float, float]) -> None:
@@ -168,6 +169,8 @@ class ObservationSettings:
     """x and y are divided by this, m."""
     velocity_scale: float = setting(20.0, gt=0.0)
     """vx and vy are divided by this, m/s."""
+    frame: Frame = "world"
+    """SV rows' x, y, vx, vy: "world" (the paper's) or "ego" (minus the EV's; heading stays)."""
 
 
 @dataclass(frozen=True)
@@ -246,6 +249,8 @@ class CurriculumSettings:
     """Rescaling constant applied to R_min."""
     k1: float = setting(1.0, gt=0.0)
     """Rescaling constant applied to R_max."""
+    lp_window: int = setting(100, ge=1)
+    """rd-acppo-lp: returns per window of an arm's learning progress (two windows compared)."""
     manual_schedule: tuple[tuple[int, int], ...] = (
         (0, 0),
         (1000, 1),

@@ -9,7 +9,9 @@ from typing import Literal
 from sumo_acl.curriculum import METHODS
 from sumo_acl.typedconfig import ConfigError, load_file, setting
 
-Method = Literal["rd-acppo-exp", "rd-acppo-equal", "random-cppo", "manual-cppo", "fixed-ppo"]
+Method = Literal[
+    "rd-acppo-exp", "rd-acppo-equal", "random-cppo", "manual-cppo", "fixed-ppo", "rd-acppo-lp"
+]
 BackendName = Literal["sumo", "highway"]
 assert set(METHODS) == set(Method.__args__)  # type: ignore[attr-defined]
 
