@@ -132,6 +132,9 @@ def test_reference_drivers_follow_the_methods_in_every_table_of_their_test_backe
     # Success, collision / time-out, pooled, time tables, and the cross-backend matrix.
     assert len(lines) == 5
     assert lines[0].split("|")[2:4] == [" – ", " 100.0 "]
+    # The targets section: no RD-ACPPO (Exp) and no *faster* driver here: none checked.
+    section = text.split("## Targets, trained on SUMO, tested on SUMO")[1].split("## ")[0]
+    assert section.count("| not checked |") == 4
 
 
 def test_groups_same_backend_pairs_first_then_the_crossed_ones(tmp_path: Path) -> None:

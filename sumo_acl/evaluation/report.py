@@ -48,6 +48,7 @@ from sumo_acl.evaluation.output import (
 )
 from sumo_acl.evaluation.paper import PAPER_NAMES, paper_rates
 from sumo_acl.evaluation.stats import SeedInterval, t_interval
+from sumo_acl.evaluation.targets import check_targets, format_targets
 
 REPORT_FILE = "report.md"
 TABLES_FILE = "tables.csv"
@@ -407,6 +408,16 @@ def build_report(paths: Sequence[Path], out: Path, options: CompareOptions) -> P
             time_table(groups[main_combo]),
             "",
         ]
+        if main_combo == ("sumo", "sumo"):
+            md += [
+                f"## Targets, {name}",
+                "",
+                "Issue 14's targets for the re-chosen reward, checked on the tables above "
+                "(`sumo_acl/evaluation/targets.py`).",
+                "",
+                format_targets(check_targets(groups[main_combo])),
+                "",
+            ]
         ssm_groups = [g for g in groups[main_combo] if all(e.settings.ssm for e in g.evals)]
         if ssm_groups:
             md += [

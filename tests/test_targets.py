@@ -1,0 +1,101 @@
+"""Issue 14's target checks on hand-made evaluations."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+
+from sumo_acl.evaluation.cells import EvalResult, group
+from sumo_acl.evaluation.episodes import EpisodeRecord
+from sumo_acl.evaluation.output import EvalSettings
+from sumo_acl.evaluation.targets import check_targets, format_targets
+
+
+def evaluation(
+    method: str | None, per_n_sv: dict[int, list[tuple[str, float, float]]], driver: str = ""
+) -> EvalResult:
+    """An evaluation: per N_sv, (outcome, completion time, min TTC) of its episodes."""
+    records = [
+        EpisodeRecord(n, "left", 2**31 + i, outcome, t, 0.0, min_ttc=ttc)
+        for n, episodes in per_n_sv.items()
+        for i, (outcome, t, ttc) in enumerate(episodes)
+    ]
+    settings = EvalSettings(
+        policy="p.pt", backend="sumo", episodes=len(per_n_sv[6]), n_sv=tuple(per_n_sv),
+        seed=0, ssm=True, scenario="s.toml", method=method, train_backend=None if driver else
+        "sumo", driver=driver or None,
+    )  # fmt: skip
+    return EvalResult(Path("x"), settings, records)
+
+
+def outcomes(success: int, collision: int, time: float, ttc: float = math.inf) -> list:  # type: ignore[type-arg]
+    return [("success", time, ttc)] * success + [("collision", 3.0, 0.5)] * collision
+
+
+def checks(main6: list, gap_time: float = 20.0, faster6: int = 80) -> list:  # type: ignore[type-arg]
+    """RD-ACPPO (Exp) of two seeds, the gap rule and the faster driver, N_sv = 0 and 6."""
+    exp = [
+        evaluation("rd-acppo-exp", {0: outcomes(100, 0, 10.0), 6: main6}),
+        evaluation("rd-acppo-exp", {0: outcomes(100, 0, 10.0), 6: main6}),
+    ]
+    gap = evaluation(None, {0: outcomes(100, 0, 10.0), 6: outcomes(100, 0, gap_time)}, "gap")
+    faster = evaluation(None, {0: outcomes(100, 0, 9.0), 6: outcomes(faster6, 100 - faster6, 9.0)},
+                        "faster")  # fmt: skip
+    ((combo, groups),) = group([*exp, gap, faster]).items()
+    assert combo == ("sumo", "sumo")
+    return check_targets(groups)
+
+
+def test_every_target_met() -> None:
+    got = checks(outcomes(98, 2, 15.0, ttc=5.0))
+    assert [c.met for c in got] == [True, True, True, True]
+    assert "lowest success 98.0% (N_sv = 6); collisions at 6: 2.0%" in got[0].figures
+    assert "*faster* 80.0%; smallest margin 18.0 points (rd-acppo-exp)" in got[1].figures
+    assert "| met |" in format_targets(got)
+
+
+@pytest.mark.parametrize(
+    ("main6", "kwargs", "met"),
+    [
+        # 96% < 97% and below the rule's Wilson interval (96.3% for 100 of 100)
+        (outcomes(96, 4, 15.0), {}, [False, True, False, True]),
+        (outcomes(98, 2, 15.0), {"faster6": 84}, [True, False, True, True]),  # 14 points
+        # slower than the rule where it waits (rule 20 s at 6, 10 s at 0)
+        (outcomes(98, 2, 21.0), {}, [True, True, False, True]),
+        (outcomes(97, 3, 15.0), {}, [False, True, True, True]),  # collisions 3% > 2%
+    ],
+)
+def test_each_target_fails_on_its_own(main6: list, kwargs: dict, met: list) -> None:  # type: ignore[type-arg]
+    assert [c.met for c in checks(main6, **kwargs)] == met
+
+
+def test_level_with_the_rule_means_within_its_wilson_interval() -> None:
+    # The rule succeeds in 100 of 100: its Wilson interval starts at 96.3%; 96% is below it.
+    got = checks(outcomes(96, 4, 15.0, ttc=5.0))
+    assert got[2].met is False and "below the rule's interval at N_sv [6]" in got[2].figures
+    # A rule that does not wait (its time at 6 within a second of its time at 0) needs no
+    # quicker EV.
+    assert checks(outcomes(98, 2, 10.9, ttc=5.0), gap_time=10.5)[2].met is True
+    assert checks(outcomes(98, 2, 10.9, ttc=5.0), gap_time=11.5)[2].met is True
+    assert checks(outcomes(98, 2, 11.6, ttc=5.0), gap_time=11.5)[2].met is False
+
+
+def test_the_ttc_share_at_six() -> None:
+    # 24 of 98 successes with TTC 2 s, plus the 2 collisions (TTC 0.5 s): 26% > 24.5%.
+    main6 = [("success", 15.0, 2.0)] * 24 + [("success", 15.0, 5.0)] * 74
+    main6 += [("collision", 3.0, 0.5)] * 2
+    got = checks(main6)
+    assert got[3].met is False and got[3].figures == "26.0% of 200 episodes"
+    main6 = [("success", 15.0, 2.0)] * 22 + [("success", 15.0, math.nan)] * 76
+    main6 += [("collision", 3.0, 0.5)] * 2  # 24% (no TTC measured is no conflict)
+    assert checks(main6)[3].met is True
+
+
+def test_missing_data_is_not_checked() -> None:
+    only = evaluation("fixed-ppo", {0: outcomes(10, 0, 10.0), 6: outcomes(10, 0, 10.0)})
+    ((_, groups),) = group([only]).items()
+    got = check_targets(groups)
+    assert [c.met for c in got] == [None, None, None, None]
+    assert "not checked" in format_targets(got)
