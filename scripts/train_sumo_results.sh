@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 SEEDS=${SEEDS:-"0 1 2 3 4"}
 JOBS=${JOBS:-2}
-EPISODES=${EPISODES:-8000}
+EPISODES=${EPISODES:-20000}
 METHODS=${METHODS:-"rd-acppo-exp rd-acppo-equal random-cppo manual-cppo fixed-ppo rd-acppo-lp"}
 BIN=${BIN:-.venv/bin/sumo-acl}
 

@@ -338,7 +338,8 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--scenario", type=Path, help="scenario TOML (default scenarios/paper.toml)")
     train.add_argument("--backend", choices=sorted(ENV_IDS), default="sumo", help="simulator")
     train.add_argument("--method", choices=METHODS, default="rd-acppo-exp", help="method")
-    train.add_argument("--episodes", type=_positive, default=8000, help="training episodes")
+    # TrainConfig.episodes, spelled out: importing the trainer here would load torch for --help
+    train.add_argument("--episodes", type=_positive, default=20000, help="training episodes")
     train.add_argument("--seed", type=_seed, default=0, help="run seed")
     train.add_argument("--envs", type=_positive, default=1,
                        help="parallel envs (more than 1: one subprocess each)")  # fmt: skip

@@ -301,3 +301,13 @@ def test_resume_refuses_other_settings_and_missing_runs(
     with pytest.raises(SystemExit) as exit_info:
         main([*argv, "--method", "nope"])
     assert exit_info.value.code == 2
+
+
+def test_the_cli_trains_as_long_as_the_library_by_default() -> None:
+    """`sumo-acl train` spells TrainConfig's episode count out; the two must not drift."""
+    from sumo_acl.cli import build_parser
+    from sumo_acl.sweep.config import TrainSweep
+    from sumo_acl.train import TrainConfig
+
+    args = build_parser().parse_args(["train"])
+    assert args.episodes == TrainConfig.episodes == TrainSweep().episodes

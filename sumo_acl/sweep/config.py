@@ -23,7 +23,7 @@ class TrainSweep:
     methods: tuple[Method, ...] = METHODS  # type: ignore[assignment]
     seeds: tuple[int, ...] = setting((0, 1, 2), ge=0, le=2**32 - 1)
     backends: tuple[BackendName, ...] = ("sumo",)
-    episodes: int = setting(8000, ge=1)
+    episodes: int = setting(20000, ge=1)
     checkpoint_every: int = setting(500, ge=1)
 
 

@@ -58,7 +58,8 @@ class TrainConfig:
 
     method: str
     backend: str = "sumo"
-    episodes: int = 8000
+    episodes: int = 20000
+    """[ours] 20000: on the corrected simulation learning still gains past the paper's 8000."""
     seed: int = 0
     envs: int = 1
     checkpoint_every: int = 500
