@@ -168,6 +168,8 @@ def _evaluate_snapshots(args: argparse.Namespace) -> int:
 
     if args.out is not None:
         raise UsageError("--out: --snapshots writes RUN_DIR/evals.csv; give no --out")
+    if args.split != "test":
+        raise UsageError("--split: --snapshots tests on the test scenes only")
     n_sv = parse_n_sv(args.n_sv)
     scenario = load_scenario(args.scenario)
     print(f"evaluating the snapshots of {args.snapshots} on {args.backend}: N_sv "
@@ -215,14 +217,14 @@ def _evaluate(args: argparse.Namespace) -> int:
         what, source = str(args.policy), str(args.policy.resolve())
     ssm = args.backend == "sumo" and not args.no_ssm
     print(f"evaluating {what} on {args.backend}: N_sv {','.join(map(str, n_sv))}, "
-          f"{args.episodes} episodes each, seed {args.seed}"
+          f"{args.episodes} episodes each, seed {args.seed}, {args.split} scenes"
           f"{', with SUMO safety measures' if ssm else ''} -> {args.out}")  # fmt: skip
     start = time.perf_counter()
     with tqdm(total=len(n_sv) * args.episodes, unit="ep", disable=args.no_progress,
               dynamic_ncols=True, file=sys.stderr) as bar:  # fmt: skip
         records = evaluate(
             policy, ENV_IDS[args.backend], scenario, n_sv, args.episodes, args.seed,
-            on_episode=lambda _: bar.update(1), ssm=ssm,
+            on_episode=lambda _: bar.update(1), ssm=ssm, split=args.split,
         )  # fmt: skip
     wall = time.perf_counter() - start
     settings = output.EvalSettings(
@@ -230,6 +232,7 @@ def _evaluate(args: argparse.Namespace) -> int:
         n_sv=n_sv, seed=args.seed, ssm=ssm,
         scenario=str(args.scenario.resolve()) if args.scenario else "scenarios/paper.toml",
         method=info.method, train_seed=info.seed, train_backend=info.backend, wall_s=wall,
+        split=args.split,
     )  # fmt: skip
     out: Path = args.out
     summaries = output.write_evaluation(out, records, settings)
@@ -372,6 +375,9 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--out", type=Path, help="output folder (not with --snapshots)")
     ev.add_argument("--jobs", type=_positive, default=1,
                     help="--snapshots: snapshots tested in parallel processes")  # fmt: skip
+    ev.add_argument("--split", choices=("test", "validation"), default="test",
+                    help="test scenes, or validation scenes of the training range (for tuning; "
+                    "not with --snapshots)")  # fmt: skip
     ev.add_argument("--no-progress", action="store_true", help="no progress bar")
     ev.set_defaults(func=_evaluate)
 

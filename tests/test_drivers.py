@@ -126,3 +126,21 @@ def test_the_gap_rule_drives_the_same_in_either_observation_frame() -> None:
     ego_obs[1, :4] -= world_obs[0, :4]
     rule = GapAcceptanceDriver(dataclasses.replace(S, ego_frame=True))
     assert GapAcceptanceDriver(S)(world_obs) == rule(ego_obs) == SLOWER
+
+
+def test_evaluate_on_validation_scenes_is_marked_and_kept_out_of_the_report(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from sumo_acl.evaluation.episodes import validation_seeds
+
+    out = tmp_path / "val"
+    argv = ["evaluate", "--driver", "faster", "--episodes", "2", "--n-sv", "3", "--no-ssm"]
+    assert main([*argv, "--split", "validation", "--out", str(out), "--no-progress"]) == 0
+    assert [r.seed for r in read_episodes(out / "episodes.csv")] == list(validation_seeds(0, 3, 2))
+    assert read_settings(out / "eval.toml").split == "validation"
+    assert main(["compare", str(out), "--out", str(tmp_path / "rep"), "--no-trace"]) == 2
+    assert "an evaluation on validation scenes (for tuning)" in capsys.readouterr().err
+    assert not (tmp_path / "rep" / "report.md").exists()
+    snap = ["evaluate", "--snapshots", str(tmp_path), "--split", "validation"]
+    assert main(snap) == 2
+    assert "--split: --snapshots tests on the test scenes only" in capsys.readouterr().err

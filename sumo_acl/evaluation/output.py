@@ -60,6 +60,8 @@ class EvalSettings:
     """Wall-clock time of the evaluation, s."""
     driver: str | None = None
     """The reference driver tested instead of a policy (see ``sumo_acl.drivers``), if any."""
+    split: str = "test"
+    """"test" scenes, or "validation" scenes of the training range (tuning only)."""
 
 
 def _csv_text(header: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:

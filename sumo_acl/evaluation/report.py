@@ -108,9 +108,13 @@ def discover(paths: Iterable[Path]) -> tuple[list[EvalResult], list[RunResult]]:
         for settings in sorted(path.rglob(SETTINGS_FILE)):
             folder = settings.parent.resolve()
             if folder not in evals:
-                evals[folder] = EvalResult(
-                    folder, read_settings(settings), read_episodes(folder / EPISODES_FILE)
-                )
+                read = read_settings(settings)
+                if read.split != "test":
+                    raise ValueError(
+                        f"{folder}: an evaluation on {read.split} scenes (for tuning); the "
+                        "report takes test evaluations only"
+                    )
+                evals[folder] = EvalResult(folder, read, read_episodes(folder / EPISODES_FILE))
         for metrics in sorted(path.rglob(RUN_METRICS_FILE)):
             folder = metrics.parent.resolve()
             runs.setdefault(folder, _read_run(folder))
