@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # From nothing to the results report (reports/report.md, its tables and figures):
-#   1. train the five methods on SUMO, seeds 0-4 (scripts/train_sumo_results.sh; about 2.5 min
-#      per run on the 2-core development machine, 2 runs at a time: about 30 min);
+#   1. train the paper's five methods and ours (rd-acppo-lp) on SUMO, seeds 0-4, 20000
+#      episodes each (scripts/train_sumo_results.sh; 2 runs at a time on the 2-core development
+#      machine, see results/README.md for the times);
 #   2. train on highway-env what is affordable: by default RD-ACPPO (Exp) and Fixed PPO, seed 0,
 #      8000 episodes each (highway-env steps cost 8-25 ms with the PPO updates: 15-40 min per
 #      run; 4000 episodes took 396 s on an otherwise idle machine);
@@ -59,7 +60,7 @@ train_highway() {
 }
 
 if [[ "$SKIP_TRAIN" != 1 ]]; then
-  timed "training on SUMO (5 methods x seeds $SEEDS, $JOBS at a time)" \
+  timed "training on SUMO (6 methods x seeds $SEEDS, $JOBS at a time)" \
     env SEEDS="$SEEDS" JOBS="$JOBS" bash scripts/train_sumo_results.sh
   if [[ -n "$HIGHWAY_TRAIN_METHODS" ]]; then
     timed "training on highway-env ($HIGHWAY_TRAIN_METHODS, seed 0, $HIGHWAY_TRAIN_EPISODES episodes)" \

@@ -293,3 +293,39 @@ def test_human_render_opens_sumo_gui(virtual_display: str) -> None:
         assert env.render() is None  # sumo-gui draws itself
     finally:
         env.close()
+
+
+def test_ego_frame_observations_stay_in_the_space_and_match_the_world_frame() -> None:
+    """frame = "ego": every observation of an episode inside the (wider) observation space, and
+    equal to the world-frame one minus the EV's row on the SV rows."""
+    import dataclasses
+
+    scenario = load_scenario()
+    ego = dataclasses.replace(
+        scenario, observation=dataclasses.replace(scenario.observation, frame="ego")
+    )
+    rng = np.random.default_rng(0)
+    actions = [int(a) for a in rng.integers(0, 5, size=40)]
+    seen = {}
+    for name, sc in (("world", scenario), ("ego", ego)):
+        env = gym.make(ENV_ID, scenario=sc).unwrapped
+        try:
+            obs, _ = env.reset(seed=3, options={"n_sv": 6, "task": "left"})
+            trail = [obs]
+            for a in actions:
+                obs, _, terminated, truncated, _ = env.step(a)
+                trail.append(obs)
+                if terminated or truncated:
+                    break
+            assert all(env.observation_space.contains(o) for o in trail)
+            seen[name] = trail
+        finally:
+            env.close()
+    assert len(seen["world"]) == len(seen["ego"]) > 5
+    for world, rel in zip(seen["world"], seen["ego"], strict=True):
+        present = world[1:].any(axis=1)
+        np.testing.assert_array_equal(rel[0], world[0])
+        np.testing.assert_allclose(
+            rel[1:][present, :4], world[1:][present, :4] - world[0, :4], atol=1e-6
+        )
+        np.testing.assert_array_equal(rel[1:][~present], 0.0)
