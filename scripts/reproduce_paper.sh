@@ -15,6 +15,7 @@
 #   bash scripts/reproduce_paper.sh                       # everything
 #   SKIP_TRAIN=1 bash scripts/reproduce_paper.sh          # results/ has the runs already
 #   SEEDS="0 1" HIGHWAY_TRAIN_METHODS="" HIGHWAY_EPISODES=20 bash scripts/reproduce_paper.sh
+#   SKIP_TRAIN=1 TEST_BACKENDS=sumo bash scripts/reproduce_paper.sh   # SUMO tests only
 #
 # A stopped run is resumed; an evaluation folder with eval.toml is kept (delete it to redo).
 # Wall-clock times of the steps go to $OUT/timings.txt and into the report.
@@ -30,6 +31,7 @@ HIGHWAY_SEEDS=${HIGHWAY_SEEDS:-"0"}            # training seeds whose policies a
 HIGHWAY_TRAIN_METHODS=${HIGHWAY_TRAIN_METHODS-"rd-acppo-exp fixed-ppo"}
 HIGHWAY_TRAIN_EPISODES=${HIGHWAY_TRAIN_EPISODES:-8000}
 DRIVERS=${DRIVERS-"keep faster gap"}             # reference drivers tested on both backends
+TEST_BACKENDS=${TEST_BACKENDS:-"sumo highway"}   # backends the policies and drivers are tested on
 RESULTS=${RESULTS:-results}
 EVALS=${EVALS:-runs/eval}
 OUT=${OUT:-reports}
@@ -89,16 +91,19 @@ evaluations() {
     [[ -f "$policy" ]] || continue
     rest=${policy#"$RESULTS"/}
     IFS=/ read -r train method seed _ <<< "$rest"
-    echo "$policy $train $method $seed sumo"
-    if [[ " $HIGHWAY_SEEDS " == *" ${seed#seed} "* || "$train" == highway ]]; then
+    tests sumo && echo "$policy $train $method $seed sumo"
+    if tests highway && [[ " $HIGHWAY_SEEDS " == *" ${seed#seed} "* || "$train" == highway ]]; then
       echo "$policy $train $method $seed highway"
     fi
   done
   for driver in $DRIVERS; do  # the reference drivers, on the same test scenes
-    echo "driver:$driver drivers $driver ref sumo"
-    echo "driver:$driver drivers $driver ref highway"
+    tests sumo && echo "driver:$driver drivers $driver ref sumo"
+    tests highway && echo "driver:$driver drivers $driver ref highway"
   done
+  return 0
 }
+
+tests() { [[ " $TEST_BACKENDS " == *" $1 "* ]]; }  # is backend $1 among TEST_BACKENDS?
 
 mkdir -p "$EVALS"
 evaluations > "$EVALS/list.txt"
