@@ -11,22 +11,22 @@ growing window after window.
 from __future__ import annotations
 
 import argparse
+import csv
 import sys
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
 ARMS = range(7)
 
 
-def shares(metrics: pd.DataFrame, window: int) -> pd.DataFrame:
-    """Share (%) of the episodes per N_sv in each window of ``window`` episodes."""
-    bins = metrics["episode"] // window
-    counts = pd.crosstab(bins, metrics["n_sv"]).reindex(columns=list(ARMS), fill_value=0)
-    table = 100.0 * counts.div(counts.sum(axis=1), axis=0)
-    table.index = [f"{b * window}-{(b + 1) * window - 1}" for b in table.index]
-    return table
+def shares(n_sv: np.ndarray, window: int) -> dict[int, np.ndarray]:
+    """Share (%) of the episodes per N_sv in each window of ``window`` episodes, by window."""
+    out = {}
+    for start in range(0, len(n_sv), window):
+        counts = np.bincount(n_sv[start : start + window], minlength=len(ARMS))
+        out[start] = 100.0 * counts / counts.sum()
+    return out
 
 
 def main() -> int:
@@ -42,19 +42,22 @@ def main() -> int:
     for run in args.runs:
         path = run / "metrics.csv"
         if not path.is_file():
-            print(
-                f"{run}: no metrics.csv (a run folder written by sumo-acl train)", file=sys.stderr
-            )
+            print(f"{run}: no metrics.csv (not a sumo-acl train folder)", file=sys.stderr)
             return 2
-        metrics = pd.read_csv(path)
-        tables.append(shares(metrics, args.window))
-        last.append(metrics[[f"prob_{i}" for i in ARMS]].iloc[-1].to_numpy())
-    mean = sum(tables[1:], tables[0]) / len(tables)
+        with open(path, newline="") as f:
+            rows = list(csv.DictReader(f))
+        tables.append(shares(np.array([int(r["n_sv"]) for r in rows]), args.window))
+        last.append([float(rows[-1][f"prob_{i}"]) for i in ARMS])
+    starts = sorted(set.intersection(*(set(t) for t in tables)))
     print(f"share of episodes (%) per N_sv, mean of {len(tables)} run(s)")
-    print(mean.round(1).to_string())
+    print(f"{'episodes':>13} " + " ".join(f"{n:>5}" for n in ARMS))
+    for start in starts:
+        mean = np.mean([t[start] for t in tables], axis=0)
+        label = f"{start}-{start + args.window - 1}"
+        print(f"{label:>13} " + " ".join(f"{v:5.1f}" for v in mean))
     print("last sampling probabilities, N_sv = 0..6")
     for run, p in zip(args.runs, last, strict=True):
-        print(f"{run}: " + " ".join(f"{v:.3f}" for v in np.asarray(p, dtype=float)))
+        print(f"{run}: " + " ".join(f"{v:.3f}" for v in p))
     return 0
 
 

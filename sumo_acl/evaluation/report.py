@@ -422,6 +422,7 @@ def build_report(paths: Sequence[Path], out: Path, options: CompareOptions) -> P
                 format_targets(check_targets(groups[main_combo])),
                 "",
             ]
+        md += _aggregates(groups[main_combo], name)
         ssm_groups = [g for g in groups[main_combo] if all(e.settings.ssm for e in g.evals)]
         if ssm_groups:
             md += [
@@ -464,6 +465,45 @@ def build_report(paths: Sequence[Path], out: Path, options: CompareOptions) -> P
     report = out / REPORT_FILE
     atomic_write_text(report, "\n".join(md).rstrip("\n") + "\n")
     return report
+
+
+def aggregates_table(groups: Sequence[Group]) -> str | None:
+    """IQM of success over seeds x N_sv and P(RD-ACPPO (Exp) > method), rliable's intervals.
+
+    None when fewer than two methods have two or more seeds (nothing to aggregate over).
+    """
+    from sumo_acl.evaluation.aggregates import improvement, iqm, scores, verdict
+
+    matrices = {m: x for m, x in scores(groups).items() if x.shape[0] >= 2}
+    if len(matrices) < 2:
+        return None
+    centre, better = iqm(matrices), improvement(matrices)
+    rows = []
+    for m in method_order(matrices):
+        est, p = centre[m], better.get(m)
+        vs = "–" if p is None else f"{p.value:.2f} [{p.low:.2f}, {p.high:.2f}]: {verdict(p)}"
+        rows.append([f"{_name(m)} ({matrices[m].shape[0]} seeds)",
+                     f"{_pct(est.value)} [{_pct(est.low)}, {_pct(est.high)}]", vs])  # fmt: skip
+    return _markdown(["method", "IQM success % [95% CI]", "P(RD-ACPPO (Exp) > method) [95% CI]"],
+                     rows)  # fmt: skip
+
+
+def _aggregates(groups: Sequence[Group], name: str) -> list[str]:
+    table = aggregates_table(groups)
+    if table is None:
+        return []
+    return [
+        f"## Aggregates over seeds and N_sv (rliable), {name}",
+        "",
+        "The interquartile mean of the per-seed success rates over all (seed, N_sv) cells, and "
+        "the probability that a random seed of RD-ACPPO (Exp) beats a random seed of the "
+        "method on a random N_sv, each with a stratified-bootstrap 95% interval (seeds "
+        "resampled within each N_sv, 2000 resamples, seed 0). An ordering is stated only where "
+        "the interval of P lies entirely on one side of 0.5.",
+        "",
+        table,
+        "",
+    ]
 
 
 def _figures(
