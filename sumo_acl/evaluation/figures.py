@@ -10,6 +10,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from sumo_acl.atomic import atomic_write
+from sumo_acl.evaluation.efficiency import Curve, on_grid
 from sumo_acl.evaluation.paper import PAPER_NAMES
 from sumo_acl.evaluation.stats import savgol
 from sumo_acl.evaluation.trace import Trace
@@ -144,3 +145,40 @@ def animation(frames: Sequence[np.ndarray], path: Path) -> None:
     atomic_write(path, lambda tmp: images[0].save(
         tmp, format="GIF", save_all=True, append_images=images[1:], duration=GIF_FRAME_MS, loop=0
     ))  # fmt: skip
+
+
+def learning_curves(
+    curves: Mapping[str, Sequence[Curve]],
+    drivers: Mapping[str, tuple[float, float]],
+    path: Path,
+    title: str,
+) -> None:
+    """Test success of the policy snapshots against training, 2 x 2 panels.
+
+    Mean over N_sv and at N_sv = 6, against episodes and env steps. Lines are the mean over
+    seeds, bands span the seeds; ``drivers`` (name -> (mean success, success at 6)) are flat
+    dashed lines.
+    """
+    fig = Figure(figsize=(CURVE_SIZE_IN[0] * 1.5, CURVE_SIZE_IN[1] * 1.5))
+    axes = fig.subplots(2, 2, sharey=True)
+    panels = [(0, "mean_success", "episodes"), (0, "mean_success", "steps"),
+              (1, "success_densest", "episodes"), (1, "success_densest", "steps")]  # fmt: skip
+    for ax, (row, values, x) in zip(axes.ravel(), panels, strict=True):
+        for method, seeds in curves.items():
+            grid, ys = on_grid(seeds, values, x)
+            if np.isnan(ys).all():
+                continue
+            line = ax.plot(grid, 100 * ys.mean(axis=0), lw=1.5,
+                           label=f"{_label(method)} ({len(seeds)} seeds)")[0]  # fmt: skip
+            if len(seeds) > 1:
+                ax.fill_between(grid, 100 * ys.min(axis=0), 100 * ys.max(axis=0),
+                                color=line.get_color(), alpha=0.15, lw=0)  # fmt: skip
+        for i, (name, levels) in enumerate(drivers.items()):
+            ax.axhline(100 * levels[row], ls="--", lw=1, color=f"C{7 + i}", label=f"{name} driver")
+        ax.set_xlabel("training episodes" if x == "episodes" else "env steps")
+        ax.set_ylabel("test success %, " + ("mean over N_sv" if row == 0 else "N_sv = 6"))
+        ax.grid(alpha=0.3)
+    axes[1, 1].legend(fontsize=7, loc="lower right")
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    _save(fig, path)

@@ -36,6 +36,8 @@ from sumo_acl.evaluation.cells import (
     method_order,
     rate_of,
 )
+from sumo_acl.evaluation.curves import EVALS_FILE, read_evals
+from sumo_acl.evaluation.efficiency import THRESHOLDS, Curve, curve, efficiency_rows
 from sumo_acl.evaluation.episodes import PET_CONFLICT_S, TTC_CONFLICT_S
 from sumo_acl.evaluation.output import (
     EPISODES_FILE,
@@ -71,6 +73,8 @@ class RunResult:
     probs: np.ndarray
     """(episodes, 7) arm probabilities after each episode."""
     wall_s: float
+    curve: Curve | None = None
+    """Test success of the run's policy snapshots (its ``evals.csv``), if evaluated."""
 
     @property
     def policy(self) -> Path | None:
@@ -93,9 +97,12 @@ def _read_run(folder: Path) -> RunResult:
         raise ValueError(
             f"{folder / RUN_METRICS_FILE}: not a training metrics file ({err})"
         ) from None
+    evals = folder / EVALS_FILE
+    learning = curve(read_evals(evals)) if evals.is_file() else None
     return RunResult(
-        folder, info.method or folder.name, info.seed, info.backend or "?", returns, probs, wall
-    )
+        folder, info.method or folder.name, info.seed, info.backend or "?", returns, probs, wall,
+        learning,
+    )  # fmt: skip
 
 
 def discover(paths: Iterable[Path]) -> tuple[list[EvalResult], list[RunResult]]:
@@ -522,6 +529,7 @@ def _figures(
                f"Savitzky-Golay smoothed (window {figures.SMOOTH_WINDOW} episodes, order "
                f"{figures.SMOOTH_ORDER}), mean over seeds; the band spans the seeds.", "",
                f"![reward curves]({path.name})", ""]  # fmt: skip
+        md += _learning(evals, chosen, backend, label, out)
         for number, method in (("3", "rd-acppo-exp"), ("4", "rd-acppo-equal"), ("", "rd-acppo-lp")):
             probs = [r.probs for r in chosen if r.method == method]
             if not probs:
@@ -539,6 +547,41 @@ def _figures(
         else:
             md += _trace(policy, out, options)
     return md
+
+
+def _learning(
+    evals: Sequence[EvalResult], runs: Sequence[RunResult], backend: str, label: str, out: Path
+) -> list[str]:
+    """The learning-curve figure and the sample-efficiency table of one training backend."""
+    with_curves = [r for r in runs if r.curve is not None]
+    if not with_curves:
+        return []
+    curves = {m: [r.curve for r in with_curves if r.method == m and r.curve is not None]
+              for m in method_order(r.method for r in with_curves)}  # fmt: skip
+    # The reference drivers on the backend the snapshots were tested on (the same scenes).
+    drivers: dict[str, tuple[float, float]] = {}
+    for e in evals:
+        if e.is_reference and e.settings.backend == backend:
+            rates = {n: rate_of([r for r in e.records if r.n_sv == n], "success").value
+                     for n in sorted({r.n_sv for r in e.records})}  # fmt: skip
+            drivers[e.settings.driver or "?"] = (float(np.mean(list(rates.values()))),
+                                                 rates.get(6, math.nan))  # fmt: skip
+    path = out / f"fig_learning_{backend}.png"
+    title = f"Test success of the policy snapshots, training and testing on {label}"
+    figures.learning_curves(curves, drivers, path, title)
+    rows = [[f"{_name(m)} ({len(curves[m])} seeds)", *cells] for m, cells in
+            efficiency_rows(curves)]  # fmt: skip
+    header = ["method"] + [f"to {100 * t:.0f}% mean test success" for t in THRESHOLDS]
+    return [
+        f"## Learning curves, training on {label}", "",
+        "Each policy snapshot of each run tested greedily on test scenes (`sumo-acl evaluate "
+        "--snapshots`); lines are the mean over seeds, bands span the seeds, dashed lines the "
+        "reference drivers.", "", f"![learning curves]({path.name})", "",
+        f"## Sample efficiency, training on {label}", "",
+        "Training episodes / env steps to the first snapshot at or above the threshold of mean "
+        "test success over N_sv: mean over the seeds that reached it, with the 95% t-interval "
+        "across them.", "", _markdown(header, rows), "",
+    ]  # fmt: skip
 
 
 def _trace(policy: Path, out: Path, options: CompareOptions) -> list[str]:
