@@ -79,13 +79,14 @@ def test_nearest_first_is_measured_from_the_ev_in_both_axes() -> None:
 
 def test_ego_frame_rows_by_hand() -> None:
     """frame = "ego": SV x, y, vx, vy minus the EV's; the EV row and headings as in world."""
-    ego = np.array([3.0, -4.0, 10.0, math.pi / 2])
+    ego = np.array([3.0, -4.0, 10.0, math.pi / 3])  # EV velocity (5, 8.66): both offsets matter
     sv = np.array([[1.0, 2.0, 5.0, math.pi / 6]])
     world = build_observation(ego, sv, ObservationSettings(1.0, 1.0))
     obs = build_observation(ego, sv, ObservationSettings(1.0, 1.0, frame="ego"))
     np.testing.assert_array_equal(obs[0], world[0])
     c, s = math.cos(math.pi / 6), math.sin(math.pi / 6)
-    np.testing.assert_allclose(obs[1], [-2.0, 6.0, 5 * c, 5 * s - 10.0, s, c], atol=1e-6)
+    evx, evy = 10 * math.cos(math.pi / 3), 10 * math.sin(math.pi / 3)
+    np.testing.assert_allclose(obs[1], [-2.0, 6.0, 5 * c - evx, 5 * s - evy, s, c], atol=1e-6)
     np.testing.assert_array_equal(obs[2:], 0.0)  # absent rows stay zero
     scaled = build_observation(ego, sv, ObservationSettings(2.0, 4.0, frame="ego"))
     np.testing.assert_allclose(scaled[1, :4], obs[1, :4] / [2, 2, 4, 4], atol=1e-6)
