@@ -38,7 +38,7 @@ def main() -> int:
     if args.window < 1:
         print(f"--window {args.window}: must be >= 1", file=sys.stderr)
         return 2
-    tables, last = [], []
+    tables, last, lengths = [], [], []
     for run in args.runs:
         path = run / "metrics.csv"
         if not path.is_file():
@@ -46,14 +46,19 @@ def main() -> int:
             return 2
         with open(path, newline="") as f:
             rows = list(csv.DictReader(f))
+        if not rows:
+            print(f"{path}: no episodes", file=sys.stderr)
+            return 2
         tables.append(shares(np.array([int(r["n_sv"]) for r in rows]), args.window))
+        lengths.append(len(rows))
         last.append([float(rows[-1][f"prob_{i}"]) for i in ARMS])
     starts = sorted(set.intersection(*(set(t) for t in tables)))
+    shortest = min(lengths)
     print(f"share of episodes (%) per N_sv, mean of {len(tables)} run(s)")
     print(f"{'episodes':>13} " + " ".join(f"{n:>5}" for n in ARMS))
     for start in starts:
         mean = np.mean([t[start] for t in tables], axis=0)
-        label = f"{start}-{start + args.window - 1}"
+        label = f"{start}-{min(start + args.window, shortest) - 1}"
         print(f"{label:>13} " + " ".join(f"{v:5.1f}" for v in mean))
     print("last sampling probabilities, N_sv = 0..6")
     for run, p in zip(args.runs, last, strict=True):

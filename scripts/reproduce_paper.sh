@@ -32,6 +32,7 @@ HIGHWAY_TRAIN_METHODS=${HIGHWAY_TRAIN_METHODS-"rd-acppo-exp fixed-ppo"}
 HIGHWAY_TRAIN_EPISODES=${HIGHWAY_TRAIN_EPISODES:-8000}
 DRIVERS=${DRIVERS-"keep faster gap"}             # reference drivers tested on both backends
 TEST_BACKENDS=${TEST_BACKENDS:-"sumo highway"}   # backends the policies and drivers are tested on
+SNAPSHOT_EPISODES=${SNAPSHOT_EPISODES:-0}        # >0: test every SUMO run's snapshots (learning curves)
 RESULTS=${RESULTS:-results}
 EVALS=${EVALS:-runs/eval}
 OUT=${OUT:-reports}
@@ -115,6 +116,17 @@ while read -r policy train method seed test; do
 done < "$EVALS/list.txt"
 timed "evaluation ($n policy x backend pairs, $done_before of them done by an earlier run and skipped; SUMO $EPISODES, highway-env $HIGHWAY_EPISODES episodes per N_sv, $JOBS at a time)" \
   xargs -P "$JOBS" -L 1 bash -c 'one_eval "$@"' _ < "$EVALS/list.txt"
+if [[ "$SNAPSHOT_EPISODES" -gt 0 ]]; then  # RUN/evals.csv of each SUMO run, resumable
+  snapshots() {
+    local run
+    for run in "$RESULTS"/sumo/*/seed*/; do
+      [[ -f "$run/snapshots.csv" ]] || continue
+      "$BIN" evaluate --snapshots "$run" --episodes "$SNAPSHOT_EPISODES" --jobs "$JOBS" \
+        --no-progress >> "$EVALS/snapshots.log" 2>&1 || { echo "FAILED: snapshots of $run"; return 1; }
+    done
+  }
+  timed "snapshot evaluations ($SNAPSHOT_EPISODES episodes per N_sv and snapshot)" snapshots
+fi
 timed "report (sumo-acl compare)" \
   "$BIN" compare "$RESULTS" "$EVALS" --out "$OUT" --timings "$TIMINGS"
 echo "report: $OUT/report.md"

@@ -53,16 +53,21 @@ SPACES = {
 #: Values searched that belong to [ppo] and to [observation]; the rest are [reward]'s.
 PPO_KEYS = ("entropy_coef",)
 OBSERVATION_KEYS = ("frame",)
+#: Values a space did not search but ran with (the default scenario supplies the rest): the
+#: first search ran with the entropy bonus of its day.
+BASE = {"first": {"entropy_coef": 0.01}, "wide": {}}
 #: Audit flags that prune a trial, per space: the first search pruned on the undiscounted
 #: ordering only; the second also on the discounted one (what PPO maximises with gamma 0.9).
 PRUNE_ON = {"first": ("safety", "dense"), "wide": ("safety", "safety-discounted", "dense")}
 
 
-def scenario_with(params: dict[str, float]):  # type: ignore[no-untyped-def]
-    """The default scenario with the trial's values (off-road priced as a collision)."""
+def scenario_with(params: dict[str, float], space: str = "wide"):  # type: ignore[no-untyped-def]
+    """The default scenario with the space's base values and the trial's (off-road priced as
+    a collision)."""
     from sumo_acl.scenario import load_scenario
 
     base = load_scenario()
+    params = {**BASE[space], **params}
     ppo_params = {k: v for k, v in params.items() if k in PPO_KEYS}
     obs_params = {k: v for k, v in params.items() if k in OBSERVATION_KEYS}
     reward_params = {
@@ -98,7 +103,7 @@ def objective(trial, args: argparse.Namespace) -> float:  # type: ignore[no-unty
     from sumo_acl.typedconfig import dumps
 
     params = suggest(trial, SPACES[args.space])
-    scenario = scenario_with(params)
+    scenario = scenario_with(params, args.space)
     drivers = {name: make_driver(name, scenario) for name in DRIVERS}
     rows = run_audit(scenario, drivers, ["sumo"], range(7), args.audit_episodes, 0, "validation")
     flags = [f for f in audit_flags(rows) if f.kind in PRUNE_ON[args.space]]
@@ -227,7 +232,7 @@ def main() -> int:
         sampler=optuna.samplers.TPESampler(seed=args.sampler_seed),
     )  # fmt: skip
     if args.warm_start is not None and not study.trials and not args.summary_only:
-        study.enqueue_trial(warm_start(args.warm_start, SPACES[args.space]))
+        study.enqueue_trial(warm_start(args.warm_start, SPACES[args.space], args.study))
     if args.summary_only:
         return _write_summary(args)
     argv = sys.argv[1:]
@@ -243,9 +248,9 @@ def _cell(value: float | str) -> str:
     return value if isinstance(value, str) else f"{value:.3g}"
 
 
-def warm_start(db: Path, space: dict) -> dict:  # type: ignore[type-arg]
-    """The best values of the (only) study in ``db``, clipped into ``space``; values it did
-    not search take the default scenario's."""
+def warm_start(db: Path, space: dict, this: str) -> dict:  # type: ignore[type-arg]
+    """The best values of the other study in ``db``, clipped into ``space``; values it did not
+    search take those it ran with (the first search's base, then the default scenario's)."""
     import optuna
 
     from sumo_acl.scenario import load_scenario
@@ -253,8 +258,14 @@ def warm_start(db: Path, space: dict) -> dict:  # type: ignore[type-arg]
     if not db.is_file():
         raise SystemExit(f"--warm-start {db}: no such study file")
     storage = f"sqlite:///{db}"
-    (name,) = optuna.get_all_study_names(storage)
-    best = optuna.load_study(study_name=name, storage=storage).best_params
+    names = [n for n in optuna.get_all_study_names(storage) if n != this]
+    if len(names) != 1:
+        raise SystemExit(f"--warm-start {db}: holds studies {names}; give a file with one other")
+    finished = [t for t in optuna.load_study(study_name=names[0], storage=storage).trials
+                if t.value is not None]  # fmt: skip
+    if not finished:
+        raise SystemExit(f"--warm-start {db}: study {names[0]!r} has no finished trial")
+    best = {**BASE["first"], **max(finished, key=lambda t: t.value).params}
     base = load_scenario()
     out = {}
     for key, spec in space.items():

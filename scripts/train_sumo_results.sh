@@ -22,7 +22,8 @@ one() {
     || { echo "FAILED: $method seed $seed (see $run.log)"; return 1; }
   mkdir -p "$keep"
   rm -rf "$keep/snapshots"
-  cp -r "$run/metrics.csv" "$run/policy.pt" "$run/snapshots.csv" "$run/snapshots" "$keep/"
+  cp -r "$run/metrics.csv" "$run/policy.pt" "$run/snapshots.csv" "$run/snapshots" "$keep/" \
+    || { echo "FAILED: copying $run to $keep"; return 1; }
   echo "$method seed $seed: $(grep '^trained' "$run.log")"
 }
 export -f one

@@ -23,7 +23,8 @@ def evaluation(
         for i, (outcome, t, ttc) in enumerate(episodes)
     ]
     settings = EvalSettings(
-        policy="p.pt", backend="sumo", episodes=len(per_n_sv[6]), n_sv=tuple(per_n_sv),
+        policy="p.pt", backend="sumo", episodes=len(next(iter(per_n_sv.values()))),
+        n_sv=tuple(per_n_sv),
         seed=0, ssm=True, scenario="s.toml", method=method, train_backend=None if driver else
         "sumo", driver=driver or None,
     )  # fmt: skip
@@ -35,12 +36,10 @@ def outcomes(success: int, collision: int, time: float, ttc: float = math.inf) -
 
 
 def checks(main6: list, gap_time: float = 20.0, faster6: int = 80) -> list:  # type: ignore[type-arg]
-    """RD-ACPPO (Exp) of two seeds, the gap rule and the faster driver, N_sv = 0 and 6."""
-    exp = [
-        evaluation("rd-acppo-exp", {0: outcomes(100, 0, 10.0), 6: main6}),
-        evaluation("rd-acppo-exp", {0: outcomes(100, 0, 10.0), 6: main6}),
-    ]
-    gap = evaluation(None, {0: outcomes(100, 0, 10.0), 6: outcomes(100, 0, gap_time)}, "gap")
+    """RD-ACPPO (Exp) of two seeds, the gap rule and the faster driver; N_sv = 0..5 all alike."""
+    easy = {n: outcomes(100, 0, 10.0) for n in range(6)}
+    exp = [evaluation("rd-acppo-exp", {**easy, 6: main6}) for _ in range(2)]
+    gap = evaluation(None, {**easy, 6: outcomes(100, 0, gap_time)}, "gap")
     faster = evaluation(None, {0: outcomes(100, 0, 9.0), 6: outcomes(faster6, 100 - faster6, 9.0)},
                         "faster")  # fmt: skip
     ((combo, groups),) = group([*exp, gap, faster]).items()
@@ -91,6 +90,19 @@ def test_the_ttc_share_at_six() -> None:
     main6 = [("success", 15.0, 2.0)] * 22 + [("success", 15.0, math.nan)] * 76
     main6 += [("collision", 3.0, 0.5)] * 2  # 24% (no TTC measured is no conflict)
     assert checks(main6)[3].met is True
+
+
+def test_an_n_sv_missing_is_not_checked() -> None:
+    exp = evaluation("rd-acppo-exp", {0: outcomes(100, 0, 10.0), 6: outcomes(100, 0, 10.0)})
+    gap = evaluation(None, {3: outcomes(100, 0, 10.0), 6: outcomes(100, 0, 10.0)}, "gap")
+    ((_, groups),) = group([exp]).items()
+    got = check_targets(groups)[0]
+    assert got.met is None and got.figures == "no RD-ACPPO (Exp) evaluation at N_sv [1, 2, 3, 4, 5]"
+    only = evaluation(None, {3: outcomes(100, 0, 10.0)}, "gap")
+    ((_, groups),) = group([exp, only]).items()
+    assert check_targets(groups)[2].met is None  # no N_sv that both tested
+    ((_, groups),) = group([exp, gap]).items()
+    assert check_targets(groups)[2].met is True  # N_sv 6 compared
 
 
 def test_missing_data_is_not_checked() -> None:

@@ -13,9 +13,10 @@ episode on arm i, the signal is arm i's learning progress
 and no signal at all (no weight change, no entry in Eq. 4's range) until the arm has 2W
 returns, so an arm is not pushed down for being rarely sampled. An arm the learner has
 mastered (constant returns) has LP near 0 and loses weight; an arm where returns still move,
-up or down, gains it. With W returns per window, noise alone gives LP about
-sigma_i sqrt(2 / W) (sigma_i: the spread of the arm's returns), so arms whose outcomes still
-vary are favoured as well: here, the arms where the learner still collides.
+up or down, gains it. With W returns per window, noise alone spreads the difference of the
+two means by sigma_i sqrt(2 / W) (sigma_i: the spread of the arm's returns; |LP| averages 0.8
+of that), so arms whose outcomes still vary are favoured as well: here, the arms where the
+learner still collides.
 """
 
 from __future__ import annotations

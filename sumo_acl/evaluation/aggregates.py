@@ -4,8 +4,8 @@ Per method, the success rates of its training seeds at each N_sv form a (seeds x
 matrix. rliable gives the interquartile mean (IQM) over all of its cells and the probability
 of improvement P(X > Y) of one method over another (the chance that a random seed of X beats a
 random seed of Y on a random N_sv), each with a stratified-bootstrap 95% interval (seeds
-resampled within each N_sv). An ordering is stated only where an interval says so: an IQM
-interval that does not overlap, or a P(X > Y) interval entirely above 0.5.
+resampled within each N_sv). An ordering is stated only where an interval says so: a
+P(X > Y) interval entirely above (or below) 0.5.
 """
 
 from __future__ import annotations

@@ -16,6 +16,9 @@ PAPER_NAMES = {
     "rd-acppo-exp": "RD-ACPPO (Exp)",
 }
 
+#: Display names of the methods that are ours, not the paper's.
+OUR_NAMES = {"rd-acppo-lp": "RD-ACPPO (LP, ours)"}
+
 #: Success %, N_sv = 0..6.
 PAPER_SUCCESS = {
     "fixed-ppo": (77.5, 92.5, 83.5, 75.5, 73.5, 67.5, 64.5),

@@ -48,7 +48,7 @@ from sumo_acl.evaluation.output import (
     read_settings,
     run_info,
 )
-from sumo_acl.evaluation.paper import PAPER_NAMES, paper_rates
+from sumo_acl.evaluation.paper import OUR_NAMES, PAPER_NAMES, paper_rates
 from sumo_acl.evaluation.stats import SeedInterval, t_interval
 from sumo_acl.evaluation.targets import check_targets, format_targets
 
@@ -98,7 +98,10 @@ def _read_run(folder: Path) -> RunResult:
             f"{folder / RUN_METRICS_FILE}: not a training metrics file ({err})"
         ) from None
     evals = folder / EVALS_FILE
-    learning = curve(read_evals(evals)) if evals.is_file() else None
+    try:
+        learning = curve(read_evals(evals)) if evals.is_file() else None
+    except ValueError as err:
+        raise ValueError(f"{evals}: {err}") from None
     return RunResult(
         folder, info.method or folder.name, info.seed, info.backend or "?", returns, probs, wall,
         learning,
@@ -144,10 +147,6 @@ def _interval(s: SeedInterval) -> str:
     if s.low is None or s.high is None:
         return _pct(s.mean)
     return f"{_pct(s.mean)} [{_pct(max(0.0, s.low))}, {_pct(min(1.0, s.high))}]"
-
-
-#: Display names of the methods that are ours, not the paper's.
-OUR_NAMES = {"rd-acppo-lp": "RD-ACPPO (LP, ours)"}
 
 
 def _name(method: str) -> str:

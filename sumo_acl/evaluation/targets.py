@@ -29,6 +29,8 @@ ABOVE_FASTER_6 = 0.15
 #: The rule "waits" at an N_sv where its mean time exceeds its own at N_sv = 0 by this, s.
 WAITING_S = 1.0
 MAX_TTC_SHARE_6 = 0.245
+#: The targets speak of every N_sv.
+ALL_N_SV = tuple(range(7))
 
 
 @dataclass(frozen=True)
@@ -69,15 +71,16 @@ def check_targets(groups: Sequence[Group]) -> list[TargetCheck]:
     by = _by_method(groups)
     main = by.get(MAIN_METHOD)
     n_svs = sorted({n for g in groups for n in g.n_sv})
-    return [_success_target(main, n_svs), _faster_target(by), _gap_target(main, by, n_svs),
+    return [_success_target(main), _faster_target(by), _gap_target(main, by, n_svs),
             _ttc_target(main)]  # fmt: skip
 
 
-def _success_target(main: Group | None, n_svs: list[int]) -> TargetCheck:
+def _success_target(main: Group | None) -> TargetCheck:
     what = "RD-ACPPO (Exp): success ≥ 97% at every N_sv, collisions ≤ 2% at N_sv = 6"
-    if main is None or 6 not in main.n_sv:
-        return TargetCheck(what, "no RD-ACPPO (Exp) evaluation at N_sv = 6", None)
-    success = {n: _success(main, n) for n in n_svs}
+    missing = [n for n in ALL_N_SV if main is None or n not in main.n_sv]
+    if main is None or missing:
+        return TargetCheck(what, f"no RD-ACPPO (Exp) evaluation at N_sv {missing}", None)
+    success = {n: _success(main, n) for n in ALL_N_SV}
     collision = cell(main.evals, 6, "collision")
     assert collision is not None  # 6 is in main.n_sv
     worst = min((s, n) for n, s in success.items() if s is not None)
@@ -108,19 +111,22 @@ def _gap_target(main: Group | None, by: dict[str, Group], n_svs: list[int]) -> T
     gap = by.get(DRIVER_PREFIX + "gap")
     if main is None or gap is None:
         return TargetCheck(what, "no RD-ACPPO (Exp) or no *gap* driver row", None)
-    below, slower = [], []
+    below, slower, compared = [], [], 0
     rule_base = _mean_time(gap, 0)
     for n in n_svs:
         mine = _success(main, n)
         records = [r for e in gap.evals for r in e.records if r.n_sv == n]
         if mine is None or not records:
             continue
+        compared += 1
         if mine < rate_of(records, "success").low - 1e-12:
             below.append(n)
         rule_t, my_t = _mean_time(gap, n), _mean_time(main, n)
         waits = rule_t is not None and rule_base is not None and rule_t > rule_base + WAITING_S
         if waits and (my_t is None or not my_t < rule_t):  # type: ignore[operator]
             slower.append(n)
+    if not compared:
+        return TargetCheck(what, "no N_sv tested by both", None)
     figures = (f"below the rule's interval at N_sv {below or 'none'}; not quicker where the "
                f"rule waits at N_sv {slower or 'none'}")  # fmt: skip
     return TargetCheck(what, figures, not below and not slower)
