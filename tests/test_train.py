@@ -122,11 +122,13 @@ def test_training_seeds_and_the_returns_the_curriculum_learns_from(
     returns = [float(r["return"]) for r in rows]
     np.testing.assert_allclose(returns, [sum(e) for e in pool.episodes], atol=1e-6)
     assert any(len(e) > 1 and sum(e) != e[-1] for e in pool.episodes)
-    # The bandit in the checkpoint equals a fresh bandit fed (n_sv, return) of each row.
+    # The bandit in the checkpoint equals a fresh bandit fed each row's N_sv and its episode's
+    # return (the exact sum: metrics.csv rounds to 6 decimals, which the bandit's 1/p and
+    # rescaling by the return range turn into differences above rtol 1e-12).
     state = torch.load(folder / "checkpoint.pt", weights_only=True)["curriculum"]
     replay = make_curriculum("rd-acppo-exp", scenario.curriculum, seed=5)
-    for r in rows:
-        replay.update(int(r["n_sv"]), float(r["return"]))
+    for r, e in zip(rows, pool.episodes, strict=True):
+        replay.update(int(r["n_sv"]), sum(e))
     expected = replay.state_dict()
     for key in ("weights", "target_weights", "r_min", "r_max", "episodes"):
         np.testing.assert_allclose(state[key], expected[key], rtol=1e-12)
