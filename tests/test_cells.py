@@ -186,3 +186,17 @@ def test_reference_drivers_in_their_order_and_a_backend_only_they_were_tested_on
     assert names == ["fixed-ppo", "driver:keep", "driver:faster", "driver:gap", "driver:zigzag"]
     (only,) = groups[("highway", "highway")]
     assert (only.method, only.train_backend, only.test_backend) == ("driver:gap", "-", "highway")
+
+
+def test_mean_success_time_is_none_without_a_success(
+    tmp_path: Path,
+) -> None:
+    from sumo_acl.evaluation.cells import mean_success_time
+
+    put_eval(tmp_path / "a", [(3, "success")] * 3 + [(3, "collision")])
+    put_eval(tmp_path / "b", [(3, "collision")] * 2)
+    results, _ = discover([tmp_path])
+    assert mean_success_time(results, 3) == pytest.approx(12.0)  # put_eval's time
+    only_b = [e for e in results if e.folder.name == "b"]
+    assert mean_success_time(only_b, 3) is None
+    assert mean_success_time(results, 6) is None

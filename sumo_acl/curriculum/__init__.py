@@ -30,26 +30,13 @@ __all__ = [
 
 def make_curriculum(method: str, settings: CurriculumSettings, seed: int) -> Curriculum:
     """The curriculum of a training method, from the scenario's curriculum settings."""
+    bandit = {"eta": settings.eta, "n_mab": settings.n_mab, "alpha": settings.alpha,
+              "k0": settings.k0, "k1": settings.k1}  # fmt: skip
     if method in ("rd-acppo-exp", "rd-acppo-equal"):
-        return BanditCurriculum(
-            seed,
-            init="exp" if method == "rd-acppo-exp" else "equal",
-            eta=settings.eta,
-            n_mab=settings.n_mab,
-            alpha=settings.alpha,
-            k0=settings.k0,
-            k1=settings.k1,
-        )
+        init = "exp" if method == "rd-acppo-exp" else "equal"
+        return BanditCurriculum(seed, init=init, **bandit)  # type: ignore[arg-type]
     if method == "rd-acppo-lp":
-        return ProgressCurriculum(
-            seed,
-            window=settings.lp_window,
-            eta=settings.eta,
-            n_mab=settings.n_mab,
-            alpha=settings.alpha,
-            k0=settings.k0,
-            k1=settings.k1,
-        )
+        return ProgressCurriculum(seed, window=settings.lp_window, **bandit)  # type: ignore[arg-type]
     if method == "random-cppo":
         return RandomCurriculum(seed)
     if method == "manual-cppo":

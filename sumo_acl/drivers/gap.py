@@ -62,9 +62,11 @@ class GapAcceptanceDriver:
     def __call__(self, obs: np.ndarray) -> int:
         """The action for one (7, 6) observation."""
         s = self.settings
-        rows = np.array(obs, dtype=np.float64).reshape(N_ROWS, N_COLS)
+        rows = np.asarray(obs, dtype=np.float64).reshape(N_ROWS, N_COLS)
         ego = rows[0]
-        if s.ego_frame:  # back to the world frame; absent rows stay zero
+        if s.ego_frame:  # back to the world frame (on a copy); absent rows stay zero
+            rows = rows.copy()
+            ego = rows[0]
             present = rows[1:].any(axis=1)
             rows[1:][present, :4] += ego[:4]
         pos = ego[:2] * s.position_scale

@@ -11,6 +11,8 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from sumo_acl.drivers import DRIVERS
 from sumo_acl.evaluation.episodes import EpisodeRecord
 from sumo_acl.evaluation.output import EvalSettings
@@ -72,6 +74,19 @@ def cell(evals: Sequence[EvalResult], n_sv: int, outcome: str) -> Cell | None:
         return None
     pooled = [r for g in groups for r in g]
     return Cell(t_interval([rate_of(g, outcome).value for g in groups]), rate_of(pooled, outcome))
+
+
+def mean_success_time(evals: Sequence[EvalResult], n_sv: int) -> float | None:
+    """Mean completion time of the successes at ``n_sv``, s: the mean over the evaluations.
+
+    Each evaluation (training seed) weighs the same; None if none succeeded there.
+    """
+    per_seed = []
+    for e in evals:
+        times = [r.time for r in e.records if r.n_sv == n_sv and r.outcome == "success"]
+        if times:
+            per_seed.append(float(np.mean(times)))
+    return float(np.mean(per_seed)) if per_seed else None
 
 
 @dataclass

@@ -33,6 +33,7 @@ from sumo_acl.evaluation.cells import (
     cell,
     driver_rank,
     group,
+    mean_success_time,
     method_order,
     rate_of,
 )
@@ -235,12 +236,8 @@ def time_table(groups: Sequence[Group]) -> str:
     for g in groups:
         row = [f"{_name(g.method)} ({_seeds_label(g)})"]
         for n in n_svs:
-            per_seed = []
-            for e in g.evals:
-                times = [r.time for r in e.records if r.n_sv == n and r.outcome == "success"]
-                if times:
-                    per_seed.append(float(np.mean(times)))
-            row.append(f"{np.mean(per_seed):.1f}" if per_seed else "–")
+            t = mean_success_time(g.evals, n)
+            row.append(f"{t:.1f}" if t is not None else "–")
         rows.append(row)
     return _markdown(["method"] + [f"N_sv={n}" for n in n_svs], rows)
 

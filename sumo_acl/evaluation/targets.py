@@ -17,9 +17,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-import numpy as np
-
-from sumo_acl.evaluation.cells import DRIVER_PREFIX, Group, cell, rate_of
+from sumo_acl.evaluation.cells import DRIVER_PREFIX, Group, cell, mean_success_time, rate_of
 from sumo_acl.evaluation.episodes import TTC_CONFLICT_S
 
 MAIN_METHOD = "rd-acppo-exp"
@@ -50,16 +48,6 @@ def _by_method(groups: Sequence[Group]) -> dict[str, Group]:
 def _success(g: Group, n_sv: int) -> float | None:
     c = cell(g.evals, n_sv, "success")
     return None if c is None else c.seeds.mean
-
-
-def _mean_time(g: Group, n_sv: int) -> float | None:
-    """Mean over seeds of each seed's mean completion time of its successes, s."""
-    per_seed = []
-    for e in g.evals:
-        times = [r.time for r in e.records if r.n_sv == n_sv and r.outcome == "success"]
-        if times:
-            per_seed.append(float(np.mean(times)))
-    return float(np.mean(per_seed)) if per_seed else None
 
 
 def _pct(x: float) -> str:
@@ -112,7 +100,7 @@ def _gap_target(main: Group | None, by: dict[str, Group], n_svs: list[int]) -> T
     if main is None or gap is None:
         return TargetCheck(what, "no RD-ACPPO (Exp) or no *gap* driver row", None)
     below, slower, compared = [], [], 0
-    rule_base = _mean_time(gap, 0)
+    rule_base = mean_success_time(gap.evals, 0)
     for n in n_svs:
         mine = _success(main, n)
         records = [r for e in gap.evals for r in e.records if r.n_sv == n]
@@ -121,7 +109,7 @@ def _gap_target(main: Group | None, by: dict[str, Group], n_svs: list[int]) -> T
         compared += 1
         if mine < rate_of(records, "success").low - 1e-12:
             below.append(n)
-        rule_t, my_t = _mean_time(gap, n), _mean_time(main, n)
+        rule_t, my_t = mean_success_time(gap.evals, n), mean_success_time(main.evals, n)
         waits = rule_t is not None and rule_base is not None and rule_t > rule_base + WAITING_S
         if waits and (my_t is None or not my_t < rule_t):  # type: ignore[operator]
             slower.append(n)
