@@ -6,9 +6,11 @@
 Prints env steps/s and reset ms, and as the floor a bare libsumo loop that replays the same
 episodes' vehicle placements, gives the env's libsumo commands at the same steps (so the same
 trajectories are simulated) and does the same simulation steps and state reads, plus the cost
-of the alternative reset (``simulation.load``). Then, in the same run, the
-highway-env backend on the first ``--highway-episodes`` of the same seeds and action draws, and
-highway-env's stock ``intersection-v0`` (its own scene and 3 actions, 15 Hz) as a reference.
+of the alternative reset (``simulation.load``). Then, in the same run, the highway-env
+backend on the first ``--highway-episodes`` of the same seeds and action draws, with its fast
+road (the default) and with highway-env's own road and IDM methods (``fast=False``),
+alternating, best of ``--repeat`` each; and highway-env's stock ``intersection-v0`` (its own
+scene and 3 actions, 15 Hz) as a reference.
 Compare ratios: machines are noisy.
 """
 
@@ -43,9 +45,9 @@ COMMANDS = ("setSpeed", "slowDown", "changeLane", "setSpeedMode", "setLaneChange
 
 
 def run_env(
-    episodes: int, n_sv: int, env_id: str = sumo_acl.SUMO_ENV_ID
+    episodes: int, n_sv: int, env_id: str = sumo_acl.SUMO_ENV_ID, **kwargs: object
 ) -> tuple[list, list[float], float, int]:
-    env = gym.make(env_id)
+    env = gym.make(env_id, **kwargs)
     rng = np.random.default_rng(0)
     scenes, reset_s = [], []
     step_s, steps = 0.0, 0
@@ -241,9 +243,18 @@ def main() -> None:
         env_s = min(env_s, run_s)
         run_s, floor_steps, load_s = run_floor(scenes)
         floor_s = min(floor_s, run_s)
-    _, hw_reset_s, hw_s, hw_steps = run_env(
-        args.highway_episodes, args.n_sv, sumo_acl.HIGHWAY_ENV_ID
-    )
+    # Our highway backend with its fast road (the default) and with highway-env's own road and
+    # IDM methods (fast=False), alternating, best of each: the same episodes and actions.
+    hw_s = hw_plain_s = math.inf
+    for _ in range(args.repeat):
+        _, hw_reset_s, run_s, hw_steps = run_env(
+            args.highway_episodes, args.n_sv, sumo_acl.HIGHWAY_ENV_ID
+        )
+        hw_s = min(hw_s, run_s)
+        _, plain_reset_s, run_s, plain_steps = run_env(
+            args.highway_episodes, args.n_sv, sumo_acl.HIGHWAY_ENV_ID, fast=False
+        )
+        hw_plain_s = min(hw_plain_s, run_s)
     stock_reset_s, stock_s, stock_steps = run_stock(args.highway_episodes)
     env_rate, floor_rate = env_steps / env_s, floor_steps / floor_s
     print(f"machine: {machine()}")
@@ -258,16 +269,20 @@ def main() -> None:
           f"mean {1e3 * statistics.mean(reset_s):.2f} ms")  # fmt: skip
     print(f"reset by simulation.load (not used): median {1e3 * load_s:.2f} ms")
     hw_rate, stock_rate = hw_steps / hw_s, stock_steps / stock_s
+    plain_rate = plain_steps / hw_plain_s
+    assert plain_steps == hw_steps, "the two highway roads drove different episodes"
     print(
         f"highway-env: {args.highway_episodes} episodes each, {hw_steps} steps "
-        f"(ours, N_sv = {args.n_sv}), {stock_steps} steps (stock)"
+        f"(ours, N_sv = {args.n_sv}; best of {args.repeat}), {stock_steps} steps (stock)"
     )
-    print(f"{'':34s}{'steps/s':>10s}{'ms/step':>10s}{'reset ms':>10s}")
+    print(f"{'':44s}{'steps/s':>10s}{'ms/step':>10s}{'reset ms':>10s}")
     for name, rate, resets in (
         ("env: HighwayIntersection-v0", hw_rate, hw_reset_s),
+        ("env: HighwayIntersection-v0, fast=False", plain_rate, plain_reset_s),
         ("stock highway-env intersection-v0", stock_rate, stock_reset_s),
     ):
-        print(f"{name:34s}{rate:10.1f}{1e3 / rate:10.2f}{1e3 * statistics.median(resets):10.2f}")
+        print(f"{name:44s}{rate:10.1f}{1e3 / rate:10.2f}{1e3 * statistics.median(resets):10.2f}")
+    print(f"fast road / highway-env's road (fast=False): {hw_rate / plain_rate:.2f}x")
     print(f"SUMO env step / HighwayIntersection-v0 step: {env_rate / hw_rate:.0f}x faster")
 
 

@@ -41,6 +41,13 @@ from highway_env.road.road import LaneIndex, RoadNetwork
 from highway_env.vehicle.behavior import IDMVehicle
 from highway_env.vehicle.controller import MDPVehicle
 
+from sumo_acl.backends.fast_road import (
+    Box,
+    FastIDM,
+    FastRegulatedRoad,
+    box_distance,
+    lane_box,
+)
 from sumo_acl.envs.contact import Outline, rectangles_overlap
 from sumo_acl.envs.physics import (
     LANE_CHANGE_DURATION_S,
@@ -299,7 +306,14 @@ def build_network(spec: JunctionSpec, layout: NetLayout) -> RoadNetwork:
     return net
 
 
-def nearby_roads(net: RoadNetwork) -> dict[tuple[str, str], list[tuple[LaneIndex, AbstractLane]]]:
+#: A lane whose distance lower bound exceeds the best distance so far by more than this, m,
+#: is not measured: far above the rounding of the bound.
+LOWER_BOUND_MARGIN_M = 1e-9
+#: A lane near a road: its index, the lane and the box of :func:`~fast_road.lane_box`.
+NearbyLane = tuple[LaneIndex, AbstractLane, Box]
+
+
+def nearby_roads(net: RoadNetwork) -> dict[tuple[str, str], list[NearbyLane]]:
     """For each road, the lanes a vehicle on it can be closest to next.
 
     Its own road, the roads leaving its end node and those leaving its start node.
@@ -308,7 +322,11 @@ def nearby_roads(net: RoadNetwork) -> dict[tuple[str, str], list[tuple[LaneIndex
     out = {}
     for a, b in roads:
         near = [(x, y) for x, y in roads if (x, y) == (a, b) or x in (a, b)]
-        out[(a, b)] = [((x, y, i), lane) for x, y in near for i, lane in enumerate(net.graph[x][y])]
+        out[(a, b)] = [
+            ((x, y, i), lane, lane_box(lane))
+            for x, y in near
+            for i, lane in enumerate(net.graph[x][y])
+        ]
     return out
 
 
@@ -318,7 +336,8 @@ class _NearbyLaneSearch:
     highway-env searches every lane of the network for every vehicle in every step, which is
     half of the step's cost here. The lanes next to a vehicle's road hold its closest lane
     whenever it drives on the road; if none is within a lane width the whole network is
-    searched, as highway-env does, so the result is the same.
+    searched, as highway-env does, so the result is the same. A lane whose distance cannot be
+    below the best so far (its box is farther) is not measured.
     """
 
     road: Any
@@ -327,12 +346,15 @@ class _NearbyLaneSearch:
     lane_index: LaneIndex
     lane: AbstractLane
     history: Any
-    nearby: dict[tuple[str, str], list[tuple[LaneIndex, AbstractLane]]]
+    nearby: dict[tuple[str, str], list[NearbyLane]]
 
     def on_state_update(self) -> None:
         """Update the current lane after a move."""
         best, best_d = None, math.inf
-        for index, lane in self.nearby.get(self.lane_index[:2], ()):
+        x, y = self.position.tolist()
+        for index, lane, box in self.nearby.get(self.lane_index[:2], ()):
+            if box_distance(box, x, y) > best_d + LOWER_BOUND_MARGIN_M:
+                continue  # its distance exceeds best_d: it cannot be the closest
             d = lane.distance_with_heading(self.position, self.heading)
             if d < best_d:
                 best, best_d = (index, lane), d
@@ -372,6 +394,12 @@ class SurroundingVehicle(_NearbyLaneSearch, IDMVehicle):
         """Advance by ``dt`` s; the speed stays at or above 0."""
         super().step(dt)
         self.speed = max(self.speed, 0.0)  # type: ignore[has-type]
+
+
+class FastSurroundingVehicle(FastIDM, SurroundingVehicle):
+    """:class:`SurroundingVehicle` deciding by :class:`~fast_road.FastIDM`: same values, sooner."""
+
+    speed: float
 
 
 class EgoVehicle(_NearbyLaneSearch, MDPVehicle):
@@ -503,8 +531,14 @@ class _ViewerHost:
 class HighwayBackend:
     """A highway-env road of the junction, driven one action period at a time."""
 
-    def __init__(self, scenario: Scenario, junction: JunctionSpec, human: bool = False) -> None:
+    def __init__(
+        self, scenario: Scenario, junction: JunctionSpec, human: bool = False, fast: bool = True
+    ) -> None:
         self.scenario = scenario
+        # Our exact caches of highway-env's hot paths, or its own road (for the benchmark and
+        # the test that both give the same trajectories).
+        self._road_class = FastRegulatedRoad if fast else RegulatedRoad
+        self._sv_class = FastSurroundingVehicle if fast else SurroundingVehicle
         self.spec = junction
         files = network_files(scenario.network.dir)
         arm_names = [a.name for a in junction.arms]
@@ -531,7 +565,9 @@ class HighwayBackend:
         self.frequency = round(1.0 / self.dt)
         self._max_steps = scenario.episode.max_sim_steps
         self._min_lc_speed = lane_change_min_speed(junction.lane_width)
-        self.road = RegulatedRoad(network=self.network, np_random=np.random.default_rng(0))
+        self.road: RegulatedRoad = self._road_class(
+            network=self.network, np_random=np.random.default_rng(0)
+        )
         self.ego: EgoVehicle | None = None
         self._svs: list[SurroundingVehicle] = []
         self._placements: list[Placement] = []
@@ -570,7 +606,7 @@ class HighwayBackend:
         placed = self._drawer.cap_speeds(placed)
         ego_cfg, traffic = self.scenario.ego, self.scenario.traffic
         # highway-env draws only where a vehicle has no route; seeded anyway, from the reset.
-        self.road = RegulatedRoad(
+        self.road = self._road_class(
             network=self.network,
             np_random=np.random.default_rng(int(rng.integers(2**63))),
             # IDM leaders are looked for on the next and previous lanes too (highway-env 1.12's
@@ -599,7 +635,7 @@ class HighwayBackend:
         self._svs = []
         for p in placed[1:]:
             index, position, heading = self._start(p, traffic.length)
-            sv = SurroundingVehicle(
+            sv = self._sv_class(
                 self.road,
                 position,
                 heading=heading,

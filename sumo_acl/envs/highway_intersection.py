@@ -98,11 +98,13 @@ class HighwayIntersectionEnv(IntersectionEnv):
     ``info["outcome"]`` names it on the final step.
 
     ## Arguments
-    ``gymnasium.make("sumo_acl/HighwayIntersection-v0", scenario=None, render_mode=None)``:
-    ``scenario`` a :class:`~sumo_acl.scenario.Scenario` or a TOML path (default
+    ``gymnasium.make("sumo_acl/HighwayIntersection-v0", scenario=None, render_mode=None,
+    fast=True)``: ``scenario`` a :class:`~sumo_acl.scenario.Scenario` or a TOML path (default
     ``scenarios/paper.toml``); ``render_mode`` ``"rgb_array"`` (headless top-down frames, as
-    the SUMO env's) or ``"human"`` (highway-env's pygame window; needs a display). Any number
-    of instances may share a process.
+    the SUMO env's) or ``"human"`` (highway-env's pygame window; needs a display); ``fast``
+    our exact caches of highway-env's road hot paths (:mod:`sumo_acl.backends.fast_road`:
+    the same trajectories bit for bit), or ``False`` for highway-env's own code paths. Any
+    number of instances may share a process.
 
     ## Version History
     * v0: initial version; issue 13 (same id): contacts by the rectangle each step, curve
@@ -110,16 +112,20 @@ class HighwayIntersectionEnv(IntersectionEnv):
     """
 
     def __init__(
-        self, scenario: Scenario | str | Path | None = None, render_mode: str | None = None
+        self,
+        scenario: Scenario | str | Path | None = None,
+        render_mode: str | None = None,
+        fast: bool = True,
     ) -> None:
         self._renderer: TopDownRenderer | None = None
+        self._fast = fast
         super().__init__(scenario, render_mode)
 
     def _make_backend(self) -> Backend:
         # highway_env is imported only there, and only now.
         backend = import_backend("sumo_acl.backends.highway", "highway-env", "highway-env>=1.10")
         return backend.HighwayBackend(
-            self.scenario, self.junction, human=self.render_mode == "human"
+            self.scenario, self.junction, human=self.render_mode == "human", fast=self._fast
         )
 
     def render(self) -> np.ndarray | None:

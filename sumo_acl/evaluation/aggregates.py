@@ -78,7 +78,7 @@ def _seeded(seed: int) -> Iterator[np.random.RandomState]:
         np.random.set_state(saved)
 
 
-def _estimates(point: dict, interval: dict) -> dict[str, Estimate]:  # type: ignore[type-arg]
+def _estimates(point: dict, interval: dict) -> dict[str, Estimate]:
     return {
         k: Estimate(float(point[k][0]), float(interval[k][0][0]), float(interval[k][1][0]))
         for k in point

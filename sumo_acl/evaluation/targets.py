@@ -127,8 +127,8 @@ def _ttc_target(main: Group | None) -> TargetCheck:
     records = [r for e in main.evals for r in e.records if r.n_sv == 6]
     if not records:
         return TargetCheck(what, "no RD-ACPPO (Exp) episode at N_sv = 6", None)
-    share = sum(math.isfinite(r.min_ttc) and r.min_ttc < TTC_CONFLICT_S for r in records)
-    share /= len(records)
+    close = sum(math.isfinite(r.min_ttc) and r.min_ttc < TTC_CONFLICT_S for r in records)
+    share = close / len(records)
     return TargetCheck(what, f"{_pct(share)}% of {len(records)} episodes", share <= MAX_TTC_SHARE_6)
 
 

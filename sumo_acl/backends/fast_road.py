@@ -1,0 +1,329 @@
+"""highway-env's regulated road with its two hot paths cached: the same results, sooner.
+
+Profiled on the default junction at N_sv = 6 (``scripts/bench_env.py``), most of a highway
+step went to two methods of highway-env 1.12's ``RegulatedRoad``, both of which recompute
+what does not change between their calls:
+
+* ``neighbour_vehicles`` (each SV's IDM leader search, every simulation step) projects every
+  vehicle onto its lane and the lanes connected to it, to keep those on the lane. Here a
+  vehicle outside a lane's bounding box (the region ``on_lane`` accepts, padded) is not
+  projected, since it cannot be on the lane; the rest are projected with highway-env's own
+  ``local_coordinates`` and ``on_lane``, once per (lane, position); and the connected lanes
+  of a lane are found once per road (the network does not change).
+* ``enforce_road_rules`` (twice a second) predicts both vehicles' trajectories for every pair:
+  each vehicle's prediction is made 6 times at N_sv = 6. Here it is made once per call, and a
+  pair whose predicted positions stay farther apart than the pre-check distance at every time
+  is skipped without the per-time test, which could only have said "no conflict" for it.
+
+Every value either method returns is one highway-env's code computes, from the same inputs,
+by the same operations: trajectories stay equal bit for bit (``tests/test_fast_road.py``
+runs both roads side by side). The installed package is not modified.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from highway_env import utils
+from highway_env.road.lane import AbstractLane, CircularLane, StraightLane
+from highway_env.road.regulation import RegulatedRoad
+from highway_env.road.road import LaneIndex
+from highway_env.vehicle.controller import ControlledVehicle, MDPVehicle
+from highway_env.vehicle.kinematics import Vehicle
+from highway_env.vehicle.objects import Landmark
+
+#: highway-env's prediction times in ``RegulatedRoad.is_conflict_possible`` (its defaults
+#: horizon 3 s, step 0.25 s).
+PREDICTION_TIMES = np.arange(0.25, 3, 0.25)
+#: A pair is skipped only if its closest predicted approach exceeds the pre-check distance by
+#: this much, m: far above the rounding of the vectorised distance, so that no pair the exact
+#: per-time test would flag is skipped.
+SKIP_MARGIN_M = 1e-6
+#: ``neighbour_vehicles``' lateral margin around a lane (highway-env's ``on_lane(margin=1)``).
+ON_LANE_MARGIN_M = 1.0
+
+
+#: An axis-aligned box (x min, x max, y min, y max), or None for no bound.
+Box = tuple[float, float, float, float] | None
+
+
+def on_lane_box(lane: AbstractLane) -> Box:
+    """A box holding every position ``lane.on_lane(p, margin=1)`` accepts (None: unknown shape).
+
+    The box is (x min, x max, y min, y max), padded by ``SKIP_MARGIN_M``.
+
+    A straight lane accepts a rectangle: longitudinal -VEHICLE_LENGTH..length +
+    VEHICLE_LENGTH, lateral within half its width plus the margin. A circular lane accepts
+    only points whose distance from its centre is within half its width plus the margin of
+    its radius (its longitudinal range is not used: the box is that of the whole ring).
+    """
+    reach = lane.width_at(0.0) / 2 + ON_LANE_MARGIN_M + SKIP_MARGIN_M
+    if type(lane) is StraightLane:
+        ahead, side = lane.direction, lane.direction_lateral
+        corners = [
+            lane.start + s * ahead + lat * side
+            for s in (-lane.VEHICLE_LENGTH - SKIP_MARGIN_M, lane.length + lane.VEHICLE_LENGTH)
+            for lat in (-reach, reach)
+        ]
+        xs, ys = [float(c[0]) for c in corners], [float(c[1]) for c in corners]
+        pad = SKIP_MARGIN_M
+        return min(xs) - pad, max(xs) + pad, min(ys) - pad, max(ys) + pad
+    if type(lane) is CircularLane:
+        r = lane.radius + reach
+        cx, cy = float(lane.center[0]), float(lane.center[1])
+        return cx - r, cx + r, cy - r, cy + r
+    return None
+
+
+def lane_box(lane: AbstractLane) -> Box:
+    """A box holding the lane's centre line (a circular lane's whole circle); None: unknown."""
+    if type(lane) is StraightLane:
+        (x0, y0), (x1, y1) = lane.start.tolist(), lane.end.tolist()
+        return min(x0, x1), max(x0, x1), min(y0, y1), max(y0, y1)
+    if type(lane) is CircularLane:
+        cx, cy = lane.center.tolist()
+        return cx - lane.radius, cx + lane.radius, cy - lane.radius, cy + lane.radius
+    return None
+
+
+def box_distance(box: Box, x: float, y: float) -> float:
+    """Euclidean distance from (x, y) to ``box`` (0 inside it; 0 for no box).
+
+    A lower bound of highway-env's ``AbstractLane.distance_with_heading`` for the box of
+    :func:`lane_box`: its |lateral| plus the longitudinal overshoot past either end is at
+    least the distance to the nearest point of the centre line, and its heading term is >= 0.
+    """
+    if box is None:
+        return 0.0
+    dx = box[0] - x if x < box[0] else (x - box[1] if x > box[1] else 0.0)
+    dy = box[2] - y if y < box[2] else (y - box[3] if y > box[3] else 0.0)
+    return math.sqrt(dx * dx + dy * dy)
+
+
+class FastRegulatedRoad(RegulatedRoad):
+    """``RegulatedRoad`` with exact caches of its leader search and conflict prediction."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        # (id(lane), x, y) -> s on the lane, None if off it: valid for as long as the road
+        # lives, since a projection depends only on these; cleared every act() to stay small.
+        self._projections: dict[tuple[int, float, float], Any] = {}
+        self._connected: dict[LaneIndex, list[tuple[AbstractLane, float, Box]]] = {}
+
+    def act(self) -> None:
+        """Decide every vehicle's action (highway-env's), with a fresh projection cache."""
+        self._projections.clear()
+        super().act()
+
+    def _project(self, lane: AbstractLane, position: np.ndarray, x: float, y: float) -> Any:
+        """The longitudinal coordinate of ``position`` on ``lane``, None if it is off the lane.
+
+        highway-env's ``local_coordinates`` and ``on_lane(margin=1)``, once per (lane,
+        position) and act().
+        """
+        key = (id(lane), x, y)
+        if key in self._projections:
+            return self._projections[key]
+        s, lateral = lane.local_coordinates(position)
+        hit = s if lane.on_lane(position, s, lateral, margin=1) else None
+        self._projections[key] = hit
+        return hit
+
+    def _lanes_searched(self, lane_index: LaneIndex) -> list[tuple[AbstractLane, float, Box]]:
+        """The lanes a leader search on ``lane_index`` looks at, in highway-env's order.
+
+        The lane and, with connected lanes on, its next and previous lanes, each with the
+        offset that turns its longitudinal coordinate into the lane's and its
+        :func:`on_lane_box`.
+        """
+        found = self._connected.get(lane_index)
+        if found is not None:
+            return found
+        graph = self.network.graph
+        lane = self.network.get_lane(lane_index)
+        lanes_offsets: list[tuple[AbstractLane, float]] = [(lane, 0)]
+        if self.neighbour_vehicles_connected_lanes:
+            _from, _to, _id = lane_index
+            for lanes in graph.get(_to, {}).values():
+                if lanes:
+                    lanes_offsets.append(
+                        (lanes[_id] if _id < len(lanes) else lanes[0], lane.length)
+                    )
+            for tos in graph.values():
+                lanes = tos.get(_from) if _from in tos else None
+                if lanes:
+                    before = lanes[_id] if _id < len(lanes) else lanes[0]
+                    lanes_offsets.append((before, -before.length))
+        found = [(ln, offset, on_lane_box(ln)) for ln, offset in lanes_offsets]
+        self._connected[lane_index] = found
+        return found
+
+    def neighbour_vehicles(
+        self, vehicle: Any, lane_index: LaneIndex | None = None
+    ) -> tuple[Any, Any]:
+        """The vehicles just ahead of and behind ``vehicle`` on ``lane_index``.
+
+        highway-env's search, except that a vehicle outside a lane's box is not projected.
+        """
+        lane_index = lane_index or vehicle.lane_index
+        if not lane_index:
+            return None, None
+        searched = self._lanes_searched(lane_index)
+        s = searched[0][0].local_coordinates(vehicle.position)[0]
+        s_front = s_rear = None
+        v_front = v_rear = None
+        for v in self.vehicles + self.objects:
+            if v is vehicle or isinstance(v, Landmark):
+                continue
+            x, y = v.position.tolist()
+            for lane, offset, box in searched:
+                if box is not None and not (box[0] <= x <= box[1] and box[2] <= y <= box[3]):
+                    continue  # cannot be on this lane
+                s_v = self._project(lane, v.position, x, y)
+                if s_v is None:
+                    continue
+                s_v += offset
+                if s <= s_v and (s_front is None or s_v <= s_front):
+                    s_front, v_front = s_v, v
+                if s_v < s and (s_rear is None or s_v > s_rear):
+                    s_rear, v_rear = s_v, v
+                break  # the first lane it is on decides, as in highway-env
+        return v_front, v_rear
+
+    def enforce_road_rules(self) -> None:
+        """highway-env's yielding rules, each vehicle's trajectory predicted once."""
+        for v in self.vehicles:  # release the vehicles whose yielding time is over
+            if getattr(v, "is_yielding", False):
+                if v.yield_timer >= self.YIELD_DURATION * self.REGULATION_FREQUENCY:
+                    v.target_speed = v.lane.speed_limit
+                    delattr(v, "color")
+                    v.is_yielding = False
+                else:
+                    v.yield_timer += 1
+        predicted: dict[int, tuple[tuple[Any, ...], tuple[Any, ...], np.ndarray]] = {}
+
+        def prediction(i: int) -> tuple[tuple[Any, ...], tuple[Any, ...], np.ndarray]:
+            if i not in predicted:
+                positions, headings = self.vehicles[i].predict_trajectory_constant_speed(
+                    PREDICTION_TIMES
+                )
+                predicted[i] = (positions, headings, np.array(positions))
+            return predicted[i]
+
+        n = len(self.vehicles)
+        for i in range(n - 1):
+            for j in range(i + 1, n):
+                v1, v2 = self.vehicles[i], self.vehicles[j]
+                if self._conflict(v1, v2, prediction(i), prediction(j)):
+                    yielding = self.respect_priorities(v1, v2)
+                    if isinstance(yielding, ControlledVehicle) and not isinstance(
+                        yielding, MDPVehicle
+                    ):
+                        yielding.color = self.YIELDING_COLOR
+                        yielding.target_speed = 0
+                        yielding.is_yielding = True
+                        yielding.yield_timer = 0
+
+    @staticmethod
+    def _conflict(v1: Any, v2: Any, p1: tuple[Any, ...], p2: tuple[Any, ...]) -> bool:
+        """``RegulatedRoad.is_conflict_possible`` on predictions made beforehand."""
+        gaps = np.hypot(*(p2[2] - p1[2]).T)
+        if gaps.min() > v1.LENGTH + SKIP_MARGIN_M:
+            return False  # the per-time pre-check below would skip every time
+        for position_1, heading_1, position_2, heading_2 in zip(
+            p1[0], p1[1], p2[0], p2[1], strict=False
+        ):
+            if np.linalg.norm(position_2 - position_1) > v1.LENGTH:
+                continue
+            if utils.rotated_rectangles_intersect(
+                (position_1, 1.5 * v1.LENGTH, 0.9 * v1.WIDTH, heading_1),
+                (position_2, 1.5 * v2.LENGTH, 0.9 * v2.WIDTH, heading_2),
+            ):
+                return True
+        return False
+
+
+def _clip(x: Any, low: float, high: float) -> Any:
+    """``np.clip`` of a scalar without its array machinery (the same value: it rounds nothing)."""
+    return min(max(x, low), high)
+
+
+class FastIDM:
+    """highway-env 1.12's ``IDMVehicle`` decision, with scalar clipping.
+
+    ``act``, ``steering_control`` and ``acceleration`` for a vehicle that never changes lane
+    by itself: a third of those methods' time went to ``np.clip`` on single numbers. Every
+    other operation is highway-env's, in its order, so the values are the same.
+    """
+
+    road: Any
+    position: np.ndarray
+    heading: float
+    speed: float
+    lane: Any
+    lane_index: LaneIndex
+    target_lane_index: LaneIndex
+    crashed: bool
+    enable_lane_change: bool
+    KP_LATERAL: float
+    KP_HEADING: float
+    TAU_PURSUIT: float
+    LENGTH: float
+    MAX_STEERING_ANGLE: float
+    ACC_MAX: float
+    COMFORT_ACC_MAX: float
+    DELTA: float
+
+    def act(self, action: Any = None) -> None:
+        """Steer along the target lane and follow the leader by the IDM."""
+        if self.crashed:
+            return
+        assert not self.enable_lane_change, "FastIDM vehicles do not change lane by themselves"
+        self.follow_road()  # type: ignore[attr-defined]
+        steering = _clip(
+            self.steering_control(self.target_lane_index),
+            -self.MAX_STEERING_ANGLE,
+            self.MAX_STEERING_ANGLE,
+        )
+        front, rear = self.road.neighbour_vehicles(self, self.lane_index)
+        acceleration = self.acceleration(self, front, rear)
+        if self.lane_index != self.target_lane_index:
+            front, rear = self.road.neighbour_vehicles(self, self.target_lane_index)
+            acceleration = min(acceleration, self.acceleration(self, front, rear))
+        acceleration = _clip(acceleration, -self.ACC_MAX, self.ACC_MAX)
+        self.action = {"steering": steering, "acceleration": acceleration}
+
+    def steering_control(self, target_lane_index: LaneIndex) -> float:
+        """highway-env's lane-keeping steering law."""
+        lane = self.road.network.get_lane(target_lane_index)
+        s, lateral = lane.local_coordinates(self.position)
+        future_heading = lane.heading_at(s + self.speed * self.TAU_PURSUIT)
+        lateral_speed = -self.KP_LATERAL * lateral
+        heading_command = np.arcsin(_clip(lateral_speed / utils.not_zero(self.speed), -1, 1))
+        heading_ref = future_heading + _clip(heading_command, -np.pi / 4, np.pi / 4)
+        heading_rate = self.KP_HEADING * utils.wrap_to_pi(heading_ref - self.heading)
+        slip = np.arcsin(_clip(self.LENGTH / 2 / utils.not_zero(self.speed) * heading_rate, -1, 1))
+        steering = np.arctan(2 * np.tan(slip))
+        return float(_clip(steering, -self.MAX_STEERING_ANGLE, self.MAX_STEERING_ANGLE))
+
+    def acceleration(
+        self, ego_vehicle: Any, front_vehicle: Any = None, rear_vehicle: Any = None
+    ) -> float:
+        """The IDM's acceleration of ``ego_vehicle`` behind ``front_vehicle``."""
+        if not ego_vehicle or not isinstance(ego_vehicle, Vehicle):
+            return 0
+        target = getattr(ego_vehicle, "target_speed", 0)
+        if ego_vehicle.lane and ego_vehicle.lane.speed_limit is not None:
+            target = _clip(target, 0, ego_vehicle.lane.speed_limit)
+        acceleration = self.COMFORT_ACC_MAX * (
+            1 - np.power(max(ego_vehicle.speed, 0) / abs(utils.not_zero(target)), self.DELTA)
+        )
+        if front_vehicle:
+            d = ego_vehicle.lane_distance_to(front_vehicle)
+            acceleration -= self.COMFORT_ACC_MAX * np.power(
+                self.desired_gap(ego_vehicle, front_vehicle) / utils.not_zero(d),  # type: ignore[attr-defined]
+                2,
+            )
+        return acceleration
