@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
 # From nothing to the results report (reports/report.md, its tables and figures):
 #   1. train the paper's five methods and ours (rd-acppo-lp) on SUMO, seeds 0-4, 20000
-#      episodes each (scripts/train_sumo_results.sh; 2 runs at a time on the 2-core development
+#      episodes each (scripts/train_results.sh; 2 runs at a time on the 2-core development
 #      machine, see results/README.md for the times);
-#   2. train on highway-env what is affordable: by default RD-ACPPO (Exp) and Fixed PPO, seed 0,
-#      8000 episodes each (highway-env steps cost 8-25 ms with the PPO updates: 15-40 min per
-#      run; 4000 episodes took 396 s on an otherwise idle machine);
-#   3. test every policy on SUMO (200 episodes per N_sv, with SUMO's safety measures; about
-#      15 s per policy) and on highway-env (HIGHWAY_EPISODES per N_sv of the HIGHWAY_SEEDS
-#      policies; about 1 min per policy at 30 episodes);
+#   2. train the same six methods on highway-env, seeds HIGHWAY_TRAIN_SEEDS (0-2), the paper's
+#      8000 episodes each (scripts/train_results.sh with BACKEND=highway);
+#   3. test every policy on SUMO (200 episodes per N_sv, with SUMO's safety measures) and on
+#      highway-env (HIGHWAY_EPISODES, 200 by default, per N_sv): every cell of the
+#      cross-backend matrix from every training seed;
 #   4. test the reference drivers (keep, faster, gap) on both backends, the same scenes;
-#   5. build the report (sumo-acl compare).
+#   5. with SNAPSHOT_EPISODES > 0, test every run's snapshots on its own backend (learning
+#      curves: RUN/evals.csv);
+#   6. build the report (sumo-acl compare).
 #
 #   bash scripts/reproduce_paper.sh                       # everything
 #   SKIP_TRAIN=1 bash scripts/reproduce_paper.sh          # results/ has the runs already
@@ -26,9 +27,9 @@ SEEDS=${SEEDS:-"0 1 2 3 4"}
 JOBS=${JOBS:-2}
 SKIP_TRAIN=${SKIP_TRAIN:-0}
 EPISODES=${EPISODES:-200}                      # SUMO test episodes per N_sv
-HIGHWAY_EPISODES=${HIGHWAY_EPISODES:-30}       # highway-env test episodes per N_sv
-HIGHWAY_SEEDS=${HIGHWAY_SEEDS:-"0"}            # training seeds whose policies are tested there
-HIGHWAY_TRAIN_METHODS=${HIGHWAY_TRAIN_METHODS-"rd-acppo-exp fixed-ppo"}
+HIGHWAY_EPISODES=${HIGHWAY_EPISODES:-200}      # highway-env test episodes per N_sv
+HIGHWAY_TRAIN_SEEDS=${HIGHWAY_TRAIN_SEEDS:-"0 1 2"}
+HIGHWAY_TRAIN_METHODS=${HIGHWAY_TRAIN_METHODS-"rd-acppo-exp rd-acppo-equal random-cppo manual-cppo fixed-ppo rd-acppo-lp"}
 HIGHWAY_TRAIN_EPISODES=${HIGHWAY_TRAIN_EPISODES:-8000}
 DRIVERS=${DRIVERS-"keep faster gap"}             # reference drivers tested on both backends
 TEST_BACKENDS=${TEST_BACKENDS:-"sumo highway"}   # backends the policies and drivers are tested on
@@ -49,25 +50,13 @@ timed() {  # timed "what" command...: run it and note its wall-clock time
   echo "$what: $(( $(date +%s) - start )) s" | tee -a "$TIMINGS"
 }
 
-train_highway() {
-  local m run keep resume
-  for m in $HIGHWAY_TRAIN_METHODS; do
-    run="runs/highway/$m/seed0" keep="$RESULTS/highway/$m/seed0" resume=()
-    mkdir -p "runs/highway/$m"
-    [[ -f "$run/checkpoint.pt" ]] && resume=(--resume)
-    "$BIN" train --backend highway --method "$m" --seed 0 --episodes "$HIGHWAY_TRAIN_EPISODES" \
-      --eval-episodes 0 --no-progress --out "$run" "${resume[@]}" > "$run.log" 2>&1
-    mkdir -p "$keep"
-    cp "$run/metrics.csv" "$run/policy.pt" "$keep/"
-  done
-}
-
 if [[ "$SKIP_TRAIN" != 1 ]]; then
   timed "training on SUMO (6 methods x seeds $SEEDS, $JOBS at a time)" \
-    env SEEDS="$SEEDS" JOBS="$JOBS" bash scripts/train_sumo_results.sh
+    env SEEDS="$SEEDS" JOBS="$JOBS" bash scripts/train_results.sh
   if [[ -n "$HIGHWAY_TRAIN_METHODS" ]]; then
-    timed "training on highway-env ($HIGHWAY_TRAIN_METHODS, seed 0, $HIGHWAY_TRAIN_EPISODES episodes)" \
-      train_highway
+    timed "training on highway-env ($HIGHWAY_TRAIN_METHODS x seeds $HIGHWAY_TRAIN_SEEDS, $HIGHWAY_TRAIN_EPISODES episodes, $JOBS at a time)" \
+      env BACKEND=highway SEEDS="$HIGHWAY_TRAIN_SEEDS" JOBS="$JOBS" \
+      EPISODES="$HIGHWAY_TRAIN_EPISODES" METHODS="$HIGHWAY_TRAIN_METHODS" bash scripts/train_results.sh
   fi
 fi
 
@@ -93,9 +82,7 @@ evaluations() {
     rest=${policy#"$RESULTS"/}
     IFS=/ read -r train method seed _ <<< "$rest"
     tests sumo && echo "$policy $train $method $seed sumo"
-    if tests highway && [[ " $HIGHWAY_SEEDS " == *" ${seed#seed} "* || "$train" == highway ]]; then
-      echo "$policy $train $method $seed highway"
-    fi
+    tests highway && echo "$policy $train $method $seed highway"
   done
   for driver in $DRIVERS; do  # the reference drivers, on the same test scenes
     tests sumo && echo "driver:$driver drivers $driver ref sumo"
@@ -116,13 +103,16 @@ while read -r policy train method seed test; do
 done < "$EVALS/list.txt"
 timed "evaluation ($n policy x backend pairs, $done_before of them done by an earlier run and skipped; SUMO $EPISODES, highway-env $HIGHWAY_EPISODES episodes per N_sv, $JOBS at a time)" \
   xargs -P "$JOBS" -L 1 bash -c 'one_eval "$@"' _ < "$EVALS/list.txt"
-if [[ "$SNAPSHOT_EPISODES" -gt 0 ]]; then  # RUN/evals.csv of each SUMO run, resumable
+if [[ "$SNAPSHOT_EPISODES" -gt 0 ]]; then  # RUN/evals.csv of each run, resumable
   snapshots() {
-    local run
-    for run in "$RESULTS"/sumo/*/seed*/; do
-      [[ -f "$run/snapshots.csv" ]] || continue
-      "$BIN" evaluate --snapshots "$run" --episodes "$SNAPSHOT_EPISODES" --jobs "$JOBS" \
-        --no-progress >> "$EVALS/snapshots.log" 2>&1 || { echo "FAILED: snapshots of $run"; return 1; }
+    local run backend
+    for backend in $TEST_BACKENDS; do
+      for run in "$RESULTS/$backend"/*/seed*/; do
+        [[ -f "$run/snapshots.csv" ]] || continue
+        "$BIN" evaluate --snapshots "$run" --backend "$backend" --episodes "$SNAPSHOT_EPISODES" \
+          --jobs "$JOBS" --no-progress >> "$EVALS/snapshots.log" 2>&1 \
+          || { echo "FAILED: snapshots of $run"; return 1; }
+      done
     done
   }
   timed "snapshot evaluations ($SNAPSHOT_EPISODES episodes per N_sv and snapshot)" snapshots

@@ -13,6 +13,7 @@ search resumes where it was. The summary goes to ``--summary`` (markdown).
 ``--study reward`` (with ``--space first``) is the first search, in ``reports/reward_search.md``;
 the default ``reward2`` widens the collision prices, adds the entropy bonus, prunes on the
 discounted audit as well, and starts from the best trial of ``--warm-start`` (a study.db).
+``--study reward3 --space time`` searches only the time-out and living values.
 """
 
 from __future__ import annotations
@@ -49,16 +50,30 @@ SPACES = {
         "entropy_coef": (0.001, 0.03, True),
         "frame": ("world", "ego"),
     },
+    # The third: the price of time, around the second search's best (the default scenario's
+    # other values). Half the failures of its policies were time-outs of an EV that stopped
+    # 55-65 m back and waited for every SV to leave the scene, paid to wait by a positive
+    # living reward; here living may be a cost and a time-out a large loss. alpha1 too: with
+    # a living cost, a safe driver's longer waits on denser arms must still pay ("dense").
+    "time": {
+        "alpha1": (0.3, 5.0, True),
+        "timeout": (-150.0, -5.0, False),
+        "living": (-0.3, 0.1, False),
+    },
 }
 #: Values searched that belong to [ppo] and to [observation]; the rest are [reward]'s.
 PPO_KEYS = ("entropy_coef",)
 OBSERVATION_KEYS = ("frame",)
 #: Values a space did not search but ran with (the default scenario supplies the rest): the
 #: first search ran with the entropy bonus of its day.
-BASE = {"first": {"entropy_coef": 0.01}, "wide": {}}
+BASE = {"first": {"entropy_coef": 0.01}, "wide": {}, "time": {}}
 #: Audit flags that prune a trial, per space: the first search pruned on the undiscounted
 #: ordering only; the second also on the discounted one (what PPO maximises with gamma 0.9).
-PRUNE_ON = {"first": ("safety", "dense"), "wide": ("safety", "safety-discounted", "dense")}
+PRUNE_ON = {
+    "first": ("safety", "dense"),
+    "wide": ("safety", "safety-discounted", "dense"),
+    "time": ("safety", "safety-discounted", "dense"),
+}
 
 
 def scenario_with(params: dict[str, float], space: str = "wide"):  # type: ignore[no-untyped-def]
@@ -73,7 +88,8 @@ def scenario_with(params: dict[str, float], space: str = "wide"):  # type: ignor
     reward_params = {
         k: v for k, v in params.items() if k not in PPO_KEYS and k not in OBSERVATION_KEYS
     }
-    reward = dataclasses.replace(base.reward, **reward_params, offroad=params["alpha4"])
+    offroad = params.get("alpha4", base.reward.offroad)
+    reward = dataclasses.replace(base.reward, **reward_params, offroad=offroad)
     ppo = dataclasses.replace(base.ppo, **ppo_params)
     observation = dataclasses.replace(base.observation, **obs_params)
     return dataclasses.replace(base, reward=reward, ppo=ppo, observation=observation)

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Train the five methods and ours (rd-acppo-lp) on BACKEND (sumo by default, or highway) with
+# the default scenario and keep each run's metrics.csv, policy.pt and policy snapshots (every
+# 500 episodes: snapshots.csv and snapshots/, for learning curves) under
+# results/BACKEND/<method>/seed<S>/.
+#   bash scripts/train_results.sh                 # SUMO, seeds 0-4, 20000 episodes, 2 at a time
+#   BACKEND=highway SEEDS="0 1 2" EPISODES=8000 bash scripts/train_results.sh
+#   SEEDS="0 1 2" JOBS=1 EPISODES=8000 METHODS=fixed-ppo bash scripts/train_results.sh
+# Run folders (checkpoints, TensorBoard) go to runs/BACKEND/; a stopped run is resumed.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BACKEND=${BACKEND:-sumo}
+SEEDS=${SEEDS:-"0 1 2 3 4"}
+JOBS=${JOBS:-2}
+EPISODES=${EPISODES:-20000}
+METHODS=${METHODS:-"rd-acppo-exp rd-acppo-equal random-cppo manual-cppo fixed-ppo rd-acppo-lp"}
+BIN=${BIN:-.venv/bin/sumo-acl}
+
+one() {
+  local method=$1 seed=$2 run="runs/$BACKEND/$1/seed$2" keep="results/$BACKEND/$1/seed$2"
+  local resume=()
+  [[ -f "$run/checkpoint.pt" ]] && resume=(--resume)
+  "$BIN" train --backend "$BACKEND" --method "$method" --seed "$seed" --episodes "$EPISODES" \
+    --eval-episodes 0 --no-progress --out "$run" "${resume[@]}" > "$run.log" 2>&1 \
+    || { echo "FAILED: $method seed $seed (see $run.log)"; return 1; }
+  mkdir -p "$keep"
+  rm -rf "$keep/snapshots"
+  cp -r "$run/metrics.csv" "$run/policy.pt" "$run/snapshots.csv" "$run/snapshots" "$keep/" \
+    || { echo "FAILED: copying $run to $keep"; return 1; }
+  echo "$method seed $seed: $(grep '^trained' "$run.log")"
+}
+export -f one
+export BIN EPISODES BACKEND
+for m in $METHODS; do mkdir -p "runs/$BACKEND/$m"; done
+for m in $METHODS; do for s in $SEEDS; do echo "$m $s"; done; done \
+  | xargs -P "$JOBS" -L 1 bash -c 'one "$0" "$1"'
