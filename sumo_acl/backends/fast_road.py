@@ -1,22 +1,27 @@
-"""highway-env's regulated road with its two hot paths cached: the same results, sooner.
+"""highway-env's hot paths, cached or leaner: the same results, sooner.
 
 Profiled on the default junction at N_sv = 6 (``scripts/bench_env.py``), most of a highway
-step went to two methods of highway-env 1.12's ``RegulatedRoad``, both of which recompute
-what does not change between their calls:
+step went to methods of highway-env 1.12 that recompute what does not change between their
+calls, or spend their time in numpy's per-call overhead on single numbers:
 
-* ``neighbour_vehicles`` (each SV's IDM leader search, every simulation step) projects every
-  vehicle onto its lane and the lanes connected to it, to keep those on the lane. Here a
-  vehicle outside a lane's bounding box (the region ``on_lane`` accepts, padded) is not
-  projected, since it cannot be on the lane; the rest are projected with highway-env's own
-  ``local_coordinates`` and ``on_lane``, once per (lane, position); and the connected lanes
-  of a lane are found once per road (the network does not change).
-* ``enforce_road_rules`` (twice a second) predicts both vehicles' trajectories for every pair:
-  each vehicle's prediction is made 6 times at N_sv = 6. Here it is made once per call, and a
-  pair whose predicted positions stay farther apart than the pre-check distance at every time
-  is skipped without the per-time test, which could only have said "no conflict" for it.
+* ``RegulatedRoad.neighbour_vehicles`` (each SV's IDM leader search, every simulation step)
+  projects every vehicle onto its lane and the lanes connected to it, to keep those on the
+  lane. Here a vehicle outside a lane's bounding box (the region ``on_lane`` accepts, padded)
+  is not projected, since it cannot be on the lane; the rest are projected with highway-env's
+  own ``local_coordinates`` and ``on_lane``, once per (lane, position); and the connected
+  lanes of a lane are found once per road (the network does not change).
+* ``RegulatedRoad.enforce_road_rules`` (twice a second) predicts both vehicles' trajectories
+  for every pair: each vehicle's prediction is made 6 times at N_sv = 6. Here it is made once
+  per call, and a pair whose predicted positions stay farther apart than the pre-check
+  distance at every time is skipped without the per-time test, which could only have said
+  "no conflict" for it.
+* ``IDMVehicle``'s decision clips single numbers with ``np.clip`` six times per vehicle and
+  step: :class:`FastIDM` clips them with ``min`` and ``max`` (the same value).
+* The backend's own lane search per vehicle and step skips a lane whose centre line is
+  farther than the best distance found (:func:`box_distance`, a lower bound).
 
-Every value either method returns is one highway-env's code computes, from the same inputs,
-by the same operations: trajectories stay equal bit for bit (``tests/test_fast_road.py``
+Every value these return is one highway-env's code computes, from the same inputs, by the
+same operations: trajectories stay equal bit for bit (``tests/test_fast_road.py``
 runs both roads side by side). The installed package is not modified.
 """
 
