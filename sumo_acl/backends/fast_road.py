@@ -28,7 +28,7 @@ runs both roads side by side). The installed package is not modified.
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from highway_env import utils
@@ -52,6 +52,15 @@ ON_LANE_MARGIN_M = 1.0
 
 #: An axis-aligned box (x min, x max, y min, y max), or None for no bound.
 Box = tuple[float, float, float, float] | None
+
+
+class Prediction(NamedTuple):
+    """A vehicle's trajectory predicted by highway-env, and its positions' array and box."""
+
+    positions: tuple[Any, ...]
+    headings: tuple[Any, ...]
+    xy: np.ndarray
+    box: tuple[float, float, float, float]
 
 
 def on_lane_box(lane: AbstractLane) -> Box:
@@ -207,14 +216,16 @@ class FastRegulatedRoad(RegulatedRoad):
                     v.is_yielding = False
                 else:
                     v.yield_timer += 1
-        predicted: dict[int, tuple[tuple[Any, ...], tuple[Any, ...], np.ndarray]] = {}
+        predicted: dict[int, Prediction] = {}
 
-        def prediction(i: int) -> tuple[tuple[Any, ...], tuple[Any, ...], np.ndarray]:
+        def prediction(i: int) -> Prediction:
             if i not in predicted:
                 positions, headings = self.vehicles[i].predict_trajectory_constant_speed(
                     PREDICTION_TIMES
                 )
-                predicted[i] = (positions, headings, np.array(positions))
+                xy = np.array(positions)
+                lo, hi = xy.min(axis=0).tolist(), xy.max(axis=0).tolist()
+                predicted[i] = Prediction(positions, headings, xy, (lo[0], hi[0], lo[1], hi[1]))
             return predicted[i]
 
         n = len(self.vehicles)
@@ -232,13 +243,18 @@ class FastRegulatedRoad(RegulatedRoad):
                         yielding.yield_timer = 0
 
     @staticmethod
-    def _conflict(v1: Any, v2: Any, p1: tuple[Any, ...], p2: tuple[Any, ...]) -> bool:
+    def _conflict(v1: Any, v2: Any, p1: Prediction, p2: Prediction) -> bool:
         """``RegulatedRoad.is_conflict_possible`` on predictions made beforehand."""
-        gaps = np.hypot(*(p2[2] - p1[2]).T)
-        if gaps.min() > v1.LENGTH + SKIP_MARGIN_M:
+        reach = v1.LENGTH + SKIP_MARGIN_M
+        # The boxes of the two predicted paths: no two positions are nearer than the boxes.
+        (a0, a1, a2, a3), (b0, b1, b2, b3) = p1.box, p2.box
+        dx, dy = max(b0 - a1, a0 - b1, 0.0), max(b2 - a3, a2 - b3, 0.0)
+        if dx * dx + dy * dy > reach * reach:
+            return False
+        if np.hypot(*(p2.xy - p1.xy).T).min() > reach:
             return False  # the per-time pre-check below would skip every time
         for position_1, heading_1, position_2, heading_2 in zip(
-            p1[0], p1[1], p2[0], p2[1], strict=False
+            p1.positions, p1.headings, p2.positions, p2.headings, strict=False
         ):
             if np.linalg.norm(position_2 - position_1) > v1.LENGTH:
                 continue

@@ -350,14 +350,23 @@ class _NearbyLaneSearch:
 
     def on_state_update(self) -> None:
         """Update the current lane after a move."""
-        best, best_d = None, math.inf
+        lanes = self.nearby.get(self.lane_index[:2], ())
         x, y = self.position.tolist()
-        for index, lane, box in self.nearby.get(self.lane_index[:2], ()):
-            if box_distance(box, x, y) > best_d + LOWER_BOUND_MARGIN_M:
-                continue  # its distance exceeds best_d: it cannot be the closest
+        # The current lane is measured first: it is nearly always the closest, and with its
+        # distance as the bound the other lanes' boxes rule most of them out. Among equal
+        # distances the lane first in the list wins, as in the search in list order.
+        first = next((k for k, near in enumerate(lanes) if near[0] == self.lane_index), None)
+        best, best_d, best_k = None, math.inf, -1
+        if first is not None:
+            index, lane, _ = lanes[first]
+            best_d = lane.distance_with_heading(self.position, self.heading)
+            best, best_k = (index, lane), first
+        for k, (index, lane, box) in enumerate(lanes):
+            if k == first or box_distance(box, x, y) > best_d + LOWER_BOUND_MARGIN_M:
+                continue  # measured, or its distance exceeds best_d: it cannot be the closest
             d = lane.distance_with_heading(self.position, self.heading)
-            if d < best_d:
-                best, best_d = (index, lane), d
+            if d < best_d or (d == best_d and k < best_k):
+                best, best_d, best_k = (index, lane), d, k
         if best is not None and best_d <= best[1].width_at(0.0):
             self.lane_index, self.lane = best
         else:
