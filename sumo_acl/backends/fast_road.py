@@ -125,11 +125,17 @@ class FastRegulatedRoad(RegulatedRoad):
         # lives, since a projection depends only on these; cleared every act() to stay small.
         self._projections: dict[tuple[int, float, float], Any] = {}
         self._connected: dict[LaneIndex, list[tuple[AbstractLane, float, Box]]] = {}
+        self._xy: dict[int, list[float]] | None = None
 
     def act(self) -> None:
         """Decide every vehicle's action (highway-env's), with a fresh projection cache."""
         self._projections.clear()
-        super().act()
+        # No vehicle moves while the vehicles decide: their positions are read once.
+        self._xy = {id(v): v.position.tolist() for v in self.vehicles}
+        try:
+            super().act()
+        finally:
+            self._xy = None
 
     def _project(self, lane: AbstractLane, position: np.ndarray, x: float, y: float) -> Any:
         """The longitudinal coordinate of ``position`` on ``lane``, None if it is off the lane.
@@ -188,10 +194,11 @@ class FastRegulatedRoad(RegulatedRoad):
         s = searched[0][0].local_coordinates(vehicle.position)[0]
         s_front = s_rear = None
         v_front = v_rear = None
+        xy = self._xy
         for v in self.vehicles + self.objects:
             if v is vehicle or isinstance(v, Landmark):
                 continue
-            x, y = v.position.tolist()
+            x, y = xy[id(v)] if xy is not None and id(v) in xy else v.position.tolist()
             for lane, offset, box in searched:
                 if box is not None and not (box[0] <= x <= box[1] and box[2] <= y <= box[3]):
                     continue  # cannot be on this lane

@@ -336,8 +336,7 @@ class _NearbyLaneSearch:
     highway-env searches every lane of the network for every vehicle in every step, which is
     half of the step's cost here. The lanes next to a vehicle's road hold its closest lane
     whenever it drives on the road; if none is within a lane width the whole network is
-    searched, as highway-env does, so the result is the same. A lane whose distance cannot be
-    below the best so far (its box is farther) is not measured.
+    searched, as highway-env does, so the result is the same.
     """
 
     road: Any
@@ -348,13 +347,39 @@ class _NearbyLaneSearch:
     history: Any
     nearby: dict[tuple[str, str], list[NearbyLane]]
 
+    def _closest_nearby(self) -> tuple[tuple[LaneIndex, AbstractLane] | None, float]:
+        """The nearby lane of the smallest distance (the first in list order on a tie)."""
+        best, best_d = None, math.inf
+        for index, lane, _ in self.nearby.get(self.lane_index[:2], ()):
+            d = lane.distance_with_heading(self.position, self.heading)
+            if d < best_d:
+                best, best_d = (index, lane), d
+        return best, best_d
+
     def on_state_update(self) -> None:
         """Update the current lane after a move."""
+        best, best_d = self._closest_nearby()
+        if best is not None and best_d <= best[1].width_at(0.0):
+            self.lane_index, self.lane = best
+        else:
+            self.lane_index = self.road.network.get_closest_lane_index(self.position, self.heading)
+            self.lane = self.road.network.get_lane(self.lane_index)
+        if self.road.record_history:
+            self.history.appendleft(self.create_from(self))  # type: ignore[attr-defined]
+
+
+class _BoundedLaneSearch(_NearbyLaneSearch):
+    """The same search, measuring fewer lanes: the fast backend's.
+
+    The current lane is measured first: it is nearly always the closest, and with its
+    distance as the bound the other lanes' boxes (:func:`~fast_road.box_distance`, a lower
+    bound of the distance) rule most of them out. Among equal distances the lane first in
+    the list wins, as in the search in list order.
+    """
+
+    def _closest_nearby(self) -> tuple[tuple[LaneIndex, AbstractLane] | None, float]:
         lanes = self.nearby.get(self.lane_index[:2], ())
         x, y = self.position.tolist()
-        # The current lane is measured first: it is nearly always the closest, and with its
-        # distance as the bound the other lanes' boxes rule most of them out. Among equal
-        # distances the lane first in the list wins, as in the search in list order.
         first = next((k for k, near in enumerate(lanes) if near[0] == self.lane_index), None)
         best, best_d, best_k = None, math.inf, -1
         if first is not None:
@@ -367,13 +392,7 @@ class _NearbyLaneSearch:
             d = lane.distance_with_heading(self.position, self.heading)
             if d < best_d or (d == best_d and k < best_k):
                 best, best_d, best_k = (index, lane), d, k
-        if best is not None and best_d <= best[1].width_at(0.0):
-            self.lane_index, self.lane = best
-        else:
-            self.lane_index = self.road.network.get_closest_lane_index(self.position, self.heading)
-            self.lane = self.road.network.get_lane(self.lane_index)
-        if self.road.record_history:
-            self.history.appendleft(self.create_from(self))  # type: ignore[attr-defined]
+        return best, best_d
 
 
 class SurroundingVehicle(_NearbyLaneSearch, IDMVehicle):
@@ -405,8 +424,8 @@ class SurroundingVehicle(_NearbyLaneSearch, IDMVehicle):
         self.speed = max(self.speed, 0.0)  # type: ignore[has-type]
 
 
-class FastSurroundingVehicle(FastIDM, SurroundingVehicle):
-    """:class:`SurroundingVehicle` deciding by :class:`~fast_road.FastIDM`: same values, sooner."""
+class FastSurroundingVehicle(FastIDM, _BoundedLaneSearch, SurroundingVehicle):
+    """:class:`SurroundingVehicle` with the fast decision and lane search: same values, sooner."""
 
     speed: float
 
@@ -508,6 +527,10 @@ class EgoVehicle(_NearbyLaneSearch, MDPVehicle):
         return float(np.clip(steering, -self.MAX_STEERING_ANGLE, self.MAX_STEERING_ANGLE))
 
 
+class FastEgoVehicle(_BoundedLaneSearch, EgoVehicle):
+    """:class:`EgoVehicle` with the fast lane search: the same values, sooner."""
+
+
 @dataclass(frozen=True)
 class LaneShape:
     """A lane's centre line (world frame) and width, for drawing."""
@@ -548,6 +571,7 @@ class HighwayBackend:
         # the test that both give the same trajectories).
         self._road_class = FastRegulatedRoad if fast else RegulatedRoad
         self._sv_class = FastSurroundingVehicle if fast else SurroundingVehicle
+        self._ego_class = FastEgoVehicle if fast else EgoVehicle
         self.spec = junction
         files = network_files(scenario.network.dir)
         arm_names = [a.name for a in junction.arms]
@@ -624,7 +648,7 @@ class HighwayBackend:
             neighbour_vehicles_connected_lanes=True,
         )
         index, position, heading = self._start(placed[0], ego_cfg.length)
-        ev = EgoVehicle(
+        ev = self._ego_class(
             self.road,
             position,
             heading=heading,
