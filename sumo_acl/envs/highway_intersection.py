@@ -20,7 +20,8 @@ class HighwayIntersectionEnv(IntersectionEnv):
     network's junction rebuilt in highway-env: the spec's arms, two lanes per direction, lane
     width and arm length, the junction size and lane connections netconvert chose, and each
     turn one circular arc between SUMO's lane ends. highway-env runs at ``1 / step_length``
-    Hz. Pure Python: about two orders of magnitude slower than SUMO (``scripts/bench_env.py``).
+    Hz. Pure Python, with highway-env's hot paths cached (``fast``): about 13x slower per step
+    than SUMO (``scripts/bench_env.py``).
 
     ## Action Space
     ``Discrete(5)``, the paper's order, each held for ``episode.action_period`` (1 s of
