@@ -27,7 +27,12 @@ def trajectory(env: gym.Env, seed: int, n_sv: int) -> list:
         out.append((obs.tobytes(), reward, info.get("outcome")))
         out.append((backend.ego_state().tobytes(), backend.sv_states().tobytes()))
         out.append([v.lane_index for v in backend.road.vehicles])
-        out.append([getattr(v, "is_yielding", False) for v in backend.road.vehicles])
+        out.append(
+            [
+                (getattr(v, "is_yielding", False), v.target_speed, getattr(v, "yield_timer", None))
+                for v in backend.road.vehicles
+            ]
+        )
         if terminated or truncated:
             return out
 
@@ -59,7 +64,7 @@ def test_fast_road_gives_the_same_trajectories_bit_for_bit(junction: str, tmp_pa
                 a = trajectory(stock, seed, n_sv)
                 b = trajectory(fast, seed, n_sv)
                 assert a == b, f"seed {seed}, N_sv {n_sv}: the trajectories differ"
-                yielded += sum(any(step) for step in a[4::4])
+                yielded += sum(any(y for y, _, _ in step) for step in a[4::4])
                 outcomes += 1
         # The episodes exercised the regulation the fast road re-implements.
         assert yielded > 0

@@ -124,7 +124,7 @@ class FastRegulatedRoad(RegulatedRoad):
         # (id(lane), x, y) -> s on the lane, None if off it: valid for as long as the road
         # lives, since a projection depends only on these; cleared every act() to stay small.
         self._projections: dict[tuple[int, float, float], Any] = {}
-        self._connected: dict[LaneIndex, list[tuple[AbstractLane, float, Box]]] = {}
+        self._connected: dict[tuple[LaneIndex, bool], list[tuple[AbstractLane, float, Box]]] = {}
         self._xy: dict[int, list[float]] | None = None
 
     def act(self) -> None:
@@ -158,7 +158,8 @@ class FastRegulatedRoad(RegulatedRoad):
         offset that turns its longitudinal coordinate into the lane's and its
         :func:`on_lane_box`.
         """
-        found = self._connected.get(lane_index)
+        key = (lane_index, self.neighbour_vehicles_connected_lanes)
+        found = self._connected.get(key)
         if found is not None:
             return found
         graph = self.network.graph
@@ -177,7 +178,7 @@ class FastRegulatedRoad(RegulatedRoad):
                     before = lanes[_id] if _id < len(lanes) else lanes[0]
                     lanes_offsets.append((before, -before.length))
         found = [(ln, offset, on_lane_box(ln)) for ln, offset in lanes_offsets]
-        self._connected[lane_index] = found
+        self._connected[key] = found
         return found
 
     def neighbour_vehicles(

@@ -384,8 +384,9 @@ class _BoundedLaneSearch(_NearbyLaneSearch):
         best, best_d, best_k = None, math.inf, -1
         if first is not None:
             index, lane, _ = lanes[first]
-            best_d = lane.distance_with_heading(self.position, self.heading)
-            best, best_k = (index, lane), first
+            d = lane.distance_with_heading(self.position, self.heading)
+            if d < best_d:  # as the search in list order, never a NaN distance
+                best, best_d, best_k = (index, lane), d, first
         for k, (index, lane, box) in enumerate(lanes):
             if k == first or box_distance(box, x, y) > best_d + LOWER_BOUND_MARGIN_M:
                 continue  # measured, or its distance exceeds best_d: it cannot be the closest
