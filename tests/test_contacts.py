@@ -20,7 +20,7 @@ from contact_recorder import (
 )
 
 import sumo_acl
-from sumo_acl.envs.contact import Outline, path_entry, rectangles_overlap
+from sumo_acl.sim.contact import Outline, path_entry, rectangles_overlap
 
 CORNER_DROP = 3.5 * math.sqrt(0.5)
 BACKENDS = {"sumo": sumo_acl.SUMO_ENV_ID, "highway": sumo_acl.HIGHWAY_ENV_ID}

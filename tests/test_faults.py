@@ -17,9 +17,9 @@ import pytest
 from test_train import tiny
 
 import sumo_acl
-from sumo_acl.envs.intersection import SimulatorFault
 from sumo_acl.envs.sumo_env import SumoIntersectionEnv
 from sumo_acl.scenario import load_scenario
+from sumo_acl.sim.events import SimulatorFault
 from sumo_acl.train import TrainConfig, Trainer
 from sumo_acl.train import trainer as trainer_module
 from sumo_acl.train.records import read_metrics

@@ -20,8 +20,8 @@ from contact_recorder import after_each_step
 from episode_runner import run_episode
 
 import sumo_acl
-from sumo_acl.envs.physics import LANE_CHANGE_DURATION_S
 from sumo_acl.scenario import Scenario, load_scenario
+from sumo_acl.sim.physics import LANE_CHANGE_DURATION_S
 
 BACKENDS = {"sumo": sumo_acl.SUMO_ENV_ID, "highway": sumo_acl.HIGHWAY_ENV_ID}
 LEFT, KEEP, RIGHT, SLOWER, FASTER = 0, 1, 2, 3, 4

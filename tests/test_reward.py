@@ -10,9 +10,10 @@ import dataclasses
 
 import pytest
 
-from sumo_acl.envs.reward import TERMS, StepEvents, efficiency, reward_terms
+from sumo_acl.envs.reward import TERMS, efficiency, reward_terms
 from sumo_acl.scenario import load_scenario
 from sumo_acl.scenario.schema import RewardSettings
+from sumo_acl.sim.events import StepEvents
 
 #: Values chosen so that every term is told apart from every other.
 SETTINGS = RewardSettings(

@@ -11,7 +11,7 @@ What it takes from highway-env and what it does not:
   and the junction right-of-way rules of ``RegulatedRoad`` (lane priorities; on a tie the
   vehicle behind yields) are highway-env's.
 * Not its collision test: contacts are the rectangle rule shared with the SUMO backend
-  (:mod:`sumo_acl.envs.contact`), tested after every step; highway-env's also flagged the
+  (:mod:`sumo_acl.sim.contact`), tested after every step; highway-env's also flagged the
   overlap it predicted for the next step and pushed the vehicles apart. Nor its EV's
   lateral control in a lane change: the EV is steered along SUMO's lane-change duration.
 * Not its intersection env: that one spawns vehicles at random and during the episode,
@@ -48,19 +48,19 @@ from sumo_acl.backends.fast_road import (
     box_distance,
     lane_box,
 )
-from sumo_acl.envs.contact import Outline, rectangles_overlap
-from sumo_acl.envs.physics import (
+from sumo_acl.netgen import JunctionSpec, Movement, movements, network_files
+from sumo_acl.netgen.layout import NetLayout, read_layout
+from sumo_acl.netgen.spec import arm_direction, in_edge, out_edge
+from sumo_acl.scenario.schema import Scenario
+from sumo_acl.sim.contact import Outline, rectangles_overlap
+from sumo_acl.sim.events import StepEvents
+from sumo_acl.sim.physics import (
     LANE_CHANGE_DURATION_S,
     LANE_CHANGE_MAX_HEADING_RAD,
     capped_speed,
     lane_change_min_speed,
 )
-from sumo_acl.envs.placement import Placement, PlacementDrawer, links_of
-from sumo_acl.envs.reward import StepEvents
-from sumo_acl.netgen import JunctionSpec, Movement, movements, network_files
-from sumo_acl.netgen.layout import NetLayout, read_layout
-from sumo_acl.netgen.spec import arm_direction, in_edge, out_edge
-from sumo_acl.scenario.schema import Scenario
+from sumo_acl.sim.placement import Placement, PlacementDrawer, links_of
 
 #: Lane priority (highway-env's ``RegulatedRoad``: the lower priority yields) of a minor arm's
 #: approach, exit, straight and right-turn lanes; its left turns get one less, so that a left
@@ -438,9 +438,9 @@ class EgoVehicle(_NearbyLaneSearch, MDPVehicle):
     vehicle yield: the policy alone decides. Its speed goes to the target speed at constant
     acceleration ``accel`` or deceleration ``decel`` (as SUMO's EV in speed mode 6), not by
     highway-env's proportional controller, and the target is capped by the lane's and the
-    next lane's limits (:func:`~sumo_acl.envs.physics.capped_speed`). A lane change steers
+    next lane's limits (:func:`~sumo_acl.sim.physics.capped_speed`). A lane change steers
     along the lateral profile SUMO's ``--lanechange.duration`` drives: one lane width at a
-    constant lateral speed over :data:`~sumo_acl.envs.physics.LANE_CHANGE_DURATION_S`.
+    constant lateral speed over :data:`~sumo_acl.sim.physics.LANE_CHANGE_DURATION_S`.
     """
 
     lane_change_offset: float | None = None

@@ -11,18 +11,18 @@ SUMO control modes of the EV (see SUMO's TraCI docs, "speed mode" and "lane chan
   right-of-way checks are off, so the EV does what the policy says and can really collide.
   SUMO then ignores the lanes' speed limits too: the backend commands the ladder speed capped
   by the limit of the EV's lane and by its approach to the next lane's
-  (:func:`~sumo_acl.envs.physics.capped_speed`), before every simulation step.
+  (:func:`~sumo_acl.sim.physics.capped_speed`), before every simulation step.
 * lane change mode :data:`EGO_LANE_CHANGE_MODE` = 0: SUMO makes no lane change of its own
   (strategic, cooperative, speed-gain, keep-right all off) and carries out the policy's
   requested changes without regard for other drivers, so a bad lane change can collide. The
   EV stays able to follow its route because a lane change on an approach is only accepted onto
   a lane that connects to the EV's exit (otherwise it is a no-op), and inside the junction
   lane changes are no-ops. ``--lanechange.duration`` makes every change a sideways manoeuvre
-  of :data:`~sumo_acl.envs.physics.LANE_CHANGE_DURATION_S`.
+  of :data:`~sumo_acl.sim.physics.LANE_CHANGE_DURATION_S`.
 
 Contacts are the backend's own: after every simulation step it reads the EV and the vehicles
 near it (one context subscription) and tests their rectangles
-(:func:`~sumo_acl.envs.contact.rectangles_overlap`); SUMO's collision check is off. SVs keep
+(:func:`~sumo_acl.sim.contact.rectangles_overlap`); SUMO's collision check is off. SVs keep
 SUMO's IDM and junction model, and the backend adds what that model leaves out: an SV whose
 path the EV blocks inside the junction brakes (:meth:`SumoBackend._react`).
 
@@ -50,15 +50,14 @@ from typing import Any
 import libsumo
 import numpy as np
 
-from sumo_acl.envs.contact import Frame, Outline, contact_reach, overlap_by_axes, path_entry
-from sumo_acl.envs.intersection import SimulatorFault
-from sumo_acl.envs.physics import LANE_CHANGE_DURATION_S, capped_speed, lane_change_min_speed
-from sumo_acl.envs.placement import EGO_ID, Placement, PlacementDrawer, links_of
-from sumo_acl.envs.reward import StepEvents
 from sumo_acl.netgen import JunctionSpec, Movement, movements, network_files
 from sumo_acl.netgen.layout import read_layout
 from sumo_acl.netgen.spec import in_edge, out_edge
 from sumo_acl.scenario.schema import Scenario
+from sumo_acl.sim.contact import Frame, Outline, contact_reach, overlap_by_axes, path_entry
+from sumo_acl.sim.events import SimulatorFault, StepEvents
+from sumo_acl.sim.physics import LANE_CHANGE_DURATION_S, capped_speed, lane_change_min_speed
+from sumo_acl.sim.placement import EGO_ID, Placement, PlacementDrawer, links_of
 from sumo_acl.sumo_home import binary
 
 SV_TYPE = "sv"
@@ -546,7 +545,7 @@ class SumoBackend:
     def _touches(self, near: dict[str, Subscribed]) -> bool:
         """Whether the EV's rectangle overlaps a near vehicle's after this step.
 
-        The rule of :func:`~sumo_acl.envs.contact.rectangles_overlap`, written out on SUMO's
+        The rule of :func:`~sumo_acl.sim.contact.rectangles_overlap`, written out on SUMO's
         values: it runs every simulation step a vehicle is near.
         """
         ego = near[EGO_ID]

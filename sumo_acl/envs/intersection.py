@@ -13,20 +13,14 @@ import gymnasium as gym
 import numpy as np
 
 from sumo_acl.envs.observation import N_ROWS, build_observation
-from sumo_acl.envs.reward import StepEvents, reward_terms
+from sumo_acl.envs.reward import reward_terms
 from sumo_acl.netgen import JunctionSpec, check_network_files, load_spec, network_files
 from sumo_acl.scenario import MAX_SV, Scenario, load_scenario
+from sumo_acl.sim.events import SimulatorFault, StepEvents
 
 TASKS = ("left", "straight", "right")
 ACTIONS = ("lane_left", "keep", "lane_right", "slower", "faster")
 OPTION_KEYS = ("n_sv", "task")
-
-
-class SimulatorFault(RuntimeError):
-    """The simulator failed inside an episode (a rejected command, a simulation gone).
-
-    The episode is lost; the env restarts its simulator at the next ``reset``.
-    """
 
 
 class BackendMissingError(RuntimeError):

@@ -1,30 +1,12 @@
-"""The paper's reward (Eq. 8-9) as named terms, and the episode outcomes, shared by backends."""
+"""The paper's reward (Eq. 8-9) as named terms, from a step's :class:`StepEvents`."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Literal
-
 from sumo_acl.scenario.schema import RewardSettings
+from sumo_acl.sim.events import StepEvents
 
-Outcome = Literal["success", "collision", "offroad", "timeout"]
-OUTCOMES: tuple[Outcome, ...] = ("success", "collision", "offroad", "timeout")
 #: Names of the reward terms, as they appear in ``info["reward_terms"]``.
 TERMS = ("success", "collision", "timeout", "offroad", "lane_change", "living")
-
-
-@dataclass(frozen=True)
-class StepEvents:
-    """What happened to the EV during one action period."""
-
-    outcome: Outcome | None
-    """How the episode ended in this step, or None if it goes on."""
-    lane_changed: bool
-    """A lane change was made in this step."""
-    ego_speed: float
-    """EV speed at the end of the step (at the collision, if one happened), m/s."""
-    elapsed: float
-    """Episode time at the end of the step, s (t_c on success)."""
 
 
 def efficiency(elapsed: float, t_max: float, mode: str) -> float:

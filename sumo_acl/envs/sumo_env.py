@@ -42,7 +42,7 @@ class SumoIntersectionEnv(IntersectionEnv):
       m/s right, 9.55 m/s left): no simulation step above its lane's limit (before issue 13:
       1,016 of 46,055, the right turn taken at 13.5 m/s).
     * A lane change moves it sideways at a constant 2.33 m/s for
-      :data:`~sumo_acl.envs.physics.LANE_CHANGE_DURATION_S` = 1.5 s (at most 0.24 m per
+      :data:`~sumo_acl.sim.physics.LANE_CHANGE_DURATION_S` = 1.5 s (at most 0.24 m per
       0.1 s step; before: a 3.5 m jump in one step, also from standstill). Below 3.3 m/s
       (2.33 m/s at a 45-degree heading) it cannot make that sideways speed, and the request is
       a no-op. ``info["lane_changed"]`` (and its penalty) is True only when SUMO began the

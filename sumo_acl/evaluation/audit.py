@@ -19,9 +19,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from sumo_acl.envs import ENV_IDS
-from sumo_acl.envs.reward import OUTCOMES
 from sumo_acl.evaluation.episodes import Policy, evaluate
 from sumo_acl.scenario import Scenario
+from sumo_acl.sim.events import OUTCOMES
 
 #: Two mean returns closer than this are a tie, not an ordering (per-episode units).
 TIE = 1e-9

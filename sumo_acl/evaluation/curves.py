@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from sumo_acl.atomic import atomic_write_text
-from sumo_acl.envs.reward import OUTCOMES
+from sumo_acl.sim.events import OUTCOMES
 
 EVALS_FILE = "evals.csv"
 EVAL_COLUMNS = ("episode", "step", "wall_s", "n_sv", "episodes", *OUTCOMES, "mean_success_time")

@@ -12,11 +12,11 @@ import numpy as np
 
 from sumo_acl.envs import SUMO_ENV_ID, register_envs
 from sumo_acl.envs.intersection import TASKS
-from sumo_acl.envs.reward import OUTCOMES
 from sumo_acl.evaluation.stats import Rate, wilson
 from sumo_acl.ppo import Actor
 from sumo_acl.scenario import Scenario
 from sumo_acl.seeds import EVAL_SEED_LIMIT, TRAIN_SEED_LIMIT, is_training_seed
+from sumo_acl.sim.events import OUTCOMES
 
 #: Separates the evaluation seed stream from every other use of the user's seed.
 _EVAL_STREAM = 0xE7A1

@@ -20,8 +20,8 @@ from typing import Any
 from sumo_acl.atomic import atomic_write_text
 from sumo_acl.curriculum import METHODS
 from sumo_acl.envs import ENV_IDS
-from sumo_acl.envs.reward import OUTCOMES
 from sumo_acl.evaluation.episodes import EpisodeRecord, SafetySummary, Summary, summarize
+from sumo_acl.sim.events import OUTCOMES
 from sumo_acl.typedconfig import dumps
 
 if sys.version_info >= (3, 11):

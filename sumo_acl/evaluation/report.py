@@ -23,7 +23,6 @@ from pathlib import Path
 import numpy as np
 
 from sumo_acl.curriculum import N_ARMS
-from sumo_acl.envs.reward import OUTCOMES
 from sumo_acl.evaluation import figures
 from sumo_acl.evaluation.cells import (
     DRIVER_PREFIX,
@@ -52,6 +51,7 @@ from sumo_acl.evaluation.output import (
 from sumo_acl.evaluation.paper import OUR_NAMES, PAPER_NAMES, paper_rates
 from sumo_acl.evaluation.stats import SeedInterval, t_interval
 from sumo_acl.evaluation.targets import check_targets, format_targets
+from sumo_acl.sim.events import OUTCOMES
 
 REPORT_FILE = "report.md"
 TABLES_FILE = "tables.csv"

@@ -17,8 +17,8 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from sumo_acl.envs.intersection import SimulatorFault
 from sumo_acl.scenario import Scenario
+from sumo_acl.sim.events import SimulatorFault
 
 
 @dataclass(frozen=True)
