@@ -226,7 +226,10 @@ def test_bad_action_is_clear_error(env: gym.Env, action: object) -> None:
         ({"n_sv": -1}, "must be in 0..6"),
         ({"n_sv": "3"}, "must be an integer"),
         ({"n_sv": True}, "must be an integer"),
-        ({"task": "uturn"}, "task = 'uturn': allowed: left, straight, right"),
+        (
+            {"task": "uturn"},
+            "task = 'uturn': allowed on this network \\(arm S\\): left, straight, right",
+        ),
         ({"nsv": 3}, "unknown; allowed: n_sv, task"),
     ],
 )

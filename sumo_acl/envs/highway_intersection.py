@@ -78,7 +78,8 @@ class HighwayIntersectionEnv(IntersectionEnv):
     ## Starting State
     As on SUMO, from the same draws of the same seed (so the same scene, vehicle for vehicle):
     the EV on the ``network.ego_arm`` approach (south), heading north, its front bumper
-    ``ego.start_distance`` m before the stop line, on a lane that serves its task, at the
+    ``ego.start_distance`` m before the stop line, on a lane that serves its task (drawn among
+    ``env.unwrapped.tasks``, the movements its arm has on the network, unless given), at the
     start rung of the speed ladder. Exactly ``n_sv`` SVs (``options["n_sv"]`` in 0..6, or drawn
     from ``traffic.n_sv_min..n_sv_max``) on the other arms' approaches at drawn lanes,
     positions, speeds and legal movements, at least ``traffic.min_spacing`` apart on a lane.

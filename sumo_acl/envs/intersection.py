@@ -15,16 +15,23 @@ import numpy as np
 from sumo_acl.envs.observation import N_ROWS, build_observation
 from sumo_acl.envs.reward import reward_terms
 from sumo_acl.netgen import JunctionSpec, check_network_files, load_spec, network_files
+from sumo_acl.netgen.spec import KINDS, arm_tasks
 from sumo_acl.scenario import MAX_SV, Scenario, load_scenario
 from sumo_acl.sim.events import SimulatorFault, StepEvents
 
-TASKS = ("left", "straight", "right")
+TASKS: tuple[str, ...] = KINDS
 ACTIONS = ("lane_left", "keep", "lane_right", "slower", "faster")
 OPTION_KEYS = ("n_sv", "task")
 
 
 class BackendMissingError(RuntimeError):
     """A backend's simulator package is not installed; the message says what to install."""
+
+
+def network_tasks(scenario: Scenario) -> tuple[str, ...]:
+    """The EV's tasks on the scenario's network (see ``IntersectionEnv.tasks``)."""
+    spec = load_spec(network_files(scenario.network.dir).spec)
+    return arm_tasks(spec, scenario.network.ego_arm)
 
 
 def import_backend(module: str, package: str, requirement: str) -> Any:
@@ -107,10 +114,12 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         self.junction = load_spec(files.spec)
         check_network_files(files, self.junction)
         self.observation_space = observation_space(self.scenario, self.junction)
+        self.tasks: tuple[str, ...] = arm_tasks(self.junction, self.scenario.network.ego_arm)
+        """The EV's tasks on this network: the movements its arm has, in TASKS order."""
         self._backend: Backend | None = None
         self._backend = self._make_backend()
         self._n_sv = 0
-        self._task = TASKS[0]
+        self._task = self.tasks[0] if self.tasks else TASKS[0]
         self._done = True
         self._return = 0.0
         self._needs_restart = False
@@ -142,9 +151,12 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
             raise ValueError(f"reset option n_sv = {n_sv}: must be in 0..{MAX_SV}")
         task = options.get("task")
         if task is None:
-            task = TASKS[int(self.np_random.integers(len(TASKS)))]
-        elif task not in TASKS:
-            raise ValueError(f"reset option task = {task!r}: allowed: {', '.join(TASKS)}")
+            task = self.tasks[int(self.np_random.integers(len(self.tasks)))]
+        elif task not in self.tasks:
+            raise ValueError(
+                f"reset option task = {task!r}: allowed on this network (arm "
+                f"{self.scenario.network.ego_arm}): {', '.join(self.tasks)}"
+            )
         return int(n_sv), str(task)
 
     def _observe(self) -> np.ndarray:

@@ -77,7 +77,9 @@ class SumoIntersectionEnv(IntersectionEnv):
     ## Starting State
     The EV on the ``network.ego_arm`` approach (south), heading north, its front bumper
     ``ego.start_distance`` m before the stop line, on a lane that serves its task (left,
-    straight or right: ``options["task"]`` or drawn), at the start rung of the speed ladder.
+    straight or right: ``options["task"]`` or drawn among ``env.unwrapped.tasks``, the
+    movements the EV's arm has on the loaded network; a T junction's stem has no straight),
+    at the start rung of the speed ladder.
     Exactly ``n_sv`` SVs (``options["n_sv"]`` in 0..6, or drawn from
     ``traffic.n_sv_min..n_sv_max``) on the other arms' approaches at drawn lanes, positions,
     speeds and legal movements, at least ``traffic.min_spacing`` apart on a lane; a placement

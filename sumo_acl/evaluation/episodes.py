@@ -5,13 +5,13 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import gymnasium as gym
 import numpy as np
 
 from sumo_acl.envs import SUMO_ENV_ID, register_envs
-from sumo_acl.envs.intersection import TASKS
+from sumo_acl.envs.intersection import IntersectionEnv
 from sumo_acl.evaluation.stats import Rate, wilson
 from sumo_acl.ppo import Actor
 from sumo_acl.scenario import Scenario
@@ -136,11 +136,12 @@ def evaluate(
     if split not in SPLITS:  # before any simulator starts
         raise ValueError(f"split {split!r}: allowed: {', '.join(SPLITS)}")
     env = make_eval_env(env_id, scenario, ssm=ssm)
+    tasks = cast(IntersectionEnv, env).tasks  # the network's: a T junction's stem has two
     records: list[EpisodeRecord] = []
     try:
         for n_sv in n_sv_values:
             for j, env_seed in enumerate(split_seeds(split, seed, n_sv, episodes)):
-                task = TASKS[j % len(TASKS)]
+                task = tasks[j % len(tasks)]
                 obs, _ = env.reset(seed=int(env_seed), options={"n_sv": n_sv, "task": task})
                 total, discounted, weight = 0.0, 0.0, 1.0
                 while True:

@@ -148,6 +148,19 @@ def movements(spec: JunctionSpec) -> list[Movement]:
     return result
 
 
+#: Movement kinds in the order the env's tasks take them.
+KINDS: tuple[MovementKind, ...] = ("left", "straight", "right")
+
+
+def arm_tasks(spec: JunctionSpec, arm: str) -> tuple[MovementKind, ...]:
+    """The kinds of movement from ``arm`` on this junction, in :data:`KINDS` order.
+
+    A T junction's stem has no straight, for example.
+    """
+    kinds = {m.kind for m in movements(spec) if m.origin == arm}
+    return tuple(k for k in KINDS if k in kinds)
+
+
 def arm_direction(arm: ArmSpec) -> tuple[float, float]:
     """Unit vector from the junction centre towards the arm's end."""
     rad = math.radians(arm.angle)

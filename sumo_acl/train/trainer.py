@@ -25,7 +25,7 @@ import torch
 from sumo_acl.atomic import atomic_write_text, remove_leftovers, remove_leftovers_in
 from sumo_acl.curriculum import METHODS, make_curriculum
 from sumo_acl.envs import ENV_IDS
-from sumo_acl.envs.intersection import ACTIONS, TASKS
+from sumo_acl.envs.intersection import ACTIONS, network_tasks
 from sumo_acl.envs.observation import N_COLS, N_ROWS
 from sumo_acl.ppo import PPO, Rollout, save_policy
 from sumo_acl.ppo.policy import atomic_torch_save, first_line
@@ -216,9 +216,11 @@ class Trainer:
             raise
         start = time.perf_counter()
 
+        tasks = network_tasks(scenario)
+
         def new_episode() -> _Episode:
             n_sv = curriculum.sample()
-            task = TASKS[int(rng.integers(len(TASKS)))]
+            task = tasks[int(rng.integers(len(tasks)))]
             return _Episode(int(rng.integers(TRAIN_SEED_LIMIT)), n_sv, task)
 
         try:
