@@ -50,6 +50,20 @@ def _network_generate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _network_family(args: argparse.Namespace) -> int:
+    from sumo_acl.netgen.family import FamilySpec, generate_family, load_family
+
+    family = load_family(args.spec) if args.spec else FamilySpec()
+    if args.count < 1:
+        raise ValueError(f"--count {args.count}: must be at least 1")
+    files = generate_family(family, args.count, args.seed, args.out)
+    print(
+        f"family {family.name!r}: {len(files)} junction networks written to {args.out} "
+        f"(seed {args.seed}): {', '.join(f.folder.name for f in files)}"
+    )
+    return 0
+
+
 def _demo(args: argparse.Namespace) -> int:
     import gymnasium as gym
     import numpy as np
@@ -321,6 +335,14 @@ def build_parser() -> argparse.ArgumentParser:
     gen.add_argument("--junction-type", help="SUMO node type, e.g. right_before_left, priority")
     gen.add_argument("--out", type=Path, required=True, help="output folder")
     gen.set_defaults(func=_network_generate)
+    fam = network_sub.add_parser(
+        "family", help="draw junction specs from a family's ranges and generate each"
+    )
+    fam.add_argument("--spec", type=Path, help="family spec TOML (default: the built-in ranges)")
+    fam.add_argument("--count", type=int, required=True, help="junctions to draw")
+    fam.add_argument("--seed", type=int, default=0, help="seed of the draws")
+    fam.add_argument("--out", type=Path, required=True, help="output folder (one per junction)")
+    fam.set_defaults(func=_network_family)
 
     demo = sub.add_parser(
         "demo", help="generate the default network and drive one SUMO episode headless"

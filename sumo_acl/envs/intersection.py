@@ -28,6 +28,23 @@ class BackendMissingError(RuntimeError):
     """A backend's simulator package is not installed; the message says what to install."""
 
 
+def _check_start_speeds(scenario: Scenario, junction: JunctionSpec) -> None:
+    """Refuse start speeds above the network's limit (SUMO would refuse the insertion)."""
+    ego = scenario.ego
+    starts = {
+        f"ego.target_speeds[{ego.start_speed_index}] (the EV's start speed)": (
+            ego.target_speeds[ego.start_speed_index]
+        ),
+        "traffic.spawn_speed's upper end (the SVs' start speeds)": scenario.traffic.spawn_speed[1],
+    }
+    for what, speed in starts.items():
+        if speed > junction.speed_limit:
+            raise ValueError(
+                f"{what} = {speed} m/s: above the network's speed limit "
+                f"{junction.speed_limit} m/s ({junction.name}); lower it or use a faster network"
+            )
+
+
 def network_tasks(scenario: Scenario) -> tuple[str, ...]:
     """The EV's tasks on the scenario's network (see ``IntersectionEnv.tasks``)."""
     spec = load_spec(network_files(scenario.network.dir).spec)
@@ -114,6 +131,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         self.junction = load_spec(files.spec)
         check_network_files(files, self.junction)
         self.observation_space = observation_space(self.scenario, self.junction)
+        _check_start_speeds(self.scenario, self.junction)
         self.tasks: tuple[str, ...] = arm_tasks(self.junction, self.scenario.network.ego_arm)
         """The EV's tasks on this network: the movements its arm has, in TASKS order."""
         self._backend: Backend | None = None

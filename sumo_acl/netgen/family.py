@@ -1,0 +1,156 @@
+"""Junction families: ranges of junction specs, drawn from a seeded generator and generated.
+
+A family spec gives ranges (arm count and angles, lanes, lane width, arm length, speed limit,
+junction type, whether the crossing road is major); :func:`draw_specs` draws ``count``
+junction specs from it with ``numpy.random.default_rng(seed)``, and :func:`generate_family`
+generates each into its own network folder (``sumo-acl network family``). The EV's arm is
+always ``S`` at 270 degrees, so that a scenario's ``network.ego_arm = "S"`` holds on every
+member; a three-arm member is a T whose stem is the EV's arm.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from sumo_acl.netgen.build import SPEC_FILE, NetworkFiles, generate
+from sumo_acl.netgen.spec import MIN_ARM_SEPARATION_DEG, ArmSpec, JunctionSpec, JunctionType
+from sumo_acl.typedconfig import ConfigError, dumps, load_file, setting
+
+#: The arms other than the EV's, by arm count: name and nominal angle, degrees.
+ARM_LAYOUTS: dict[int, tuple[tuple[str, float], ...]] = {
+    3: (("E", 0.0), ("W", 180.0)),
+    4: (("E", 0.0), ("N", 90.0), ("W", 180.0)),
+}
+#: The EV's arm: name and angle (fixed, so that every member has it).
+EGO_ARM = ("S", 270.0)
+#: The family spec's file name in a generated family folder.
+FAMILY_FILE = "family.toml"
+
+
+@dataclass(frozen=True)
+class FamilySpec:
+    """Ranges a junction family's members are drawn from (each range inclusive)."""
+
+    name: str = "family"
+    """Family name: members are named ``NAME-000``, ``NAME-001``, ..."""
+    arms: tuple[int, int] = setting((3, 4), ge=3, le=4)
+    """Range of the number of arms (3: a T on the EV's arm, 4: a cross)."""
+    angle_jitter: float = setting(15.0, ge=0.0, le=25.0)
+    """Each arm but the EV's departs from its nominal angle by up to this, degrees (uniform)."""
+    lanes: tuple[int, int] = setting((1, 3), ge=1, le=4)
+    """Range of lanes per direction."""
+    lane_width: tuple[float, float] = setting((3.0, 3.75), ge=2.5, le=5.0)
+    """Range of the lane width, m (uniform)."""
+    arm_length: tuple[float, float] = setting((60.0, 150.0), ge=30.0, le=1000.0)
+    """Range of the arm length, m (uniform)."""
+    speed_limit: tuple[float, float] = setting((10.0, 13.89), gt=0.0, le=40.0)
+    """Range of the speed limit, m/s (uniform); the default scenario's start speeds (EV 9 m/s,
+    SVs up to 10 m/s) need at least 10."""
+    junction_types: tuple[JunctionType, ...] = ("priority", "right_before_left", "allway_stop")
+    """Junction types drawn from, with equal probability."""
+    major_share: float = setting(0.5, ge=0.0, le=1.0)
+    """At ``priority`` junctions, the probability that the east-west road is major (priority
+    2 against the EV's 1); otherwise all arms have equal priority."""
+
+    def __post_init__(self) -> None:
+        if not re.match(r"^[A-Za-z0-9][A-Za-z0-9_-]*$", self.name):
+            raise ConfigError(
+                f"name = {self.name!r}: must be letters, digits, '-' or '_', starting with a "
+                "letter or digit"
+            )
+        for key in ("arms", "lanes", "lane_width", "arm_length", "speed_limit"):
+            lo, hi = getattr(self, key)
+            if lo > hi:
+                raise ConfigError(f"{key} = [{lo}, {hi}]: the low end is above the high end")
+        if not self.junction_types:
+            raise ConfigError("junction_types: empty; give at least one junction type")
+        # Neighbouring nominal arms are 90 degrees apart: two jittered arms must stay clear.
+        if 90.0 - 2 * self.angle_jitter < MIN_ARM_SEPARATION_DEG:
+            raise ConfigError(
+                f"angle_jitter = {self.angle_jitter}: arms could come closer than "
+                f"{MIN_ARM_SEPARATION_DEG} degrees"
+            )
+
+
+def load_family(path: str | Path) -> FamilySpec:
+    """Read and validate a family spec TOML file."""
+    return load_file(FamilySpec, path)
+
+
+def draw_specs(family: FamilySpec, count: int, seed: int) -> list[JunctionSpec]:
+    """``count`` junction specs drawn from ``family`` with ``default_rng(seed)``.
+
+    Each member's draws come in a fixed order from the one generator, so the same family,
+    count and seed give the same specs, and the first k of a larger count are the same k.
+    """
+    if count < 1:
+        raise ValueError(f"count = {count}: must be at least 1")
+    rng = np.random.default_rng(seed)
+    specs = []
+    for i in range(count):
+        n_arms = int(rng.integers(family.arms[0], family.arms[1] + 1))
+        others = ARM_LAYOUTS[n_arms]
+        jitter = rng.uniform(-family.angle_jitter, family.angle_jitter, size=len(others))
+        lanes = int(rng.integers(family.lanes[0], family.lanes[1] + 1))
+        lane_width = float(rng.uniform(*family.lane_width))
+        arm_length = float(rng.uniform(*family.arm_length))
+        speed_limit = float(rng.uniform(*family.speed_limit))
+        junction_type = family.junction_types[int(rng.integers(len(family.junction_types)))]
+        major = bool(rng.random() < family.major_share) and junction_type == "priority"
+        arms = [
+            # Rounded before the wrap, so that 359.996 becomes 0.0, not 360.0 (out of range).
+            ArmSpec(
+                name,
+                round(angle + float(j), 2) % 360.0,
+                priority=2 if major and name in "EW" else 1,
+            )
+            for (name, angle), j in zip(others, jitter, strict=True)
+        ]
+        arms.append(ArmSpec(*EGO_ARM))
+        specs.append(
+            JunctionSpec(
+                name=f"{family.name}-{i:03d}",
+                lanes=lanes,
+                lane_width=round(lane_width, 2),
+                arm_length=round(arm_length, 1),
+                speed_limit=round(speed_limit, 2),
+                junction_type=junction_type,
+                arms=tuple(arms),
+            )
+        )
+    return specs
+
+
+def generate_family(
+    family: FamilySpec, count: int, seed: int, out: str | Path
+) -> list[NetworkFiles]:
+    """Draw ``count`` members and generate each into ``out/<member name>/``.
+
+    The family spec, count and seed go to ``out/family.toml`` last, so that a folder with it
+    is complete.
+    """
+    out = Path(out)
+    specs = draw_specs(family, count, seed)
+    out.mkdir(parents=True, exist_ok=True)
+    files = [generate(spec, out / spec.name) for spec in specs]
+    record = (
+        f"# Junction family (sumo-acl): {count} members drawn with seed {seed}. Regenerate with:\n"
+        f"#   sumo-acl network family --spec <this file> --count {count} --seed {seed} "
+        "--out <this folder>\n" + dumps(family)
+    )
+    tmp = out / f".{FAMILY_FILE}.tmp"
+    tmp.write_text(record, encoding="utf-8")
+    tmp.replace(out / FAMILY_FILE)
+    return files
+
+
+def members(folder: str | Path) -> list[Path]:
+    """The member network folders of a generated family folder, in name order."""
+    folder = Path(folder)
+    if not (folder / FAMILY_FILE).is_file():
+        raise FileNotFoundError(f"{folder}: no {FAMILY_FILE}; not a generated junction family")
+    return sorted(p for p in folder.iterdir() if p.is_dir() and (p / SPEC_FILE).is_file())

@@ -1,0 +1,131 @@
+"""Junction families: seeded draws within the ranges, generation, the committed default."""
+
+from __future__ import annotations
+
+import dataclasses
+import subprocess
+import sys
+from pathlib import Path
+
+import gymnasium as gym
+import pytest
+
+import sumo_acl
+from sumo_acl.netgen import load_spec, network_files
+from sumo_acl.netgen.family import (
+    FAMILY_FILE,
+    FamilySpec,
+    draw_specs,
+    generate_family,
+    load_family,
+    members,
+)
+from sumo_acl.netgen.spec import arm_tasks
+from sumo_acl.scenario import load_scenario
+from sumo_acl.typedconfig import ConfigError
+
+
+def test_draws_are_seeded_within_the_ranges_and_keep_the_ev_arm() -> None:
+    family = FamilySpec(name="f", lanes=(1, 2), arm_length=(60.0, 80.0))
+    specs = draw_specs(family, 40, seed=5)
+    assert specs == draw_specs(family, 40, seed=5)
+    assert specs[:10] == draw_specs(family, 10, seed=5)  # a prefix of a larger draw
+    assert specs != draw_specs(family, 40, seed=6)
+    assert [s.name for s in specs[:3]] == ["f-000", "f-001", "f-002"]
+    counts = {len(s.arms) for s in specs}
+    assert counts == {3, 4}
+    for s in specs:
+        arms = {a.name: a for a in s.arms}
+        assert arms["S"].angle == 270.0
+        assert all(0.0 <= a.angle < 360.0 for a in s.arms)
+        assert 1 <= s.lanes <= 2 and 60.0 <= s.arm_length <= 80.0
+        assert 3.0 <= s.lane_width <= 3.75 and 10.0 <= s.speed_limit <= 13.89
+        assert s.junction_type in family.junction_types
+        for name, nominal in (("E", 0.0), ("W", 180.0), ("N", 90.0)):
+            if name in arms:
+                off = (arms[name].angle - nominal + 180.0) % 360.0 - 180.0
+                assert abs(off) <= family.angle_jitter + 1e-9
+        if len(s.arms) == 3:
+            assert set(arms) == {"E", "W", "S"}
+            assert arm_tasks(s, "S") == ("left", "right")
+        if s.junction_type != "priority":
+            assert {a.priority for a in s.arms} == {1}
+
+
+@pytest.mark.parametrize(
+    ("data", "message"),
+    [
+        ({"lanes": [3, 1]}, "lanes = \\[3, 1\\]: the low end is above the high end"),
+        ({"arms": [3, 5]}, "arms"),
+        ({"angle_jitter": 40.0}, "angle_jitter"),
+        ({"junction_types": []}, "junction_types"),
+        ({"junction_types": ["traffic_light"]}, "junction_types"),
+    ],
+)
+def test_bad_family_spec_is_a_clear_error(data: dict, message: str) -> None:
+    from sumo_acl.typedconfig import load
+
+    with pytest.raises(ConfigError, match=message):
+        load(FamilySpec, data)
+
+
+def test_cli_generates_a_family_and_each_member_runs_on_sumo(tmp_path: Path) -> None:
+    spec = tmp_path / "fam.toml"
+    spec.write_text('name = "tiny"\nlanes = [1, 2]\n')
+    out = tmp_path / "tiny"
+    cmd = [sys.executable, "-m", "sumo_acl.cli", "network", "family", "--spec", str(spec),
+           "--count", "3", "--seed", "2", "--out", str(out)]  # fmt: skip
+    done = subprocess.run(cmd, capture_output=True, text=True, check=True)
+    assert "3 junction networks" in done.stdout
+    folders = members(out)
+    assert [f.name for f in folders] == ["tiny-000", "tiny-001", "tiny-002"]
+    assert load_family(out / FAMILY_FILE) == load_family(spec)
+    base = load_scenario()
+    for folder, drawn in zip(folders, draw_specs(load_family(spec), 3, 2), strict=True):
+        assert load_spec(network_files(folder).spec) == drawn
+        scenario = dataclasses.replace(base, network=dataclasses.replace(base.network, dir=folder))
+        env = gym.make(sumo_acl.SUMO_ENV_ID, scenario=scenario)
+        try:
+            for task in env.unwrapped.tasks:
+                env.reset(seed=1, options={"n_sv": 4, "task": task})
+                assert len(env.unwrapped.backend.sv_states()) == 4
+                while True:
+                    _, _, terminated, truncated, info = env.step(1)
+                    if terminated or truncated:
+                        break
+                assert info["outcome"] in ("success", "collision", "timeout")
+        finally:
+            env.close()
+    bad = subprocess.run(
+        [*cmd[:7], "--count", "0", "--out", str(tmp_path / "none")], capture_output=True, text=True
+    )
+    assert bad.returncode == 2
+    assert bad.stderr.strip().splitlines() == ["sumo-acl: error: --count 0: must be at least 1"]
+    assert not (tmp_path / "none").exists()
+
+
+@pytest.mark.parametrize(("split", "count", "seed"), [("default", 12, 0), ("heldout", 6, 1)])
+def test_committed_families_are_their_specs_draws(
+    repo: Path, split: str, count: int, seed: int
+) -> None:
+    folder = repo / "networks" / "families" / split
+    family = load_family(repo / "networks" / "families" / f"{split}.toml")
+    assert load_family(folder / FAMILY_FILE) == family
+    drawn = draw_specs(family, count, seed)
+    assert [load_spec(network_files(m).spec) for m in members(folder)] == drawn
+
+
+def test_held_out_junctions_differ_from_the_training_ones(repo: Path) -> None:
+    root = repo / "networks" / "families"
+
+    def shapes(split: str) -> set[tuple]:
+        specs = [load_spec(network_files(m).spec) for m in members(root / split)]
+        return {(s.lanes, s.lane_width, s.arm_length, s.speed_limit, s.arms) for s in specs}
+
+    train, held = shapes("default"), shapes("heldout")
+    assert len(train) == 12 and len(held) == 6 and not train & held
+
+
+def test_generate_family_rejects_a_zero_count(tmp_path: Path) -> None:
+    with pytest.raises(ValueError, match="count = 0"):
+        generate_family(FamilySpec(), 0, 0, tmp_path / "x")
