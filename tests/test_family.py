@@ -129,3 +129,20 @@ def test_held_out_junctions_differ_from_the_training_ones(repo: Path) -> None:
 def test_generate_family_rejects_a_zero_count(tmp_path: Path) -> None:
     with pytest.raises(ValueError, match="count = 0"):
         generate_family(FamilySpec(), 0, 0, tmp_path / "x")
+
+
+@pytest.mark.parametrize("backend", ["sumo", "highway"])
+def test_start_speeds_above_the_network_limit_are_a_clear_error(
+    tmp_path: Path, backend: str
+) -> None:
+    """Before, SUMO refused the EV's insertion deep inside reset ("Departure speed ... too
+    high"); now the env says which setting exceeds which limit, when it is made."""
+    from sumo_acl.netgen import JunctionSpec, generate
+
+    folder = generate(JunctionSpec(name="slow", speed_limit=8.0), tmp_path / "slow").folder
+    base = load_scenario()
+    scenario = dataclasses.replace(base, network=dataclasses.replace(base.network, dir=folder))
+    with pytest.raises(
+        ValueError, match=r"the EV's start speed\) = 9.0 m/s: above the network's speed limit 8.0"
+    ):
+        gym.make(sumo_acl.envs.ENV_IDS[backend], scenario=scenario)
