@@ -137,7 +137,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         self._backend: Backend | None = None
         self._backend = self._make_backend()
         self._n_sv = 0
-        self._task = self.tasks[0] if self.tasks else TASKS[0]
+        self._task: str = self.tasks[0]
         self._done = True
         self._return = 0.0
         self._needs_restart = False

@@ -10,14 +10,19 @@ member; a three-arm member is a T whose stem is the EV's arm.
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from sumo_acl.netgen.build import SPEC_FILE, NetworkFiles, generate
-from sumo_acl.netgen.spec import MIN_ARM_SEPARATION_DEG, ArmSpec, JunctionSpec, JunctionType
+from sumo_acl.netgen.spec import (
+    MIN_ARM_SEPARATION_DEG,
+    ArmSpec,
+    JunctionSpec,
+    JunctionType,
+    check_network_name,
+)
 from sumo_acl.typedconfig import ConfigError, dumps, load_file, setting
 
 #: The arms other than the EV's, by arm count: name and nominal angle, degrees.
@@ -57,11 +62,7 @@ class FamilySpec:
     2 against the EV's 1); otherwise all arms have equal priority."""
 
     def __post_init__(self) -> None:
-        if not re.match(r"^[A-Za-z0-9][A-Za-z0-9_-]*$", self.name):
-            raise ConfigError(
-                f"name = {self.name!r}: must be letters, digits, '-' or '_', starting with a "
-                "letter or digit"
-            )
+        check_network_name(self.name)  # members are named after it
         for key in ("arms", "lanes", "lane_width", "arm_length", "speed_limit"):
             lo, hi = getattr(self, key)
             if lo > hi:

@@ -26,6 +26,7 @@ STRAIGHT_TOLERANCE_DEG = 45.0
 MIN_ARM_SEPARATION_DEG = 30.0
 
 _NAME = re.compile(r"^[A-Za-z][A-Za-z0-9]*$")
+_NETWORK_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]*$")
 
 
 @dataclass(frozen=True)
@@ -56,6 +57,14 @@ DEFAULT_ARMS = (
 )
 
 
+def check_network_name(name: str) -> None:
+    """Raise ``ConfigError`` unless ``name`` can name a network (and its folder)."""
+    if not _NETWORK_NAME.match(name):
+        raise ConfigError(
+            f"name = {name!r}: must be letters, digits, '-' or '_', starting with a letter or digit"
+        )
+
+
 @dataclass(frozen=True)
 class JunctionSpec:
     """An unsignalized junction of straight arms meeting at the origin (SUMO metres)."""
@@ -76,11 +85,7 @@ class JunctionSpec:
     """The arms; four at right angles by default."""
 
     def __post_init__(self) -> None:
-        if not re.match(r"^[A-Za-z0-9][A-Za-z0-9_-]*$", self.name):
-            raise ConfigError(
-                f"name = {self.name!r}: must be letters, digits, '-' or '_', starting with a "
-                "letter or digit"
-            )
+        check_network_name(self.name)
         if len(self.arms) < 3:
             raise ConfigError(f"arms: {len(self.arms)} given; a junction needs at least 3 arms")
         names = [a.name for a in self.arms]
