@@ -21,6 +21,10 @@
   more than one insertion round.
 * ``sv-contacts``: random-policy episodes at N_sv = 6 on SUMO with any two SVs' rectangles
   overlapping (the env ends only on the EV's contacts).
+* ``gridlock``: test scenes at N_sv = 6 with the EV held back (it brakes to 0 on its approach
+  and stays there): scenes in which an SV stood still for 8 s or more without waiting in a
+  queue behind the EV, scenes with two SVs' rectangles overlapping at the end of a period,
+  and the SVs still in the scene at t_max. Prints the stuck scenes' seeds.
 """
 
 from __future__ import annotations
@@ -409,9 +413,78 @@ def sv_contacts(episodes: int) -> None:
           f"overlap of rectangles: {len(hit)} {sorted(hit)[:10]}")  # fmt: skip
 
 
+def _present_svs(backend: Any) -> list[Any]:
+    """The SVs in the scene: highway-env vehicles, or SUMO vehicle ids (in ``sv_states`` order)."""
+    if hasattr(backend, "road"):
+        return [v for v in backend._svs if v in backend.road.vehicles]
+    return list(backend._svs)
+
+
+def _queued_behind_ev(backend: Any, sv: Any) -> bool:
+    """Whether ``sv``'s chain of leaders reaches the EV (highway: IDM leaders; SUMO:
+    ``getLeader``)."""
+    if hasattr(backend, "road"):
+        road, v = backend.road, sv
+        for _ in range(8):
+            v = road.neighbour_vehicles(v)[0]
+            if v is None:
+                return False
+            if v is backend.ego:
+                return True
+        return False
+    import libsumo
+
+    vid = sv
+    for _ in range(8):
+        found = libsumo.vehicle.getLeader(vid, 100.0)
+        if not found or not found[0]:
+            return False
+        vid = found[0]
+        if vid == "ego":
+            return True
+    return False
+
+
+def gridlock(episodes: int, backends: list[str]) -> None:
+    from sumo_acl.evaluation.episodes import eval_seeds
+    from sumo_acl.sim.contact import Outline, rectangles_overlap
+
+    for backend_name in backends:
+        env = gym.make(sumo_acl.SUMO_ENV_ID if backend_name == "sumo" else sumo_acl.HIGHWAY_ENV_ID)
+        backend = env.unwrapped.backend
+        stuck, overlaps, left = [], 0, []
+        for seed in eval_seeds(0, 6, episodes):
+            env.reset(seed=int(seed), options={"n_sv": 6})
+            still: Counter[Any] = Counter()
+            longest, overlapped = 0, False
+            while True:
+                _, _, terminated, truncated, _ = env.step(3)  # slower: the EV brakes to 0
+                states = backend.sv_states()  # x, y, speed, heading of the SVs in the scene
+                for sv, row in zip(_present_svs(backend), states, strict=True):
+                    waits = row[2] < 0.05 and not _queued_behind_ev(backend, sv)
+                    still[sv] = still[sv] + 1 if waits else 0
+                    longest = max(longest, still[sv])
+                boxes = [Outline(r[0], r[1], r[3], 5.0, 2.0) for r in states]
+                overlapped |= any(
+                    rectangles_overlap(a, b) for a, b in itertools.combinations(boxes, 2)
+                )
+                if terminated or truncated:
+                    break
+            if longest >= 8:
+                stuck.append(int(seed))
+            overlaps += overlapped
+            left.append(len(states))
+        env.close()
+        print(f"[{backend_name}] {episodes} test scenes at N_sv = 6, the EV held back: an SV "
+              f"stood still >= 8 s in {len(stuck)}; two SVs overlapped in {overlaps}; SVs left "
+              f"at t_max: mean {np.mean(left):.2f}; stuck scenes: {stuck}")  # fmt: skip
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("item", choices=["contacts", "reaction", "physics", "small", "sv-contacts"])
+    parser.add_argument(
+        "item", choices=["contacts", "reaction", "physics", "small", "sv-contacts", "gridlock"]
+    )
     parser.add_argument("--episodes", type=int, default=1000)
     parser.add_argument("--backend", choices=["sumo", "highway", "both"], default="both")
     args = parser.parse_args()
@@ -424,6 +497,8 @@ def main() -> None:
         physics(args.episodes, backends)
     elif args.item == "small":
         small(args.episodes)
+    elif args.item == "gridlock":
+        gridlock(args.episodes, backends)
     else:
         sv_contacts(args.episodes)
 

@@ -27,8 +27,9 @@ BACKENDS = {"sumo": sumo_acl.SUMO_ENV_ID, "highway": sumo_acl.HIGHWAY_ENV_ID}
 #: A policy that mostly drives on and changes lanes often: it meets SVs every way.
 AGGRESSIVE = [0.15, 0.2, 0.15, 0.05, 0.45]
 #: Seeds (N_sv = 6, AGGRESSIVE policy) whose first contacts are, between them, at an angle in
-#: the junction, side by side and rear-end on each backend (found by classifying 200 seeds).
-KIND_SEEDS = {"sumo": [11, 14, 65, 103], "highway": [11, 12, 14, 67]}
+#: the junction, side by side and rear-end on each backend (found by classifying 200 seeds on
+#: SUMO, 700 on highway-env: side-by-side contacts are rare there since its gridlock fix).
+KIND_SEEDS = {"sumo": [11, 14, 65, 103], "highway": [11, 38, 410]}
 #: Seeds of the uniform random policy at N_sv = seed % 7 that the code before issue 13 got
 #: wrong: SUMO missed (123, 180, 290) or reported late (64, 94, 95, 155, 272, 314) a contact;
 #: highway-env reported a collision without any overlap (9, 27, 31, 41).

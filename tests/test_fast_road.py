@@ -50,14 +50,13 @@ def test_fast_road_gives_the_same_trajectories_bit_for_bit(junction: str, tmp_pa
     stock = gym.make(sumo_acl.HIGHWAY_ENV_ID, scenario=scenario, fast=False)
     fast = gym.make(sumo_acl.HIGHWAY_ENV_ID, scenario=scenario, fast=True)
     try:
-        from highway_env.road.regulation import RegulatedRoad
-
         from sumo_acl.backends.fast_road import FastRegulatedRoad
+        from sumo_acl.backends.junction_road import JunctionRoad
 
         fast.reset(seed=0)
         stock.reset(seed=0)
         assert type(fast.unwrapped.backend.road) is FastRegulatedRoad
-        assert type(stock.unwrapped.backend.road) is RegulatedRoad
+        assert type(stock.unwrapped.backend.road) is JunctionRoad
         yielded = outcomes = 0
         for seed in range(4):
             for n_sv in (3, 6):
@@ -75,8 +74,8 @@ def test_fast_road_gives_the_same_trajectories_bit_for_bit(junction: str, tmp_pa
 
 
 def test_neighbour_vehicles_match_highway_env_on_every_lane() -> None:
-    """For every vehicle and every lane of the network (not only its own), the same leader
-    and follower as highway-env's search."""
+    """For every vehicle and every lane of the network (not only its own), the fast search
+    finds the same leader and follower as highway-env's."""
     from highway_env.road.regulation import RegulatedRoad
 
     env = gym.make(sumo_acl.HIGHWAY_ENV_ID)
@@ -96,7 +95,7 @@ def test_neighbour_vehicles_match_highway_env_on_every_lane() -> None:
             road = backend.road
             for v in road.vehicles:
                 for index in lanes:
-                    got = road.neighbour_vehicles(v, index)
+                    got = road._neighbours(v, index)
                     want = RegulatedRoad.neighbour_vehicles(road, v, index)
                     assert got == want, (index, v)
                     checked += 1

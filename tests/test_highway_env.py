@@ -240,7 +240,7 @@ def test_outcomes_mostly_agree_with_sumo() -> None:
         finally:
             env.close()
     agree = sum(a == b for a, b in zip(*outcomes.values(), strict=True))
-    assert agree >= 0.75 * len(seeds)  # measured: 34 of 40 (130 of the first 150 seeds)
+    assert agree >= 0.75 * len(seeds)  # measured: 34 of 40 (127 of the first 150 seeds)
 
 
 def test_lane_changes_follow_the_route(env: gym.Env) -> None:

@@ -10,11 +10,11 @@ calls, or spend their time in numpy's per-call overhead on single numbers:
   is not projected, since it cannot be on the lane; the rest are projected with highway-env's
   own ``local_coordinates`` and ``on_lane``, once per (lane, position); and the connected
   lanes of a lane are found once per road (the network does not change).
-* ``RegulatedRoad.enforce_road_rules`` (twice a second) predicts both vehicles' trajectories
-  for every pair: each vehicle's prediction is made 6 times at N_sv = 6. Here it is made once
-  per call, and a pair whose predicted positions stay farther apart than the pre-check
-  distance at every time is skipped without the per-time test, which could only have said
-  "no conflict" for it.
+* ``JunctionRoad.enforce_road_rules`` (highway-env's rules, twice a second) predicts both
+  vehicles' trajectories for every pair: each vehicle's prediction is made 6 times at
+  N_sv = 6. Here it is made once per call, and a pair whose predicted positions stay farther
+  apart than the pre-check distance at every time is skipped without the per-time test,
+  which could only have said "no conflict" for it.
 * ``IDMVehicle``'s decision clips single numbers with ``np.clip`` six times per vehicle and
   step: :class:`FastIDM` clips them with ``min`` and ``max`` (the same value).
 * The backend's own lane search per vehicle and step skips a lane whose centre line is
@@ -33,11 +33,11 @@ from typing import Any, NamedTuple
 import numpy as np
 from highway_env import utils
 from highway_env.road.lane import AbstractLane, CircularLane, StraightLane
-from highway_env.road.regulation import RegulatedRoad
 from highway_env.road.road import LaneIndex
-from highway_env.vehicle.controller import ControlledVehicle, MDPVehicle
 from highway_env.vehicle.kinematics import Vehicle
 from highway_env.vehicle.objects import Landmark
+
+from sumo_acl.backends.junction_road import JunctionRoad
 
 #: highway-env's prediction times in ``RegulatedRoad.is_conflict_possible`` (its defaults
 #: horizon 3 s, step 0.25 s).
@@ -116,8 +116,8 @@ def box_distance(box: Box, x: float, y: float) -> float:
     return math.sqrt(dx * dx + dy * dy)
 
 
-class FastRegulatedRoad(RegulatedRoad):
-    """``RegulatedRoad`` with exact caches of its leader search and conflict prediction."""
+class FastRegulatedRoad(JunctionRoad):
+    """:class:`JunctionRoad` with exact caches of its leader search and conflict prediction."""
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
@@ -126,6 +126,7 @@ class FastRegulatedRoad(RegulatedRoad):
         self._projections: dict[tuple[int, float, float], Any] = {}
         self._connected: dict[tuple[LaneIndex, bool], list[tuple[AbstractLane, float, Box]]] = {}
         self._xy: dict[int, list[float]] | None = None
+        self._predicted: dict[int, Prediction] | None = None
 
     def act(self) -> None:
         """Decide every vehicle's action (highway-env's), with a fresh projection cache."""
@@ -181,12 +182,10 @@ class FastRegulatedRoad(RegulatedRoad):
         self._connected[key] = found
         return found
 
-    def neighbour_vehicles(
-        self, vehicle: Any, lane_index: LaneIndex | None = None
-    ) -> tuple[Any, Any]:
-        """The vehicles just ahead of and behind ``vehicle`` on ``lane_index``.
+    def _neighbours(self, vehicle: Any, lane_index: LaneIndex | None) -> tuple[Any, Any]:
+        """highway-env's leader and follower search, faster.
 
-        highway-env's search, except that a vehicle outside a lane's box is not projected.
+        A vehicle outside a lane's box is not projected onto it.
         """
         lane_index = lane_index or vehicle.lane_index
         if not lane_index:
@@ -215,40 +214,31 @@ class FastRegulatedRoad(RegulatedRoad):
         return v_front, v_rear
 
     def enforce_road_rules(self) -> None:
-        """highway-env's yielding rules, each vehicle's trajectory predicted once."""
-        for v in self.vehicles:  # release the vehicles whose yielding time is over
-            if getattr(v, "is_yielding", False):
-                if v.yield_timer >= self.YIELD_DURATION * self.REGULATION_FREQUENCY:
-                    v.target_speed = v.lane.speed_limit
-                    delattr(v, "color")
-                    v.is_yielding = False
-                else:
-                    v.yield_timer += 1
-        predicted: dict[int, Prediction] = {}
+        """:class:`JunctionRoad`'s rules, each vehicle's trajectory predicted once per call."""
+        self._predicted = {}
+        try:
+            super().enforce_road_rules()
+        finally:
+            self._predicted = None
 
-        def prediction(i: int) -> Prediction:
-            if i not in predicted:
-                positions, headings = self.vehicles[i].predict_trajectory_constant_speed(
-                    PREDICTION_TIMES
-                )
-                xy = np.array(positions)
-                lo, hi = xy.min(axis=0).tolist(), xy.max(axis=0).tolist()
-                predicted[i] = Prediction(positions, headings, xy, (lo[0], hi[0], lo[1], hi[1]))
-            return predicted[i]
+    def _prediction(self, i: int) -> Prediction:
+        """Vehicle ``i``'s constant-speed trajectory, made once per ``enforce_road_rules``."""
+        predicted = self._predicted
+        assert predicted is not None, "only inside enforce_road_rules"
+        if i not in predicted:
+            positions, headings = self.vehicles[i].predict_trajectory_constant_speed(
+                PREDICTION_TIMES
+            )
+            xy = np.array(positions)
+            lo, hi = xy.min(axis=0).tolist(), xy.max(axis=0).tolist()
+            predicted[i] = Prediction(positions, headings, xy, (lo[0], hi[0], lo[1], hi[1]))
+        return predicted[i]
 
-        n = len(self.vehicles)
-        for i in range(n - 1):
-            for j in range(i + 1, n):
-                v1, v2 = self.vehicles[i], self.vehicles[j]
-                if self._conflict(v1, v2, prediction(i), prediction(j)):
-                    yielding = self.respect_priorities(v1, v2)
-                    if isinstance(yielding, ControlledVehicle) and not isinstance(
-                        yielding, MDPVehicle
-                    ):
-                        yielding.color = self.YIELDING_COLOR
-                        yielding.target_speed = 0
-                        yielding.is_yielding = True
-                        yielding.yield_timer = 0
+    def _conflicting(self, i: int, j: int) -> bool:
+        """``RegulatedRoad.is_conflict_possible`` on the cached predictions."""
+        return self._conflict(
+            self.vehicles[i], self.vehicles[j], self._prediction(i), self._prediction(j)
+        )
 
     @staticmethod
     def _conflict(v1: Any, v2: Any, p1: Prediction, p2: Prediction) -> bool:

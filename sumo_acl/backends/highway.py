@@ -9,7 +9,8 @@ What it takes from highway-env and what it does not:
 
 * The road, lane geometry, vehicle kinematics, lane-keeping controller, IDM car-following
   and the junction right-of-way rules of ``RegulatedRoad`` (lane priorities; on a tie the
-  vehicle behind yields) are highway-env's.
+  vehicle behind yields) are highway-env's, with one rule added against their gridlock
+  (:mod:`sumo_acl.backends.junction_road`).
 * Not its collision test: contacts are the rectangle rule shared with the SUMO backend
   (:mod:`sumo_acl.sim.contact`), tested after every step; highway-env's also flagged the
   overlap it predicted for the next step and pushed the vehicles apart. Nor its EV's
@@ -48,6 +49,7 @@ from sumo_acl.backends.fast_road import (
     box_distance,
     lane_box,
 )
+from sumo_acl.backends.junction_road import JunctionRoad, PathVehicle
 from sumo_acl.netgen import JunctionSpec, Movement, movements, network_files
 from sumo_acl.netgen.layout import NetLayout, read_layout
 from sumo_acl.netgen.spec import arm_direction, in_edge, out_edge
@@ -396,7 +398,7 @@ class _BoundedLaneSearch(_NearbyLaneSearch):
         return best, best_d
 
 
-class SurroundingVehicle(_NearbyLaneSearch, IDMVehicle):
+class SurroundingVehicle(_NearbyLaneSearch, PathVehicle, IDMVehicle):
     """highway-env's IDM vehicle with the scenario's IDM constants on this instance.
 
     Setting them on the instance (never the class) keeps every other vehicle and env in the
@@ -431,7 +433,7 @@ class FastSurroundingVehicle(FastIDM, _BoundedLaneSearch, SurroundingVehicle):
     speed: float
 
 
-class EgoVehicle(_NearbyLaneSearch, MDPVehicle):
+class EgoVehicle(_NearbyLaneSearch, PathVehicle, MDPVehicle):
     """The EV: highway-env's kinematics and heading controller, with SUMO's speed semantics.
 
     A subclass of ``MDPVehicle`` because highway-env's ``RegulatedRoad`` never makes such a
@@ -570,7 +572,7 @@ class HighwayBackend:
         self.scenario = scenario
         # Our exact caches of highway-env's hot paths, or its own road (for the benchmark and
         # the test that both give the same trajectories).
-        self._road_class = FastRegulatedRoad if fast else RegulatedRoad
+        self._road_class = FastRegulatedRoad if fast else JunctionRoad
         self._sv_class = FastSurroundingVehicle if fast else SurroundingVehicle
         self._ego_class = FastEgoVehicle if fast else EgoVehicle
         self.spec = junction
