@@ -131,6 +131,8 @@ def _train(args: argparse.Namespace) -> int:
     )
     out = args.out or Path("runs") / args.backend / args.method / f"seed{args.seed}"
     trainer = Trainer(config, scenario, out, resume=args.resume, progress=not args.no_progress)
+    if trainer.notice:
+        print(trainer.notice)
     print(f"training {config.method} on {config.backend}, seed {config.seed}, "
           f"{config.episodes} episodes, {config.envs} env(s) -> {out}")  # fmt: skip
     summary = trainer.run()
@@ -370,7 +372,11 @@ def build_parser() -> argparse.ArgumentParser:
                        help="parallel envs (more than 1: one subprocess each)")  # fmt: skip
     train.add_argument("--out", type=Path,
                        help="run folder (default runs/BACKEND/METHOD/seedSEED)")  # fmt: skip
-    train.add_argument("--resume", action="store_true", help="continue the run in --out")
+    train.add_argument(
+        "--resume",
+        action="store_true",
+        help="continue the run in --out (from the beginning if it has no checkpoint yet)",
+    )
     train.add_argument("--checkpoint-every", type=_positive, default=500,
                        help="episodes between checkpoints")  # fmt: skip
     train.add_argument("--snapshot-every", type=_non_negative, default=500,

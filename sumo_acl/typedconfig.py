@@ -154,8 +154,28 @@ def load(cls: type[T], data: Mapping[str, Any]) -> T:
     return _build(cls, data, "")
 
 
-def load_file(cls: type[T], path: str | Path) -> T:
-    """Read a TOML file into ``cls``; errors name the file and the offending key."""
+def missing_keys(cls: type, data: Mapping[str, Any], prefix: str = "") -> list[str]:
+    """The settings of ``cls`` that ``data`` leaves out: a whole table by its name."""
+    out: list[str] = []
+    hints = get_type_hints(cls)
+    for f in dataclasses.fields(cls):
+        key = f"{prefix}{f.name}"
+        tp = hints[f.name]
+        table = dataclasses.is_dataclass(tp)
+        if f.name not in data:
+            out.append(f"[{key}]" if table else key)
+        elif table and isinstance(data[f.name], Mapping):
+            out += missing_keys(tp, data[f.name], key + ".")
+    return out
+
+
+def load_file(cls: type[T], path: str | Path, complete: str | None = None) -> T:
+    """Read a TOML file into ``cls``; errors name the file and the offending key.
+
+    With ``complete`` (a complete file to start from, for the message), a file that leaves
+    any setting out is an error naming what is missing (checked after the values, so that a
+    wrong value is reported as such).
+    """
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -168,9 +188,17 @@ def load_file(cls: type[T], path: str | Path) -> T:
     except tomllib.TOMLDecodeError as err:
         raise ConfigError(f"{path}: not valid TOML: {err}") from None
     try:
-        return load(cls, data)
+        built = load(cls, data)
     except ConfigError as err:
         raise ConfigError(f"{path}: {err}") from None
+    missing = missing_keys(cls, data) if complete else []
+    if missing:
+        more = f" and {len(missing) - 8} more" if len(missing) > 8 else ""
+        raise ConfigError(
+            f"{path}: missing {', '.join(missing[:8])}{more}; this file must name every "
+            f"section and setting (start from a copy of {complete})"
+        )
+    return built
 
 
 def _toml_value(value: Any) -> str:

@@ -274,7 +274,8 @@ def test_cli_train_smoke(
     assert all(line.split()[1] == "2" for line in table)
     assert len(read_metrics(out / "metrics.csv")) == 6
     assert sorted(p.name for p in out.iterdir()) == [
-        "checkpoint.pt", "metrics.csv", "policy.pt", "run.toml", "snapshots", "snapshots.csv", "tb"
+        "checkpoint.pt", "metrics.csv", "policy.pt", "run.lock", "run.toml", "snapshots",
+        "snapshots.csv", "tb",
     ]  # fmt: skip
     assert any((out / "tb").iterdir())
     # The same command again: the folder is taken.
@@ -287,7 +288,7 @@ def test_cli_train_smoke(
     assert len(read_metrics(out / "metrics.csv")) == 6
 
 
-def test_resume_refuses_other_settings_and_missing_runs(
+def test_resume_refuses_other_settings(
     scenario: Scenario, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     scenario_file = tmp_path / "tiny.toml"
@@ -295,8 +296,6 @@ def test_resume_refuses_other_settings_and_missing_runs(
     out = tmp_path / "run"
     argv = ["train", "--scenario", str(scenario_file), "--episodes", "4", "--out", str(out)]
     argv += ["--eval-episodes", "0", "--no-progress"]
-    assert main([*argv, "--resume"]) == 2
-    assert f"--resume: no checkpoint in {out}" in capsys.readouterr().err
     assert main(argv) == 0
     assert main([*argv, "--seed", "9", "--resume"]) == 2
     assert "differs from this command's" in capsys.readouterr().err

@@ -26,10 +26,12 @@ def default_scenario_path() -> Path:
 def load_scenario(path: str | Path | None = None) -> Scenario:
     """Load and validate a scenario file (default ``scenarios/paper.toml``).
 
-    The network folder is resolved against the scenario file's folder.
+    The network folder is resolved against the scenario file's folder. The file must name
+    every section and setting: the library's defaults are not the paper scenario's, so a left
+    out value would silently be another experiment.
     """
     path = Path(path) if path is not None else default_scenario_path()
-    scenario = load_file(Scenario, path)
+    scenario = load_file(Scenario, path, complete="scenarios/paper.toml")
     net_dir = (path.resolve().parent / scenario.network.dir).resolve()
     return dataclasses.replace(
         scenario, network=dataclasses.replace(scenario.network, dir=str(net_dir))

@@ -6,7 +6,7 @@ of ``sumo-acl train`` and ``sumo-acl evaluate``, hence the same results from the
 
 from __future__ import annotations
 
-import shutil
+import sys
 from dataclasses import asdict
 from pathlib import Path
 from typing import Any
@@ -19,17 +19,16 @@ def train_task(job: TrainJob) -> dict[str, Any]:
     from sumo_acl.scenario import load_scenario
     from sumo_acl.train import TrainConfig, Trainer
 
-    folder = Path(job.folder)
-    resume = (folder / "checkpoint.pt").is_file()
-    if not resume and folder.exists():
-        # Started by an earlier attempt that died before its first checkpoint: start over.
-        shutil.rmtree(folder)
     config = TrainConfig(
         method=job.method, backend=job.backend, episodes=job.episodes, seed=job.seed,
         envs=1, checkpoint_every=job.checkpoint_every,
     )  # fmt: skip
-    summary = Trainer(config, load_scenario(job.scenario), folder, resume=resume, progress=False)
-    result = asdict(summary.run())
+    # Always resume: a retried task continues from its checkpoint, or starts over where an
+    # earlier attempt died before its first one (the trainer clears that attempt's files).
+    trainer = Trainer(config, load_scenario(job.scenario), job.folder, resume=True, progress=False)
+    if trainer.notice:
+        print(f"sumo-acl: {trainer.notice}", file=sys.stderr)
+    result = asdict(trainer.run())
     result["folder"] = str(result["folder"])
     return result
 

@@ -14,6 +14,8 @@ import numpy as np
 from sumo_acl.atomic import atomic_write_text
 from sumo_acl.curriculum import N_ARMS
 
+#: TensorBoard event files, in this subfolder of the run folder.
+TENSORBOARD_DIR = "tb"
 METRICS_FILE = "metrics.csv"
 COLUMNS = (
     "episode", "env", "n_sv", "task", "outcome", "return", "length", "time", "step",
@@ -82,7 +84,9 @@ class TensorBoard:
         from torch.utils.tensorboard import SummaryWriter
 
         # Episode-indexed scalars restart cleanly: purge_step hides events past the checkpoint.
-        self._writer = SummaryWriter(str(folder / "tb"), purge_step=episodes_done or None)
+        self._writer = SummaryWriter(
+            str(folder / TENSORBOARD_DIR), purge_step=episodes_done or None
+        )
 
     def episode(self, row: dict[str, Any]) -> None:
         """One finished episode."""

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import shutil
 import sys
 import time
 from collections import deque
@@ -32,8 +33,10 @@ from sumo_acl.ppo.policy import atomic_torch_save, first_line
 from sumo_acl.scenario import Scenario
 from sumo_acl.seeds import TRAIN_SEED_LIMIT
 from sumo_acl.train.envpool import EnvPool, Fault, StepResult
+from sumo_acl.train.lock import LOCK_FILE, RunLock
 from sumo_acl.train.records import (
     METRICS_FILE,
+    TENSORBOARD_DIR,
     MetricsCsv,
     Progress,
     TensorBoard,
@@ -47,6 +50,11 @@ POLICY_FILE = "policy.pt"
 SNAPSHOT_DIR = "snapshots"
 SNAPSHOT_INDEX = "snapshots.csv"
 CONFIG_FILE = "run.toml"
+#: Everything a run writes into its folder (besides hidden temporaries and its lock).
+RUN_FILES = frozenset(
+    {CHECKPOINT_FILE, POLICY_FILE, SNAPSHOT_DIR, SNAPSHOT_INDEX, CONFIG_FILE, METRICS_FILE,
+     TENSORBOARD_DIR}
+)  # fmt: skip
 CHECKPOINT_VERSION = 1
 #: The summary's success rate is over this many last episodes.
 TAIL_EPISODES = 500
@@ -134,25 +142,68 @@ class Trainer:
         self.subprocess = subprocess
         checkpoint = self.folder / CHECKPOINT_FILE
         config_text = run_config_text(config, scenario)
-        if resume:
-            if not checkpoint.exists():
-                raise FileNotFoundError(f"--resume: no checkpoint in {self.folder}")
-            stored = (self.folder / CONFIG_FILE).read_text()
-            if stored != config_text:
-                raise ValueError(
-                    f"--resume: {self.folder / CONFIG_FILE} differs from this command's method, "
-                    "seed, envs, episodes or scenario; resume with the same ones"
+        #: One line for the user when ``--resume`` found nothing to resume (None otherwise).
+        self.notice: str | None = None
+        self._restart: list[Path] = []  # a killed run's files, removed before the new start
+        self._lock = RunLock(self.folder)
+        if self.folder.is_dir():
+            self._lock.acquire()  # before reading the folder: its writer may be at work
+        try:
+            if resume and not checkpoint.exists():
+                self._restart = self._files_of_unstarted_run(config_text)
+                kept = self.folder / METRICS_FILE
+                rows = len(read_metrics(kept)) if kept.exists() else 0
+                self.notice = (
+                    f"--resume: no checkpoint in {self.folder}; starting the run from the "
+                    f"beginning" + (f" (dropping {rows} episode rows)" if rows else "")
                 )
-        elif self.folder.exists() and any(self.folder.iterdir()):
+                resume = False
+            elif resume:
+                stored = (self.folder / CONFIG_FILE).read_text()
+                if stored != config_text:
+                    raise ValueError(self._differs())
+            elif self._holds_files():
+                raise ValueError(
+                    f"run folder {self.folder}: not empty; pass --resume to continue it, or "
+                    "another --out"
+                )
+            # Nothing is written until the envs are up: bad input leaves no folder behind.
+            self._config_text = config_text
+            self._resume_state = self._load_checkpoint(checkpoint) if resume else None
+            if resume:
+                self._remove_temporaries()
+        except BaseException:
+            self._lock.release()
+            raise
+
+    def _differs(self) -> str:
+        return (
+            f"--resume: {self.folder / CONFIG_FILE} differs from this command's method, seed, "
+            "envs, episodes or scenario; resume with the same ones"
+        )
+
+    def _holds_files(self) -> bool:
+        """Whether the folder holds anything but its lock file."""
+        return self.folder.is_dir() and any(p.name != LOCK_FILE for p in self.folder.iterdir())
+
+    def _files_of_unstarted_run(self, config_text: str) -> list[Path]:
+        """What a run killed before its first checkpoint left (to remove), checked to be that.
+
+        Raises if the folder holds another run's settings or files no run writes.
+        """
+        if not self.folder.is_dir():
+            return []
+        found = [p for p in self.folder.iterdir() if p.name != LOCK_FILE]
+        config = self.folder / CONFIG_FILE
+        if config.exists() and config.read_text() != config_text:
+            raise ValueError(self._differs())
+        foreign = sorted(p.name for p in found if p.name not in RUN_FILES and p.name[0] != ".")
+        if foreign:
             raise ValueError(
-                f"run folder {self.folder}: not empty; pass --resume to continue it, or another "
-                "--out"
+                f"--resume: {self.folder} holds no checkpoint, and files no run writes "
+                f"({', '.join(foreign[:3])}); pass another --out"
             )
-        # Nothing is written until the envs are up: bad input leaves no folder behind.
-        self._config_text = config_text
-        self._resume_state = self._load_checkpoint(checkpoint) if resume else None
-        if resume:
-            self._remove_temporaries()
+        return found
 
     def _remove_temporaries(self) -> None:
         """Delete what atomic writes left when the run was killed mid-write."""
@@ -174,6 +225,29 @@ class Trainer:
 
     def run(self) -> TrainSummary:
         """Train to the configured number of episodes (or finish a resumed run)."""
+        try:
+            return self._run()
+        finally:
+            self._lock.release()
+
+    def _start_folder(self) -> None:
+        """Create and lock the folder, clear a killed run's files, write ``run.toml``."""
+        self.folder.mkdir(parents=True, exist_ok=True)
+        fresh = not self._lock.held
+        self._lock.acquire()
+        if fresh and self._holds_files():  # written by another process since the checks
+            raise ValueError(
+                f"run folder {self.folder}: not empty; pass --resume to continue it, or another "
+                "--out"
+            )
+        for path in self._restart:
+            if path.is_dir():
+                shutil.rmtree(path)
+            else:
+                path.unlink(missing_ok=True)
+        atomic_write_text(self.folder / CONFIG_FILE, self._config_text)
+
+    def _run(self) -> TrainSummary:
         cfg, scenario = self.config, self.scenario
         s = scenario.ppo
         ss = np.random.SeedSequence(cfg.seed)
@@ -205,8 +279,7 @@ class Trainer:
         pool = EnvPool(ENV_IDS[cfg.backend], scenario, cfg.envs, subprocess=self.subprocess)
         try:
             if state is None:
-                self.folder.mkdir(parents=True, exist_ok=True)
-                atomic_write_text(self.folder / CONFIG_FILE, self._config_text)
+                self._start_folder()
 
             metrics = MetricsCsv(self.folder, done if state is not None else None)
             board = TensorBoard(self.folder, done)
