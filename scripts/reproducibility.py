@@ -48,13 +48,11 @@ def run(cmd: list[str], env: dict[str, str], log: Path) -> None:
 
 
 def train(method: str, seed: int, episodes: int, out: Path, env: dict[str, str]) -> None:
-    if (out / "checkpoint.pt").exists() and (out / "policy.pt").exists():
-        cmd_resume = ["--resume"]  # finish (or skip) an earlier attempt
-    else:
-        cmd_resume = []
-    run([str(BIN), "train", "--backend", "sumo", "--method", method, "--seed", str(seed),
-         "--episodes", str(episodes), "--eval-episodes", "0", "--snapshot-every", "0",
-         "--no-progress", "--out", str(out), *cmd_resume], env, out.parent / f"{out.name}.log")  # fmt: skip
+    """Train (``--resume``: finish or skip an earlier attempt) one run into ``out``."""
+    cmd = [str(BIN), "train", "--backend", "sumo", "--method", method, "--seed", str(seed),
+           "--episodes", str(episodes), "--eval-episodes", "0", "--snapshot-every", "0",
+           "--no-progress", "--out", str(out), "--resume"]  # fmt: skip
+    run(cmd, env, out.parent / f"{out.name}.log")
 
 
 def evaluate(policy: Path, episodes: int, out: Path) -> list[float]:
@@ -65,7 +63,7 @@ def evaluate(policy: Path, episodes: int, out: Path) -> list[float]:
             out.parent / f"{out.name}.log")  # fmt: skip
     with (out / "summary.csv").open() as f:
         rows = list(csv.DictReader(f))
-    return [float(r["success"]) for r in rows]
+    return [100.0 * float(r["success"]) for r in rows]
 
 
 def first_difference(a: Path, b: Path) -> int | None:
@@ -98,15 +96,20 @@ def main() -> None:
     jobs += [("second", s, SECOND_STACK) for s in args.seeds]
     folder = {(stack, s): args.out / stack / args.method / f"seed{s}" for stack, s, _ in jobs}
     with ThreadPoolExecutor(args.jobs) as pool:
-        list(pool.map(lambda j: train(args.method, j[1], args.episodes, folder[j[:2]], j[2]),
-                      jobs))  # fmt: skip
+        list(pool.map(lambda j: train(args.method, j[1], args.episodes, folder[j[:2]], j[2]), jobs))
         evals = {("committed", s): committed[s] / "policy.pt" for s in args.seeds}
         evals |= {key: f / "policy.pt" for key, f in folder.items()}
-        success = dict(zip(evals, pool.map(
-            lambda k: evaluate(evals[k], args.test_episodes, args.out / "eval" / "_".join(
-                map(str, k))), evals), strict=True))  # fmt: skip
-    print(f"{args.method} on SUMO, {args.episodes} training episodes; test success % at "
-          f"N_sv = 0..6, {args.test_episodes} test episodes per N_sv (evaluation seed 0)")  # fmt: skip
+
+        def test(key: tuple[str, int]) -> list[float]:
+            return evaluate(
+                evals[key], args.test_episodes, args.out / "eval" / f"{key[0]}_{key[1]}"
+            )
+
+        success = dict(zip(evals, pool.map(test, evals), strict=True))
+    print(
+        f"{args.method} on SUMO, {args.episodes} training episodes; test success % at "
+        f"N_sv = 0..6, {args.test_episodes} test episodes per N_sv (evaluation seed 0)"
+    )
     for (stack, s), f in folder.items():
         diff = first_difference(committed[s] / "metrics.csv", f / "metrics.csv")
         weights = same_weights(committed[s] / "policy.pt", f / "policy.pt")
@@ -120,8 +123,8 @@ def main() -> None:
         ma, mb = statistics.mean(a), statistics.mean(b)
         diffs.append(mb - ma)
         means.append(ma)
-        print(f"| {s} | {' / '.join(f'{x:.1f}' for x in a)} (mean {ma:.1f}) | "
-              f"{' / '.join(f'{x:.1f}' for x in b)} (mean {mb:.1f}) | {mb - ma:+.1f} |")  # fmt: skip
+        cells = [" / ".join(f"{x:.1f}" for x in v) for v in (a, b)]
+        print(f"| {s} | {cells[0]} (mean {ma:.1f}) | {cells[1]} (mean {mb:.1f}) | {mb - ma:+.1f} |")
     spread = statistics.stdev(means) if len(means) > 1 else float("nan")
     print(f"seed spread (std of the committed seeds' mean success): {spread:.2f} points; "
           f"cross-stack |difference|: mean {statistics.mean(abs(d) for d in diffs):.2f}, "
