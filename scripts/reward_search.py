@@ -14,6 +14,10 @@ search resumes where it was. The summary goes to ``--summary`` (markdown).
 the default ``reward2`` widens the collision prices, adds the entropy bonus, prunes on the
 discounted audit as well, and starts from the best trial of ``--warm-start`` (a study.db).
 ``--study reward3 --space time`` searches only the time-out and living values.
+``--study reward4 --space both --backends sumo,highway`` searches them again with the paper's
+sign of the survival reward (r_l >= 0), trains and validates every trial on both backends and
+scores it by the worse of the two: the chosen reward must not make either backend's policy
+stand still or rush.
 """
 
 from __future__ import annotations
@@ -60,19 +64,28 @@ SPACES = {
         "timeout": (-150.0, -5.0, False),
         "living": (-0.3, 0.1, False),
     },
+    # The fourth: the price of time with the paper's sign of the survival reward ("a positive
+    # reward when the agent ... maintains survival"), scored on both backends: under the
+    # second search's reward highway-env policies stood still.
+    "both": {
+        "alpha1": (0.5, 6.0, True),
+        "timeout": (-150.0, -5.0, False),
+        "living": (0.0, 0.1, False),
+    },
 }
 #: Values searched that belong to [ppo] and to [observation]; the rest are [reward]'s.
 PPO_KEYS = ("entropy_coef",)
 OBSERVATION_KEYS = ("frame",)
 #: Values a space did not search but ran with (the default scenario supplies the rest): the
 #: first search ran with the entropy bonus of its day.
-BASE = {"first": {"entropy_coef": 0.01}, "wide": {}, "time": {}}
+BASE = {"first": {"entropy_coef": 0.01}, "wide": {}, "time": {}, "both": {}}
 #: Audit flags that prune a trial, per space: the first search pruned on the undiscounted
 #: ordering only; the second also on the discounted one (what PPO maximises with gamma 0.9).
 PRUNE_ON = {
     "first": ("safety", "dense"),
     "wide": ("safety", "safety-discounted", "dense"),
     "time": ("safety", "safety-discounted", "dense"),
+    "both": ("safety", "safety-discounted", "dense"),
 }
 
 
@@ -121,7 +134,8 @@ def objective(trial, args: argparse.Namespace) -> float:  # type: ignore[no-unty
     params = suggest(trial, SPACES[args.space])
     scenario = scenario_with(params, args.space)
     drivers = {name: make_driver(name, scenario) for name in DRIVERS}
-    rows = run_audit(scenario, drivers, ["sumo"], range(7), args.audit_episodes, 0, "validation")
+    backends = args.backends.split(",")
+    rows = run_audit(scenario, drivers, backends, range(7), args.audit_episodes, 0, "validation")
     flags = [f for f in audit_flags(rows) if f.kind in PRUNE_ON[args.space]]
     trial.set_user_attr("audit_flags", len(flags))
     if flags:
@@ -129,24 +143,31 @@ def objective(trial, args: argparse.Namespace) -> float:  # type: ignore[no-unty
     folder = Path(args.out) / f"trial{trial.number:03d}"
     folder.mkdir(parents=True, exist_ok=True)
     (folder / "scenario.toml").write_text(dumps(scenario))
-    start = time.perf_counter()
-    cmd = [sys.executable, "-m", "sumo_acl.cli", "train", "--method", "rd-acppo-exp",
-           "--scenario", str(folder / "scenario.toml"), "--seed", str(args.train_seed),
-           "--episodes", str(args.episodes), "--eval-episodes", "0", "--snapshot-every", "0",
-           "--no-progress", "--out", str(folder / "run")]  # fmt: skip
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, cwd=ROOT)
-    trial.set_user_attr("train_s", round(time.perf_counter() - start, 1))
-    actor = load_policy(folder / "run" / "policy.pt")
-    records = evaluate(actor, ENV_IDS["sumo"], scenario, range(7), args.val_episodes, 0,
-                       split="validation")  # fmt: skip
-    summaries = summarize(records)
-    success = [s.rates["success"].value for s in summaries]
-    collision6 = summaries[-1].rates["collision"].value
-    times = [s.mean_success_time for s in summaries]
-    trial.set_user_attr("success", success)
-    trial.set_user_attr("collision6", collision6)
-    trial.set_user_attr("time", times)
-    return min(success) - collision6
+    scores = []
+    for backend in backends:
+        episodes = args.episodes if backend == "sumo" else args.highway_episodes
+        run = folder / ("run" if backend == "sumo" else f"run_{backend}")
+        start = time.perf_counter()
+        cmd = [sys.executable, "-m", "sumo_acl.cli", "train", "--method", "rd-acppo-exp",
+               "--backend", backend, "--scenario", str(folder / "scenario.toml"),
+               "--seed", str(args.train_seed), "--episodes", str(episodes),
+               "--eval-episodes", "0", "--snapshot-every", "0", "--no-progress", "--resume",
+               "--out", str(run)]  # fmt: skip
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, cwd=ROOT)
+        # SUMO's attributes keep the earlier studies' names; another backend's get a suffix.
+        tag = "" if backend == "sumo" else f"_{backend}"
+        trial.set_user_attr(f"train_s{tag}", round(time.perf_counter() - start, 1))
+        actor = load_policy(run / "policy.pt")
+        records = evaluate(actor, ENV_IDS[backend], scenario, range(7), args.val_episodes, 0,
+                           split="validation")  # fmt: skip
+        summaries = summarize(records)
+        success = [s.rates["success"].value for s in summaries]
+        collision6 = summaries[-1].rates["collision"].value
+        trial.set_user_attr(f"success{tag}", success)
+        trial.set_user_attr(f"collision6{tag}", collision6)
+        trial.set_user_attr(f"time{tag}", [s.mean_success_time for s in summaries])
+        scores.append(min(success) - collision6)
+    return min(scores)
 
 
 def worker(args: argparse.Namespace) -> None:
@@ -185,22 +206,34 @@ def summary(args: argparse.Namespace) -> str:
         f"{args.sampler_seed}) over {', '.join(space)}; "
         f"RD-ACPPO (Exp), training seed {args.train_seed}, {args.episodes} episodes per trial; "
         f"validation: {args.val_episodes} episodes per N_sv on training-range scenes. Score: "
-        "worst success over N_sv minus the collision rate at N_sv = 6.", "",
+        "worst success over N_sv minus the collision rate at N_sv = 6"
+        + (" (the worse backend's)." if getattr(args, "backends", "sumo") != "sumo" else "."),
+        "",
         f"{len(trials)} trials: {len(complete)} trained, {len(pruned)} pruned by the reward "
         f"audit (flags {', '.join(PRUNE_ON[args.space])}: a riskier driver earning more, or a "
         "safe one earning less on denser arms).", "",
-        "| trial | score | success % N_sv 0..6 | coll. % at 6 | "
-        + " | ".join(space) + " | train s |",
-        "|---:|---:|---|---:|" + "---:|" * len(space) + "---:|",
     ]  # fmt: skip
+    both = any("success_highway" in t.user_attrs for t in complete)
+    tags = ["", "_highway"] if both else [""]
+    names = {"": "SUMO " if both else "", "_highway": "highway-env "}
+    head = "| trial | score | " + " | ".join(
+        f"{names[g]}success % N_sv 0..6 | {names[g]}coll. % at 6" for g in tags
+    )
+    lines += [
+        head + " | " + " | ".join(space) + " | train s |",
+        "|---:|---:|" + "---|---:|" * len(tags) + "---:|" * len(space) + "---:|",
+    ]
     for t in complete:
-        success = " / ".join(f"{100 * v:.0f}" for v in t.user_attrs.get("success", []))
-        collision = 100 * t.user_attrs.get("collision6", 0.0)
+        cells = []
+        for g in tags:
+            success = " / ".join(f"{100 * v:.0f}" for v in t.user_attrs.get(f"success{g}", []))
+            cells.append(f"{success} | {100 * t.user_attrs.get(f'collision6{g}', 0.0):.1f}")
+        train_s = " + ".join(str(t.user_attrs.get(f"train_s{g}", "")) for g in tags)
         lines.append(
-            f"| {t.number} | {t.value:.3f} | {success} | {collision:.1f} | "
+            f"| {t.number} | {t.value:.3f} | " + " | ".join(cells) + " | "
             + " | ".join(_cell(t.params[k]) for k in space)
-            + f" | {t.user_attrs.get('train_s', '')} |"
-        )
+            + f" | {train_s} |"
+        )  # fmt: skip
     if complete:
         lines += [
             "",
@@ -221,6 +254,11 @@ def main() -> int:
     parser.add_argument("--train-seed", type=int, default=100, help="training seed of every trial")
     parser.add_argument("--val-episodes", type=int, default=60, help="validation episodes per N_sv")
     parser.add_argument("--audit-episodes", type=int, default=30, help="audit episodes per N_sv")
+    parser.add_argument("--backends", default="sumo",
+                        help="comma-separated: audit, train and validate on each; the score is "
+                        "the worst backend's")  # fmt: skip
+    parser.add_argument("--highway-episodes", type=int, default=8000,
+                        help="training episodes per trial on highway-env")  # fmt: skip
     parser.add_argument("--sampler-seed", type=int, default=0)
     parser.add_argument("--study", default="reward2", help="study name in --out/study.db")
     parser.add_argument("--space", choices=sorted(SPACES), default="wide")
