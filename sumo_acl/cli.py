@@ -7,9 +7,12 @@ import dataclasses
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import NoReturn
+from typing import TYPE_CHECKING, NoReturn
 
 from sumo_acl.typedconfig import ConfigError, load
+
+if TYPE_CHECKING:
+    from sumo_acl.scenario import Scenario
 
 EXIT_USAGE = 2
 #: The demo's scripted EV slows down when an SV is closer than this, m.
@@ -200,6 +203,18 @@ def _evaluate_snapshots(args: argparse.Namespace) -> int:
     return 0
 
 
+def on_network(scenario: Scenario, network: Path | None) -> Scenario:
+    """``scenario`` on the generated network folder ``network`` (None: unchanged)."""
+    from sumo_acl.netgen import network_files
+
+    if network is None:
+        return scenario
+    folder = network_files(network).folder  # a clear error if it holds no network
+    return dataclasses.replace(
+        scenario, network=dataclasses.replace(scenario.network, dir=str(Path(folder).resolve()))
+    )
+
+
 def _evaluate(args: argparse.Namespace) -> int:
     import time
 
@@ -221,7 +236,7 @@ def _evaluate(args: argparse.Namespace) -> int:
     from sumo_acl.scenario import load_scenario
 
     n_sv = parse_n_sv(args.n_sv)
-    scenario = load_scenario(args.scenario)
+    scenario = on_network(load_scenario(args.scenario), args.network)
     if args.driver is not None:
         policy: Policy = make_driver(args.driver, scenario)
         info = output.RunInfo(None, None, None)
@@ -232,7 +247,8 @@ def _evaluate(args: argparse.Namespace) -> int:
         info = output.run_info(args.policy.resolve().parent)
         what, source = str(args.policy), str(args.policy.resolve())
     ssm = args.backend == "sumo" and not args.no_ssm
-    print(f"evaluating {what} on {args.backend}: N_sv {','.join(map(str, n_sv))}, "
+    where = f" (network {args.network})" if args.network else ""
+    print(f"evaluating {what} on {args.backend}{where}: N_sv {','.join(map(str, n_sv))}, "
           f"{args.episodes} episodes each, seed {args.seed}, {args.split} scenes"
           f"{', with SUMO safety measures' if ssm else ''} -> {args.out}")  # fmt: skip
     start = time.perf_counter()
@@ -248,7 +264,7 @@ def _evaluate(args: argparse.Namespace) -> int:
         n_sv=n_sv, seed=args.seed, ssm=ssm,
         scenario=str(args.scenario.resolve()) if args.scenario else "scenarios/paper.toml",
         method=info.method, train_seed=info.seed, train_backend=info.backend, wall_s=wall,
-        split=args.split,
+        split=args.split, network=scenario.network.dir if args.network else None,
     )  # fmt: skip
     out: Path = args.out
     summaries = output.write_evaluation(out, records, settings)
@@ -398,6 +414,9 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--n-sv", default="0-6", help="N_sv values: a range 0-6 or a list 0,3,6")
     ev.add_argument("--seed", type=_seed, default=0, help="evaluation seed")
     ev.add_argument("--scenario", type=Path, help="scenario TOML (default scenarios/paper.toml)")
+    ev.add_argument("--network", type=Path, metavar="DIR",
+                    help="test on this generated network instead of the scenario's (train here, "
+                    "test there)")  # fmt: skip
     ev.add_argument("--no-ssm", action="store_true",
                     help="SUMO: no surrogate safety measures (faster)")  # fmt: skip
     ev.add_argument("--out", type=Path, help="output folder (not with --snapshots)")

@@ -146,3 +146,34 @@ def test_start_speeds_above_the_network_limit_are_a_clear_error(
         ValueError, match=r"the EV's start speed\) = 9.0 m/s: above the network's speed limit 8.0"
     ):
         gym.make(sumo_acl.envs.ENV_IDS[backend], scenario=scenario)
+
+
+def test_evaluate_tests_on_another_network(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Train here, test there: ``evaluate --network`` runs the same test on a held-out junction
+    (a T: arms E, W, S) and records it; a folder that holds no network is one line, exit 2."""
+    from sumo_acl.cli import main
+    from sumo_acl.evaluation.output import read_settings
+
+    repo = Path(__file__).resolve().parents[1]
+    tee = repo / "networks" / "families" / "heldout" / "heldout-000"
+    out = tmp_path / "eval"
+    argv = ["evaluate", "--driver", "gap", "--episodes", "3", "--n-sv", "0,2", "--no-ssm"]
+    assert main([*argv, "--network", str(tee), "--out", str(out)]) == 0
+    settings = read_settings(out / "eval.toml")
+    assert settings.network == str(tee.resolve())
+    rows = (out / "episodes.csv").read_text().splitlines()
+    header = rows[0].split(",")
+    tasks = {r.split(",")[header.index("task")] for r in rows[1:]}
+    assert len(rows) == 1 + 6 and tasks <= {"left", "right"}  # no straight on from S on the T
+    # The same test on the scenario's own network has all three tasks and no network entry.
+    assert main([*argv, "--out", str(tmp_path / "own")]) == 0
+    assert read_settings(tmp_path / "own" / "eval.toml").network is None
+    capsys.readouterr()
+    assert main([*argv, "--network", str(tmp_path), "--out", str(tmp_path / "bad")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"sumo-acl: error: {tmp_path}: not a generated network") and (
+        err.count("\n") == 1
+    )
+    assert not (tmp_path / "bad").exists()

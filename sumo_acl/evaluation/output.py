@@ -62,6 +62,8 @@ class EvalSettings:
     """The reference driver tested instead of a policy (see ``sumo_acl.drivers``), if any."""
     split: str = "test"
     """"test" scenes, or "validation" scenes of the training range (tuning only)."""
+    network: str | None = None
+    """The network folder tested on, when ``--network`` replaced the scenario's."""
 
 
 def _csv_text(header: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
