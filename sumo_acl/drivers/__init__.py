@@ -39,7 +39,11 @@ def gap_settings(scenario: Scenario) -> GapSettings:
     approach = read_layout(files.net).edge_length[in_edge(scenario.network.ego_arm)]
     return GapSettings(
         box_half=spec.arm_length - approach,
-        position_scale=scenario.observation.position_scale,
+        position_scale=(
+            spec.arm_length
+            if scenario.observation.frame == "approach"
+            else scenario.observation.position_scale
+        ),
         velocity_scale=scenario.observation.velocity_scale,
         ego_frame=scenario.observation.frame == "ego",
         vehicle_length=scenario.ego.length,

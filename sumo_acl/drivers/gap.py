@@ -26,7 +26,9 @@ class GapSettings:
     box_half: float = 7.0
     """Distance from the junction centre to the stop lines, m (the box is a square)."""
     position_scale: float = 100.0
-    """The observation's position scale, m (``observation.position_scale``)."""
+    """The observation's position scale, m (``observation.position_scale``; the arm length in
+    the approach frame, whose turn by a multiple of 90 degrees keeps the box square to the
+    axes)."""
     velocity_scale: float = 20.0
     """The observation's velocity scale, m/s (``observation.velocity_scale``)."""
     ego_frame: bool = False

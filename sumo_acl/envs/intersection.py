@@ -12,7 +12,7 @@ from typing import Any, Protocol, SupportsFloat
 import gymnasium as gym
 import numpy as np
 
-from sumo_acl.envs.observation import N_ROWS, build_observation
+from sumo_acl.envs.observation import N_ROWS, approach_frame, build_observation
 from sumo_acl.envs.reward import reward_terms
 from sumo_acl.netgen import JunctionSpec, check_network_files, load_spec, network_files
 from sumo_acl.netgen.spec import KINDS, arm_tasks
@@ -93,8 +93,9 @@ def observation_space(scenario: Scenario, junction: JunctionSpec) -> gym.spaces.
         junction.speed_limit, scenario.traffic.spawn_speed[1], max(scenario.ego.target_speeds)
     )
     obs = scenario.observation
+    scale = junction.arm_length if obs.frame == "approach" else obs.position_scale
     row = np.array(
-        [extent / obs.position_scale] * 2 + [fastest / obs.velocity_scale] * 2 + [1.0, 1.0],
+        [extent / scale] * 2 + [fastest / obs.velocity_scale] * 2 + [1.0, 1.0],
         dtype=np.float32,
     )
     high = np.tile(row, (N_ROWS, 1))
@@ -134,6 +135,8 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         _check_start_speeds(self.scenario, self.junction)
         self.tasks: tuple[str, ...] = arm_tasks(self.junction, self.scenario.network.ego_arm)
         """The EV's tasks on this network: the movements its arm has, in TASKS order."""
+        arm = next(a for a in self.junction.arms if a.name == self.scenario.network.ego_arm)
+        self._approach = approach_frame(arm.angle, self.junction.arm_length)
         self._backend: Backend | None = None
         self._backend = self._make_backend()
         self._n_sv = 0
@@ -180,7 +183,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
     def _observe(self) -> np.ndarray:
         backend = self.backend
         return build_observation(
-            backend.ego_state(), backend.sv_states(), self.scenario.observation
+            backend.ego_state(), backend.sv_states(), self.scenario.observation, self._approach
         )
 
     def reset(

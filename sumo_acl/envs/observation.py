@@ -6,11 +6,17 @@ x east, y north, psi counter-clockwise from east), positions divided by the posi
 velocities by the velocity scale. With the [ours] option ``frame = "ego"``, the SV rows' x, y,
 vx, vy are those minus the EV's (relative position and velocity, as highway-env's kinematics
 observation with ``absolute=False``); the EV row and every heading stay in the world frame.
+With the [ours] option ``frame = "approach"``, every row is first turned about the junction
+centre by the angle that makes the EV's arm point south (positions, velocities and headings),
+and positions are divided by the network's arm length: a policy then sees every junction from
+its own approach, at its own size. On the default junction (EV arm south, 100 m arms) it is the
+world frame exactly.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -23,20 +29,54 @@ COLUMNS = ("x", "y", "vx", "vy", "sin_psi", "cos_psi")
 N_COLS = len(COLUMNS)
 
 
+@dataclass(frozen=True)
+class ApproachFrame:
+    """The turn (about the junction centre) and the scale of the ``approach`` frame."""
+
+    turn: float
+    """Radians added to every angle: the EV's arm then points south."""
+    scale: float
+    """Positions are divided by this, m: the network's arm length."""
+
+
+def approach_frame(arm_angle_deg: float, arm_length: float) -> ApproachFrame:
+    """The approach frame of an EV on the arm at ``arm_angle_deg`` (from east, ccw)."""
+    # 270 - angle in degrees, wrapped into [0, 360) so that the default arm (S, 270) turns by
+    # exactly 0 and its observation equals the world frame's.
+    return ApproachFrame(math.radians((270.0 - arm_angle_deg) % 360.0), arm_length)
+
+
+def _turned(state: list[float], cos: float, sin: float, turn: float) -> list[float]:
+    x, y, speed, psi = state
+    return [cos * x - sin * y, sin * x + cos * y, speed, psi + turn]
+
+
 def build_observation(
-    ego: np.ndarray, svs: np.ndarray, settings: ObservationSettings
+    ego: np.ndarray,
+    svs: np.ndarray,
+    settings: ObservationSettings,
+    approach: ApproachFrame | None = None,
 ) -> np.ndarray:
     """The float32 (7, 6) observation from the EV's and the SVs' (x, y, speed, psi) states.
 
-    ``ego`` has shape (4,), ``svs`` shape (n, 4) with n <= 6, in any order. Built row by row
-    in plain Python: at 7 x 6, numpy's per-call cost outweighs its arithmetic (measured: about
-    30 us a call with array operations, a third of that this way).
+    ``ego`` has shape (4,), ``svs`` shape (n, 4) with n <= 6, in any order; ``approach`` is
+    required with ``settings.frame == "approach"``. Built row by row in plain Python: at
+    7 x 6, numpy's per-call cost outweighs its arithmetic (measured: about 30 us a call with
+    array operations, a third of that this way).
     """
     if svs.shape[0] > MAX_SV:
         raise ValueError(f"{svs.shape[0]} SVs given; the observation holds at most {MAX_SV}")
     ps, vs = settings.position_scale, settings.velocity_scale
-    ex, ey, ev, epsi = ego.tolist()
-    others = svs.tolist()
+    state, others = ego.tolist(), svs.tolist()
+    if settings.frame == "approach":
+        if approach is None:
+            raise ValueError('frame = "approach" needs the network\'s ApproachFrame')
+        c, s, turn = math.cos(approach.turn), math.sin(approach.turn), approach.turn
+        if turn != 0.0:
+            state = _turned(state, c, s, turn)
+            others = [_turned(r, c, s, turn) for r in others]
+        ps = approach.scale
+    ex, ey, ev, epsi = state
     # Stable sort: ties keep the backend's order, so the observation is deterministic.
     others.sort(key=lambda r: math.hypot(r[0] - ex, r[1] - ey))
     cos, sin = math.cos(epsi), math.sin(epsi)

@@ -18,7 +18,7 @@ MAX_SV = 6
 
 Efficiency = Literal["remaining", "elapsed"]
 Activation = Literal["tanh", "relu"]
-Frame = Literal["world", "ego"]
+Frame = Literal["world", "ego", "approach"]
 
 
 def _ordered(name: str, pair: tuple[float, float]) -> None:
@@ -170,7 +170,10 @@ class ObservationSettings:
     velocity_scale: float = setting(20.0, gt=0.0)
     """vx and vy are divided by this, m/s."""
     frame: Frame = "world"
-    """SV rows' x, y, vx, vy: "world" (the paper's) or "ego" (minus the EV's; heading stays)."""
+    """SV rows' x, y, vx, vy: "world" (the paper's), "ego" (minus the EV's; heading stays), or
+    "approach": every row turned about the junction centre so that the EV's arm points south,
+    positions divided by the network's arm length instead of ``position_scale`` (a frame that
+    transfers between junctions of other arm angles and sizes)."""
 
 
 @dataclass(frozen=True)
