@@ -138,5 +138,5 @@ def test_approach_frame_is_the_world_frame_on_the_default_junction() -> None:
     env = gym.make(sumo_acl.SUMO_ENV_ID, scenario=east)
     obs, _ = env.reset(seed=3, options={"n_sv": 0})
     env.close()
-    x, y, _, _, sin, cos = obs[0]
+    x, y, _, _, sin, _ = obs[0]
     assert y < -0.25 and abs(x) < 0.1 and sin == pytest.approx(1.0, abs=1e-3)
