@@ -10,7 +10,9 @@ of the alternative reset (``simulation.load``). Then, in the same run, the highw
 backend on the first ``--highway-episodes`` of the same seeds and action draws, with its fast
 road (the default) and with highway-env's own road and IDM methods (``fast=False``),
 alternating, best of ``--repeat`` each; and highway-env's stock ``intersection-v0`` (its own
-scene and 3 actions, 15 Hz) as a reference.
+scene and 3 actions, 15 Hz) as a reference. Last, SUMO resets on cross4 against resets on the
+committed default junction family, where each episode draws its member and a change of
+network restarts the simulation on it (``--family-resets``).
 Compare ratios: machines are noisy.
 """
 
@@ -226,11 +228,42 @@ def run_stock(episodes: int) -> tuple[list[float], float, int]:
     return reset_s, step_s, steps
 
 
+def run_resets(resets: int, n_sv: int, family: bool) -> tuple[list[float], int]:
+    """Reset times (s) of the SUMO env on cross4 or on the committed default junction family,
+    and how many resets changed the network (a ``simulation`` restart on the drawn member)."""
+    import dataclasses
+    from pathlib import Path
+
+    from sumo_acl.scenario import load_scenario
+
+    scenario = load_scenario()
+    if family:
+        folder = Path(__file__).resolve().parents[1] / "networks" / "families" / "default"
+        scenario = dataclasses.replace(
+            scenario, network=dataclasses.replace(scenario.network, dir=str(folder))
+        )
+    env = gym.make(sumo_acl.SUMO_ENV_ID, scenario=scenario)
+    times, changes, last = [], 0, None
+    try:
+        for seed in range(resets):
+            start = time.perf_counter()
+            _, info = env.reset(seed=seed, options={"n_sv": n_sv})
+            times.append(time.perf_counter() - start)
+            changes += info.get("network") != last
+            last = info.get("network")
+    finally:
+        env.close()
+    return times, changes
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=200)
     parser.add_argument("--n-sv", type=int, default=6)
     parser.add_argument("--highway-episodes", type=int, default=30)
+    parser.add_argument(
+        "--family-resets", type=int, default=100, help="SUMO resets on cross4 and on a family"
+    )
     parser.add_argument(
         "--repeat", type=int, default=3, help="env and floor runs, alternating; best of each"
     )
@@ -284,6 +317,13 @@ def main() -> None:
         print(f"{name:44s}{rate:10.1f}{1e3 / rate:10.2f}{1e3 * statistics.median(resets):10.2f}")
     print(f"fast road / highway-env's road (fast=False): {hw_rate / plain_rate:.2f}x")
     print(f"SUMO env step / HighwayIntersection-v0 step: {env_rate / hw_rate:.0f}x faster")
+    one, _ = run_resets(args.family_resets, args.n_sv, family=False)
+    fam, changes = run_resets(args.family_resets, args.n_sv, family=True)
+    ratio = statistics.mean(fam) / statistics.mean(one)
+    print(f"SUMO reset, {args.family_resets} resets at N_sv = {args.n_sv}: cross4 median "
+          f"{1e3 * statistics.median(one):.2f} ms; the default family (a member drawn per "
+          f"episode, {changes} network changes) median {1e3 * statistics.median(fam):.2f} ms, "
+          f"mean {1e3 * statistics.mean(fam):.2f} ms: {ratio:.1f}x")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -177,3 +177,64 @@ def test_evaluate_tests_on_another_network(
         err.count("\n") == 1
     )
     assert not (tmp_path / "bad").exists()
+
+
+def family_scenario(split: str = "default") -> object:
+    repo = Path(__file__).resolve().parents[1]
+    base = load_scenario()
+    folder = repo / "networks" / "families" / split
+    return dataclasses.replace(base, network=dataclasses.replace(base.network, dir=str(folder)))
+
+
+def test_an_env_on_a_family_draws_a_member_per_episode_from_its_seed() -> None:
+    scenario = family_scenario()
+    env = gym.make(sumo_acl.SUMO_ENV_ID, scenario=scenario)
+    try:
+        seen = []
+        for seed in range(12):
+            obs, info = env.reset(seed=seed, options={"n_sv": 3})
+            member = env.unwrapped.junction
+            assert info["network"] == member.name
+            assert info["task"] in arm_tasks(member, "S") == env.unwrapped.tasks
+            assert env.observation_space.contains(obs)
+            assert len(env.unwrapped.backend.sv_states()) == 3  # exact N_sv on every member
+            while True:  # a whole episode on the member
+                obs, _, terminated, truncated, step_info = env.step(4)
+                if terminated or truncated:
+                    break
+            assert step_info["outcome"] in ("success", "collision", "timeout", "offroad")
+            seen.append((info["network"], info["task"], obs.tobytes()))
+        assert len({name for name, _, _ in seen}) >= 5  # members vary from episode to episode
+        again = [env.reset(seed=s, options={"n_sv": 3})[1]["network"] for s in range(12)]
+        assert again == [name for name, _, _ in seen]  # the same seed, the same member
+        with pytest.raises(ValueError, match="a junction family; evaluate on one network"):
+            from sumo_acl.evaluation import evaluate
+
+            evaluate(lambda obs: 4, sumo_acl.SUMO_ENV_ID, scenario, [0], 1, 0)
+    finally:
+        env.close()
+
+
+def test_the_highway_backend_names_the_family_member_it_cannot_build() -> None:
+    with pytest.raises(ValueError, match=r"^family member .*default-\d{3}: highway backend: "):
+        gym.make(sumo_acl.HIGHWAY_ENV_ID, scenario=family_scenario())
+
+
+def test_training_on_a_family_is_seeded_and_records_each_episodes_task(tmp_path: Path) -> None:
+    from sumo_acl.train import TrainConfig, Trainer
+    from sumo_acl.train.records import read_metrics
+
+    scenario = family_scenario()
+    s = scenario.ppo  # type: ignore[attr-defined]
+    tiny = dataclasses.replace(
+        scenario, ppo=dataclasses.replace(s, rollout_steps=128, minibatch_size=64, epochs=2)
+    )
+    config = TrainConfig(method="random-cppo", episodes=24, seed=3, checkpoint_every=8)
+    runs = []
+    for name in ("a", "b"):
+        Trainer(config, tiny, tmp_path / name, progress=False).run()
+        runs.append(read_metrics(tmp_path / name / "metrics.csv"))
+    keep = [c for c in runs[0][0] if c != "wall_s"]
+    assert [[r[c] for c in keep] for r in runs[0]] == [[r[c] for c in keep] for r in runs[1]]
+    assert {r["task"] for r in runs[0]} <= {"left", "straight", "right"}
+    assert len({r["task"] for r in runs[0]}) >= 2

@@ -123,6 +123,11 @@ class HighwayIntersectionEnv(IntersectionEnv):
         self._fast = fast
         super().__init__(scenario, render_mode)
 
+    shares_process = True  # highway-env roads are plain objects: any number per process
+
+    def _network_changed(self) -> None:
+        self._renderer = None
+
     def _make_backend(self) -> Backend:
         # highway_env is imported only there, and only now.
         backend = import_backend("sumo_acl.backends.highway", "highway-env", "highway-env>=1.10")

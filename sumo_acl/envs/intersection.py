@@ -12,9 +12,10 @@ from typing import Any, Protocol, SupportsFloat
 import gymnasium as gym
 import numpy as np
 
-from sumo_acl.envs.observation import N_ROWS, approach_frame, build_observation
+from sumo_acl.envs.observation import N_ROWS, ApproachFrame, approach_frame, build_observation
 from sumo_acl.envs.reward import reward_terms
 from sumo_acl.netgen import JunctionSpec, check_network_files, load_spec, network_files
+from sumo_acl.netgen.family import FAMILY_FILE, members
 from sumo_acl.netgen.spec import KINDS, arm_tasks
 from sumo_acl.scenario import MAX_SV, Scenario, load_scenario
 from sumo_acl.sim.events import SimulatorFault, StepEvents
@@ -46,9 +47,56 @@ def _check_start_speeds(scenario: Scenario, junction: JunctionSpec) -> None:
 
 
 def network_tasks(scenario: Scenario) -> tuple[str, ...]:
-    """The EV's tasks on the scenario's network (see ``IntersectionEnv.tasks``)."""
+    """The EV's tasks on the scenario's network (see ``IntersectionEnv.tasks``).
+
+    () for a junction family, whose env draws each episode's task on the member it drew.
+    """
+    if is_family(scenario):
+        return ()
     spec = load_spec(network_files(scenario.network.dir).spec)
     return arm_tasks(spec, scenario.network.ego_arm)
+
+
+@dataclasses.dataclass(frozen=True)
+class _Network:
+    """One network an env can run on, checked, with what the env derives from it."""
+
+    scenario: Scenario
+    junction: JunctionSpec
+    tasks: tuple[str, ...]
+    approach: ApproachFrame
+    space: gym.spaces.Box
+
+
+def is_family(scenario: Scenario) -> bool:
+    """Whether the scenario's ``network.dir`` is a junction family, not one network."""
+    return (Path(scenario.network.dir) / FAMILY_FILE).is_file()
+
+
+def member_scenarios(scenario: Scenario) -> list[Scenario]:
+    """The scenario on each network it names: its network, or each member of its family."""
+    if not is_family(scenario):
+        return [scenario]
+    folders = members(scenario.network.dir)
+    if not folders:
+        raise ValueError(f"network.dir = {scenario.network.dir}: a junction family with no member")
+    return [
+        dataclasses.replace(scenario, network=dataclasses.replace(scenario.network, dir=str(f)))
+        for f in folders
+    ]
+
+
+def _network(scenario: Scenario) -> _Network:
+    files = network_files(scenario.network.dir)
+    junction = load_spec(files.spec)
+    check_network_files(files, junction)
+    _check_start_speeds(scenario, junction)
+    tasks = arm_tasks(junction, scenario.network.ego_arm)
+    arm = next(a for a in junction.arms if a.name == scenario.network.ego_arm)
+    return _Network(
+        scenario, junction, tasks, approach_frame(arm.angle, junction.arm_length),
+        observation_space(scenario, junction),
+    )  # fmt: skip
 
 
 def import_backend(module: str, package: str, requirement: str) -> Any:
@@ -128,17 +176,40 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         self.scenario = resolve_scenario(scenario)
         self.render_mode = render_mode
         self.action_space = gym.spaces.Discrete(len(ACTIONS))
-        files = network_files(self.scenario.network.dir)
-        self.junction = load_spec(files.spec)
-        check_network_files(files, self.junction)
-        self.observation_space = observation_space(self.scenario, self.junction)
-        _check_start_speeds(self.scenario, self.junction)
-        self.tasks: tuple[str, ...] = arm_tasks(self.junction, self.scenario.network.ego_arm)
+        # One network, or a family of them: then each reset draws a member (seeded), and
+        # ``scenario``, ``junction`` and ``tasks`` are the current member's.
+        self.family: str | None = self.scenario.network.dir if is_family(self.scenario) else None
+        """The junction family folder the networks are drawn from; None on one network."""
+        self._networks = [_network(sc) for sc in member_scenarios(self.scenario)]
+        spaces = [n.space for n in self._networks]
+        self.observation_space = gym.spaces.Box(
+            low=np.minimum.reduce([b.low for b in spaces]),
+            high=np.maximum.reduce([b.high for b in spaces]),
+            dtype=np.float32,
+        )
+        self.junction: JunctionSpec
+        self.tasks: tuple[str, ...]
         """The EV's tasks on this network: the movements its arm has, in TASKS order."""
-        arm = next(a for a in self.junction.arms if a.name == self.scenario.network.ego_arm)
-        self._approach = approach_frame(arm.angle, self.junction.arm_length)
+        self._approach: ApproachFrame
+        self._current = 0
+        self._use(self._networks[0])
+        self._backends: dict[int, Backend] = {}
         self._backend: Backend | None = None
-        self._backend = self._make_backend()
+        if self.shares_process:
+            # Every member's backend at once: each is checked (a highway road the member's
+            # turns cannot make is refused now, not mid-training), and none is rebuilt later.
+            for k, network in enumerate(self._networks):
+                self._use(network)
+                try:
+                    self._backends[k] = self._make_backend()
+                except ValueError as err:
+                    if self.family is None:
+                        raise
+                    raise ValueError(
+                        f"family member {network.scenario.network.dir}: {err}"
+                    ) from None
+            self._use(self._networks[0])
+        self._backend = self._backends.get(0) or self._make_backend()
         self._n_sv = 0
         self._task: str = self.tasks[0]
         self._done = True
@@ -147,8 +218,37 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         self.faults = 0
         """Simulator faults met over the env's life (each lost one episode)."""
 
+    #: Whether backends of several networks may live in one process (libsumo's may not).
+    shares_process = False
+
     def _make_backend(self) -> Backend:
         raise NotImplementedError
+
+    def _use(self, network: _Network) -> None:
+        """Make ``network`` the env's current one (scenario, spec, tasks, frame)."""
+        self.scenario = network.scenario
+        self.junction = network.junction
+        self.tasks = network.tasks
+        self._approach = network.approach
+
+    def _draw_network(self) -> None:
+        """A family's member for the next episode, from the env's seeded generator."""
+        k = int(self.np_random.integers(len(self._networks)))
+        if k == self._current:
+            return
+        self._use(self._networks[k])
+        if self.shares_process:
+            self._backend = self._backends[k]
+        else:  # one simulation per process: this network's replaces the last one's
+            if self._backend is not None:
+                self._backend.close()
+                self._backend = None
+            self._backend = self._make_backend()
+        self._current = k
+        self._network_changed()
+
+    def _network_changed(self) -> None:
+        """Hook: drop whatever was built for the previous network (a renderer)."""
 
     @property
     def backend(self) -> Backend:
@@ -191,6 +291,8 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
     ) -> tuple[np.ndarray, dict[str, Any]]:
         """Start an episode; ``options`` may set ``n_sv`` (0..6) and ``task``."""
         super().reset(seed=seed)
+        if self.family is not None:
+            self._draw_network()
         self._n_sv, self._task = self._parse_options(options)
         draws = self.np_random.bit_generator.state
         if self._needs_restart:
@@ -209,7 +311,10 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         obs = self._observe()
         if self.render_mode == "human":
             self.render()
-        return obs, {"n_sv": self._n_sv, "task": self._task}
+        info = {"n_sv": self._n_sv, "task": self._task}
+        if self.family is not None:
+            info["network"] = self.junction.name
+        return obs, info
 
     def step(self, action: Any) -> tuple[np.ndarray, SupportsFloat, bool, bool, dict[str, Any]]:
         """Apply one action for the action period."""
@@ -255,6 +360,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
 
     def close(self) -> None:
         """Release the simulator; safe to call more than once."""
-        if self._backend is not None:
-            self._backend.close()
-            self._backend = None
+        for backend in {id(b): b for b in [*self._backends.values(), self._backend] if b}.values():
+            backend.close()
+        self._backends = {}
+        self._backend = None

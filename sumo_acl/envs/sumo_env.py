@@ -138,6 +138,9 @@ class SumoIntersectionEnv(IntersectionEnv):
         self._ssm = ssm
         super().__init__(scenario, render_mode)
 
+    def _network_changed(self) -> None:
+        self._renderer = None
+
     def _make_backend(self) -> Backend:
         # libsumo is imported only there, and only now.
         backend = import_backend("sumo_acl.backends.sumo", "libsumo", "libsumo~=1.28.0")

@@ -11,7 +11,7 @@ import gymnasium as gym
 import numpy as np
 
 from sumo_acl.envs import SUMO_ENV_ID, register_envs
-from sumo_acl.envs.intersection import IntersectionEnv
+from sumo_acl.envs.intersection import IntersectionEnv, is_family
 from sumo_acl.evaluation.stats import Rate, wilson
 from sumo_acl.ppo import Actor
 from sumo_acl.scenario import Scenario
@@ -135,6 +135,11 @@ def evaluate(
     act = as_callable(policy)
     if split not in SPLITS:  # before any simulator starts
         raise ValueError(f"split {split!r}: allowed: {', '.join(SPLITS)}")
+    if is_family(scenario):
+        raise ValueError(
+            f"network.dir = {scenario.network.dir}: a junction family; evaluate on one network "
+            "at a time (sumo-acl evaluate --network MEMBER_DIR)"
+        )
     env = make_eval_env(env_id, scenario, ssm=ssm)
     tasks = cast(IntersectionEnv, env).tasks  # the network's: a T junction's stem has two
     records: list[EpisodeRecord] = []

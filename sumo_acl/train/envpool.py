@@ -31,6 +31,8 @@ class StepResult:
     truncated: bool
     outcome: str | None
     time: float
+    task: str
+    """The episode's task (on a junction family the env draws it at reset)."""
 
 
 @dataclass(frozen=True)
@@ -54,8 +56,9 @@ def _step(env: gym.Env[Any, Any], action: int) -> StepResult | Fault:
     except SimulatorFault as err:
         return Fault(str(err))
     return StepResult(
-        obs, float(reward), bool(terminated), bool(truncated), info.get("outcome"), info["time"]
-    )
+        obs, float(reward), bool(terminated), bool(truncated), info.get("outcome"), info["time"],
+        info["task"],
+    )  # fmt: skip
 
 
 def _replay(

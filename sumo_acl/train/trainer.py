@@ -96,11 +96,14 @@ class _Episode:
 
     seed: int
     n_sv: int
-    task: str
+    task: str | None
+    """None on a junction family: the env draws the task with the member (from the seed)."""
     actions: list[int] = field(default_factory=list)
     ret: float = 0.0
 
     def options(self) -> dict[str, Any]:
+        if self.task is None:
+            return {"n_sv": self.n_sv}
         return {"n_sv": self.n_sv, "task": self.task}
 
 
@@ -293,7 +296,7 @@ class Trainer:
 
         def new_episode() -> _Episode:
             n_sv = curriculum.sample()
-            task = tasks[int(rng.integers(len(tasks)))]
+            task = tasks[int(rng.integers(len(tasks)))] if tasks else None
             return _Episode(int(rng.integers(TRAIN_SEED_LIMIT)), n_sv, task)
 
         try:
@@ -355,7 +358,7 @@ class Trainer:
                     probs = curriculum.probabilities()
                     wall = wall_before + time.perf_counter() - start
                     row = {
-                        "episode": done, "env": i, "n_sv": ep.n_sv, "task": ep.task,
+                        "episode": done, "env": i, "n_sv": ep.n_sv, "task": r.task,
                         "outcome": r.outcome, "return": ep.ret, "length": len(ep.actions),
                         "time": r.time, "step": steps, "wall_s": wall,
                         **{f"prob_{k}": float(p) for k, p in enumerate(probs)},
