@@ -139,6 +139,7 @@ def objective(trial, args: argparse.Namespace) -> float:  # type: ignore[no-unty
     flags = [f for f in audit_flags(rows) if f.kind in PRUNE_ON[args.space]]
     trial.set_user_attr("audit_flags", len(flags))
     if flags:
+        trial.set_user_attr("pruned_by", flags[0].message)
         raise optuna.TrialPruned(f"{len(flags)} audit flags: {flags[0].message}")
     folder = Path(args.out) / f"trial{trial.number:03d}"
     folder.mkdir(parents=True, exist_ok=True)
@@ -202,7 +203,9 @@ def summary(args: argparse.Namespace) -> str:
     lines = [
         "# Reward search", "",
         f"`scripts/reward_search.py --trials {args.trials} --episodes {args.episodes} "
-        f"--jobs {args.jobs} --study {args.study} --space {args.space}`: Optuna TPE (seed "
+        f"--jobs {args.jobs} --study {args.study} --space {args.space}"
+        + (f" --backends {args.backends}" if getattr(args, "backends", "sumo") != "sumo" else "")
+        + "`: Optuna TPE (seed "
         f"{args.sampler_seed}) over {', '.join(space)}; "
         f"RD-ACPPO (Exp), training seed {args.train_seed}, {args.episodes} episodes per trial; "
         f"validation: {args.val_episodes} episodes per N_sv on training-range scenes. Score: "
@@ -234,6 +237,14 @@ def summary(args: argparse.Namespace) -> str:
             + " | ".join(_cell(t.params[k]) for k in space)
             + f" | {train_s} |"
         )  # fmt: skip
+    if pruned:
+        lines += ["", "Pruned:", "", "| trial | " + " | ".join(space) + " | first flag |",
+                  "|---:|" + "---:|" * len(space) + "---|"]  # fmt: skip
+        for t in sorted(pruned, key=lambda t: t.number):
+            lines.append(
+                f"| {t.number} | " + " | ".join(_cell(t.params[k]) for k in space)
+                + f" | {t.user_attrs.get('pruned_by', '')} |"
+            )  # fmt: skip
     if complete:
         lines += [
             "",
