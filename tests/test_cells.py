@@ -200,3 +200,36 @@ def test_mean_success_time_is_none_without_a_success(
     only_b = [e for e in results if e.folder.name == "b"]
     assert mean_success_time(only_b, 3) is None
     assert mean_success_time(results, 6) is None
+
+
+def test_generalization_table_by_hand_and_other_networks_stay_out_of_the_main_tables(
+    evals: Path, tmp_path: Path
+) -> None:
+    """Evaluations with ``--network`` fill the generalization table only; a cell is the mean
+    over N_sv of each seed's success rate, then the mean over seeds."""
+    # On "tee": seed 0 succeeds 4/4 at N_sv 0 and 1/4 at 6 (mean 62.5%); seed 1 2/4 and 2/4
+    # (50%): the cell is 56.25 with a t-interval of half-width 12.706 * 6.25.
+    for seed, (k0, k6) in ((0, (4, 1)), (1, (2, 2))):
+        outcomes = [(0, "success")] * k0 + [(0, "timeout")] * (4 - k0)
+        outcomes += [(6, "success")] * k6 + [(6, "collision")] * (4 - k6)
+        put_eval(tmp_path / "evals" / "tee" / f"seed{seed}", outcomes, episodes=4,
+                 method="fixed-ppo", train_seed=seed, train_backend="sumo",
+                 network="/nets/tee")  # fmt: skip
+    out = tmp_path / "report"
+    build_report([evals], out, CompareOptions(trace=False))
+    text = (out / "report.md").read_text()
+    table = text.split("## Generalization: other networks")[1]
+    row = next(ln for ln in table.splitlines() if ln.startswith("| Fixed PPO, trained on sumo"))
+    cells = [c.strip() for c in row.split("|")[2:-1]]
+    # Home (cross4): seed 0 (100% at 0, 70% at 3) 85%; seed 1 (40% at 3 only) 40%: 62.5.
+    half_home, half_tee = T95_1DF * 22.5, T95_1DF * 6.25
+    assert cells[0] == f"62.5 [{max(0.0, 62.5 - half_home):.1f}, 100.0] (2)"
+    assert (
+        cells[1]
+        == f"56.2 [{max(0.0, 56.25 - half_tee):.1f}, {min(100.0, 56.25 + half_tee):.1f}] (2)"
+    )
+    # The main tables still count only the scenario's network: 15 episodes at N_sv = 3.
+    with open(out / "tables.csv", newline="") as f:
+        rows = {(r["n_sv"], r["outcome"]): r for r in csv.DictReader(f)}
+    assert rows[("3", "collision")]["pooled_n"] == "15"
+    assert ("6", "collision") not in rows

@@ -295,6 +295,49 @@ def cross_backend_table(evals: Sequence[EvalResult]) -> str:
     return _markdown(header, rows)
 
 
+def _mean_success_over_n_sv(e: EvalResult) -> float:
+    """An evaluation's success rate with each N_sv weighing the same."""
+    n_svs = sorted({r.n_sv for r in e.records})
+    by_n = [[r for r in e.records if r.n_sv == n] for n in n_svs]
+    return float(np.mean([rate_of(g, "success").value for g in by_n]))
+
+
+def generalization_table(on_networks: Sequence[EvalResult], home: Sequence[EvalResult]) -> str:
+    """Success % by policy (rows) and the network it was tested on (columns).
+
+    Cells: each evaluation's success rate averaged over N_sv, then the mean over training seeds
+    [95% t-interval] (seeds). Columns: the scenario's own network (``home``: evaluations
+    without ``--network``), then every other network by folder name.
+    """
+    nets = sorted({Path(e.settings.network or "").name for e in on_networks})
+    keys = {(e.method, e.train_backend, e.settings.backend) for e in on_networks}
+    trains, tests = backend_order(k[1] for k in keys), backend_order(k[2] for k in keys)
+    methods = method_order(k[0] for k in keys if not k[0].startswith(DRIVER_PREFIX))
+    methods += sorted({k[0] for k in keys if k[0].startswith(DRIVER_PREFIX)}, key=driver_rank)
+
+    def rank(k: tuple[str, str, str]) -> tuple[int, int, int]:
+        return methods.index(k[0]), trains.index(k[1]), tests.index(k[2])
+
+    def cell_of(chosen: list[EvalResult]) -> str:
+        if not chosen:
+            return "–"
+        s = t_interval([_mean_success_over_n_sv(e) for e in chosen])
+        return f"{_interval(s)} ({len(chosen)})"
+
+    rows = []
+    for key in sorted(keys, key=rank):
+        method, train, test = key
+        mine = [e for e in on_networks if (e.method, e.train_backend, e.settings.backend) == key]
+        at_home = [e for e in home if (e.method, e.train_backend, e.settings.backend) == key]
+        trained = "" if method.startswith(DRIVER_PREFIX) else f", trained on {train}"
+        row = [f"{_name(method)}{trained}, tested on {BACKEND_NAMES.get(test, test)}"]
+        row.append(cell_of(at_home))
+        for net in nets:
+            row.append(cell_of([e for e in mine if Path(e.settings.network or "").name == net]))
+        rows.append(row)
+    return _markdown(["policy", "scenario's network", *nets], rows)
+
+
 def tables_csv(groups: dict[tuple[str, str], list[Group]]) -> str:
     """Every cell of every table in long form, with both kinds of interval and the paper's."""
     buf = io.StringIO()
@@ -377,6 +420,9 @@ def build_report(paths: Sequence[Path], out: Path, options: CompareOptions) -> P
     """Write ``report.md``, ``tables.csv`` and the figures into ``out``; returns the report."""
     start = time.perf_counter()
     evals, runs = discover(paths)
+    # Tests on other networks (evaluate --network) go to the generalization table only.
+    on_networks = [e for e in evals if e.settings.network]
+    evals = [e for e in evals if not e.settings.network]
     groups = group(evals)
     out.mkdir(parents=True, exist_ok=True)
     md: list[str] = ["# sumo-acl results report", ""]
@@ -462,6 +508,18 @@ def build_report(paths: Sequence[Path], out: Path, options: CompareOptions) -> P
             "",
         ]
         atomic_write_text(out / TABLES_FILE, tables_csv(groups))
+    if on_networks:
+        md += [
+            "## Generalization: other networks",
+            "",
+            "Success rate (%), the mean over N_sv of each policy's rate, then the mean over "
+            "training seeds [95% t-interval] (the number of seeds in brackets), on the "
+            "scenario's own network and on each network tested with `sumo-acl evaluate "
+            "--network` (by folder name).",
+            "",
+            generalization_table(on_networks, evals),
+            "",
+        ]
 
     md += _figures(evals, runs, out, options)
     md += _timings(evals, runs, options, time.perf_counter() - start)
