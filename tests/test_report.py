@@ -135,3 +135,10 @@ def test_compare_errors_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixtu
     assert main(["compare", str(tmp_path / "empty"), "--out", str(tmp_path / "r")]) == 2
     err = capsys.readouterr().err
     assert err.startswith("sumo-acl: error: no evaluation") and err.count("\n") == 1
+
+
+def test_the_report_says_what_is_reproducible(report: Path) -> None:
+    text = (report / "report.md").read_text()
+    section = text.split("## Reproducibility")[1].split("\n## ")[0]
+    assert "bit for bit on one machine and software stack" in section
+    assert "scripts/reproducibility.py" in section and "spread over seeds" in section

@@ -522,6 +522,7 @@ def build_report(paths: Sequence[Path], out: Path, options: CompareOptions) -> P
         ]
 
     md += _figures(evals, runs, out, options)
+    md += REPRODUCIBILITY
     md += _timings(evals, runs, options, time.perf_counter() - start)
     report = out / REPORT_FILE
     atomic_write_text(report, "\n".join(md).rstrip("\n") + "\n")
@@ -680,6 +681,21 @@ def _short(path: Path) -> str:
         return str(path.resolve().relative_to(Path.cwd()))
     except ValueError:
         return str(path)
+
+
+#: What the numbers above reproduce, and where that is shown.
+REPRODUCIBILITY = [
+    "## Reproducibility",
+    "",
+    "The same command and seeds give the same files bit for bit on one machine and software "
+    "stack (the same CPU kind, torch build and thread count, SUMO and highway-env). On another "
+    "stack torch's floats differ in their last bits, a run drifts apart from the committed one "
+    "within its first thousands of episodes, and only its distribution is the same: judge a "
+    "method by its spread over seeds. `scripts/reproducibility.py` retrains committed seeds on "
+    "this stack (bit-equal) and on a second one (torch's portable CPU kernels) and compares "
+    "the two spreads; the README's Reproducibility section has its figures.",
+    "",
+]
 
 
 def _timings(
