@@ -613,6 +613,12 @@ class HighwayBackend:
         self._goal_pos = 0.0
         self._viewer: Any = None
         self._closed = False
+        self._steady = scenario.traffic.mode == "steady"
+        self._rng: np.random.Generator | None = None
+        self._entered = 0
+        """SVs that entered during this episode (steady traffic)."""
+        self._missing = 0
+        """SVs owed to the scene: their entry was taken when they were due."""
 
     # -- reset ----------------------------------------------------------------------------
 
@@ -640,7 +646,7 @@ class HighwayBackend:
         for i in range(n_sv):
             placed.append(self._drawer.draw_sv(rng, f"sv{i}", self._moves, placed))
         placed = self._drawer.cap_speeds(placed)
-        ego_cfg, traffic = self.scenario.ego, self.scenario.traffic
+        ego_cfg = self.scenario.ego
         # highway-env draws only where a vehicle has no route; seeded anyway, from the reset.
         self.road = self._road_class(
             network=self.network,
@@ -669,28 +675,59 @@ class HighwayBackend:
         ev.target_speed = ego_cfg.target_speeds[self._speed_index]
         self.road.vehicles.append(ev)
         self._svs = []
-        for p in placed[1:]:
-            index, position, heading = self._start(p, traffic.length)
-            sv = self._sv_class(
-                self.road,
-                position,
-                heading=heading,
-                speed=p.speed,
-                target_lane_index=index,
-                target_speed=self.spec.speed_limit,
-                route=self._route(p.movement, p.lane),
-                enable_lane_change=False,
-            )
-            sv.configure(self.scenario)
-            sv.nearby = self._nearby
-            sv.check_collisions = False
-            self.road.vehicles.append(sv)
-            self._svs.append(sv)
         self.ego = ev
         self._ego_move = ego.movement
-        self._placements = placed
+        self._placements = [placed[0]]
+        for p in placed[1:]:
+            self._add_sv(p)
+        self._rng = rng
+        self._entered = self._missing = 0
         self._goal_pos = self.layout.edge_length[ego.movement.edges[1]] - ego_cfg.goal_margin
         self._steps = 0
+
+    def _add_sv(self, p: Placement) -> None:
+        """Put an SV on the road where ``p`` says (at reset, or entering in steady traffic)."""
+        index, position, heading = self._start(p, self.scenario.traffic.length)
+        sv = self._sv_class(
+            self.road,
+            position,
+            heading=heading,
+            speed=p.speed,
+            target_lane_index=index,
+            target_speed=self.spec.speed_limit,
+            route=self._route(p.movement, p.lane),
+            enable_lane_change=False,
+        )
+        sv.configure(self.scenario)
+        sv.nearby = self._nearby
+        sv.check_collisions = False
+        self.road.vehicles.append(sv)
+        self._svs.append(sv)
+        self._placements.append(p)
+
+    def _approach_positions(self) -> list[tuple[str, int, float, float]]:
+        """(edge, lane, front bumper position, speed) of every vehicle on an approach lane."""
+        out = []
+        for v in self.road.vehicles:
+            _from, _to, lane = v.lane_index
+            if not _from.endswith(":src"):
+                continue
+            s, _ = v.lane.local_coordinates(v.position)
+            out.append((in_edge(_from[: -len(":src")]), lane, s + v.LENGTH / 2.0, float(v.speed)))
+        return out
+
+    def _enter_svs(self, count: int) -> None:
+        """Steady traffic: ``count`` new SVs at the far ends of drawn approach arms."""
+        assert self._rng is not None, "reset() first"
+        for _ in range(count):
+            p = self._drawer.draw_entry(
+                self._rng, f"sv+{self._entered}", self._moves, self._approach_positions()
+            )
+            if p is None:
+                self._missing += 1  # its entry is taken: it comes at a later step
+                continue
+            self._entered += 1
+            self._add_sv(p)
 
     # -- step -----------------------------------------------------------------------------
 
@@ -769,7 +806,10 @@ class HighwayBackend:
             if not ev.on_road:
                 outcome = "offroad"
                 break
-            self._remove_arrived_svs()
+            left = self._remove_arrived_svs()
+            if self._steady and (left or self._missing):
+                missing, self._missing = self._missing, 0
+                self._enter_svs(left + missing)
         return StepEvents(
             outcome=outcome,  # type: ignore[arg-type]
             lane_changed=lane_changed,
@@ -777,13 +817,16 @@ class HighwayBackend:
             elapsed=round(self._steps * self.dt, 9),
         )
 
-    def _remove_arrived_svs(self) -> None:
-        """SVs leave at the end of their exit arm, as SUMO ends their route there."""
+    def _remove_arrived_svs(self) -> int:
+        """SVs leave at the end of their exit arm, as SUMO ends their route there; how many."""
+        left = 0
         for sv, p in zip(list(self._svs), list(self._placements[1:]), strict=False):
             dest = p.movement.destination
             end = self.layout.edge_length[out_edge(dest)]
             if sv in self.road.vehicles and self._arrived(sv, end, dest):
                 self.road.vehicles.remove(sv)
+                left += 1
+        return left
 
     # -- state ----------------------------------------------------------------------------
 

@@ -61,6 +61,8 @@ from sumo_acl.sim.placement import EGO_ID, Placement, PlacementDrawer, links_of
 from sumo_acl.sumo_home import binary
 
 SV_TYPE = "sv"
+#: Steady traffic replaces an SV this far before the end of its exit arm, m, at the latest.
+STEADY_EXIT_MARGIN_M = 0.01
 EGO_TYPE = "ego"
 EGO_SPEED_MODE = 6
 EGO_LANE_CHANGE_MODE = 0
@@ -344,6 +346,15 @@ class SumoBackend:
         self._lane_shapes: list[LaneShape] | None = None
         self._ego_gone = False
         self._arrival_state: np.ndarray | None = None
+        self._steady = scenario.traffic.mode == "steady"
+        self._rng: np.random.Generator | None = None
+        self._entered = 0
+        """SVs that entered during this episode (steady traffic)."""
+        self._n_sv = 0
+        self._steady_svs: list[str] = []
+        """Every SV of the episode still in the scene, as far as steady traffic knows."""
+        self._entering: list[str] = []
+        """SVs added and not yet given their lane-change mode (inserted at the next step)."""
         #: SV placements SUMO refused and that were drawn again, over the backend's life.
         self.insertion_retries = 0
         self.ssm = ssm
@@ -483,6 +494,11 @@ class SumoBackend:
             )
         self._svs = [f"sv{i}" for i in range(n_sv)]
         self._placements = placed
+        self._rng = rng
+        self._n_sv = n_sv
+        self._entered = 0
+        self._entering = []
+        self._steady_svs = list(self._svs)
         self._sv_exit = {p.vehicle: p.movement.edges[1] for p in placed}
         self._braking = set()
         self._reaction_due = 0
@@ -621,6 +637,8 @@ class SumoBackend:
         for k in range(steps):
             if capping:
                 self._cap_speed()
+            if self._steady:
+                self._keep_traffic_steady()
             step()
             self._sim_steps += 1
             if simulation.getArrivedNumber() and EGO_ID in simulation.getArrivedIDList():
@@ -653,6 +671,54 @@ class SumoBackend:
             ego_speed=float(self._ego_now[libsumo.VAR_SPEED]),
             elapsed=self._sim_steps * self.scenario.episode.step_length,
         )
+
+    def _keep_traffic_steady(self) -> None:
+        """Before a simulation step: replace the SVs that could leave the scene during it.
+
+        Such an SV (its front within two steps' travel at full acceleration of the end of its
+        exit arm: SUMO ends a route a little before the lane's end) is removed now and a new
+        one added at the far end of a drawn approach arm; SUMO inserts that one in the coming
+        step, so every step ends with N_sv SVs. Any SV gone otherwise is replaced too.
+        """
+        present = set(libsumo.vehicle.getIDList())
+        for sv in [v for v in self._entering if v in present]:
+            libsumo.vehicle.setLaneChangeMode(sv, SV_LANE_CHANGE_MODE)  # as at reset
+            self._entering.remove(sv)
+        dt, accel = self.scenario.episode.step_length, self.scenario.traffic.idm.accel
+        here = [v for v in self._steady_svs if v in present]
+        for sv in list(here):
+            road = libsumo.vehicle.getRoadID(sv)
+            if road != self._sv_exit[sv]:
+                continue
+            travel = 2.0 * (libsumo.vehicle.getSpeed(sv) * dt + accel * dt * dt)
+            if libsumo.vehicle.getLanePosition(sv) + travel >= self._edge_length[road]:
+                libsumo.vehicle.remove(sv)
+                here.remove(sv)
+        owed = self._n_sv - len(here) - len(self._entering)
+        if owed <= 0:
+            return
+        gone = set(self._steady_svs) - set(here) - set(self._entering)
+        self._braking -= gone
+        self._steady_svs = [v for v in self._steady_svs if v not in gone]
+        positions = [
+            (libsumo.vehicle.getRoadID(v), libsumo.vehicle.getLaneIndex(v),
+             libsumo.vehicle.getLanePosition(v), libsumo.vehicle.getSpeed(v))
+            for v in here
+        ]  # fmt: skip
+        assert self._rng is not None, "reset() first"
+        for _ in range(owed):
+            name = f"svE{self._entered}"
+            p = self._drawer.draw_entry(self._rng, name, self._moves, positions)
+            if p is None:
+                continue  # its entry is taken: it comes at a later step
+            self._entered += 1
+            self._add(p, SV_TYPE)
+            self._svs.append(name)
+            self._steady_svs.append(name)
+            self._entering.append(name)
+            self._sv_exit[name] = p.movement.edges[1]
+            self._placements.append(p)
+            positions.append((p.movement.edges[0], p.lane, p.pos, p.speed))
 
     def _path_ahead(self, lane: str, pos: float, exit_edge: str) -> list[tuple[float, float]]:
         """Points of a vehicle's path from its lane position on, through the junction."""

@@ -19,6 +19,7 @@ MAX_SV = 6
 Efficiency = Literal["remaining", "elapsed"]
 Activation = Literal["tanh", "relu"]
 Frame = Literal["world", "ego", "approach"]
+TrafficMode = Literal["fixed", "steady"]
 
 
 def _ordered(name: str, pair: tuple[float, float]) -> None:
@@ -80,6 +81,10 @@ class TrafficSettings:
     """SV length, m."""
     width: float = setting(2.0, gt=0.0, le=4.0)
     """SV width, m."""
+    mode: TrafficMode = "fixed"
+    """"fixed": the N_sv SVs are placed at reset and none follows; "steady": an SV that leaves
+    the scene is replaced by a new one entering at the far end of a drawn approach arm, so
+    that N_sv SVs are present for the whole episode."""
     idm: IdmSettings = IdmSettings()
     """Car-following model."""
 

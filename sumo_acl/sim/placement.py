@@ -18,6 +18,8 @@ from sumo_acl.netgen.layout import NetLayout
 from sumo_acl.scenario.schema import Scenario
 
 EGO_ID = "ego"
+#: Draws of a steady-traffic entry before every entry is taken for this step.
+ENTRY_DRAWS = 50
 #: Placement draws per vehicle before the spacing is declared impossible.
 MAX_PLACEMENT_DRAWS = 1000
 #: Distance, m, an SV placed near a junction keeps for stopping before the stop line.
@@ -138,6 +140,41 @@ class PlacementDrawer:
         sv_moves = [m for m in moves if m.origin != arm]
         t = self.scenario.traffic
         return self.draw(rng, vehicle, sv_moves, t.spawn_distance, t.spawn_speed, t.length, taken)
+
+    def draw_entry(
+        self,
+        rng: np.random.Generator,
+        vehicle: str,
+        moves: list[Movement],
+        present: list[tuple[str, int, float, float]],
+    ) -> Placement | None:
+        """A new SV entering at the far end of an approach arm ("steady" traffic).
+
+        ``present`` holds every vehicle on an approach lane as (edge, lane, front bumper
+        position, speed). The SV's movement and lane are drawn as at reset, its front bumper
+        is one car length into the edge, its speed is drawn from ``traffic.spawn_speed`` and
+        capped so that it can follow the vehicle ahead. A drawn lane whose entry is not
+        ``traffic.min_spacing`` clear is drawn again, :data:`ENTRY_DRAWS` times at most; then
+        None (every entry taken: the caller tries again at the next step).
+        """
+        arm = self.scenario.network.ego_arm
+        sv_moves = [m for m in moves if m.origin != arm]
+        t, idm = self.scenario.traffic, self.scenario.traffic.idm
+        pos = t.length
+        for _ in range(ENTRY_DRAWS):
+            move = sv_moves[int(rng.integers(len(sv_moves)))]
+            lanes = self.lanes_to[move.edges]
+            lane = lanes[int(rng.integers(len(lanes)))]
+            speed = float(rng.uniform(*t.spawn_speed))
+            ahead = [(p, v) for e, ln, p, v in present if e == move.edges[0] and ln == lane]
+            if any(p - pos < t.min_spacing for p, _ in ahead):
+                continue  # that entry is taken: another draw
+            if ahead:
+                front, v_front = min(ahead)
+                gap = max(front - t.length - pos - idm.min_gap - FOLLOW_MARGIN, 0.0)
+                speed = min(speed, _brake_from(v_front, gap, idm.decel, idm.tau))
+            return Placement(vehicle, move, lane, pos, speed)
+        return None
 
     def length(self, p: Placement) -> float:
         """Length of the placed vehicle, m."""
