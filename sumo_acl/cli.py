@@ -237,6 +237,10 @@ def _evaluate(args: argparse.Namespace) -> int:
 
     n_sv = parse_n_sv(args.n_sv)
     scenario = on_network(load_scenario(args.scenario), args.network)
+    if args.traffic is not None:
+        scenario = dataclasses.replace(
+            scenario, traffic=dataclasses.replace(scenario.traffic, mode=args.traffic)
+        )
     if args.driver is not None:
         policy: Policy = make_driver(args.driver, scenario)
         info = output.RunInfo(None, None, None)
@@ -248,6 +252,7 @@ def _evaluate(args: argparse.Namespace) -> int:
         what, source = str(args.policy), str(args.policy.resolve())
     ssm = args.backend == "sumo" and not args.no_ssm
     where = f" (network {args.network})" if args.network else ""
+    where += f", {scenario.traffic.mode} traffic" if scenario.traffic.mode != "fixed" else ""
     print(f"evaluating {what} on {args.backend}{where}: N_sv {','.join(map(str, n_sv))}, "
           f"{args.episodes} episodes each, seed {args.seed}, {args.split} scenes"
           f"{', with SUMO safety measures' if ssm else ''} -> {args.out}")  # fmt: skip
@@ -265,6 +270,7 @@ def _evaluate(args: argparse.Namespace) -> int:
         scenario=str(args.scenario.resolve()) if args.scenario else "scenarios/paper.toml",
         method=info.method, train_seed=info.seed, train_backend=info.backend, wall_s=wall,
         split=args.split, network=scenario.network.dir if args.network else None,
+        traffic=scenario.traffic.mode,
     )  # fmt: skip
     out: Path = args.out
     summaries = output.write_evaluation(out, records, settings)
@@ -417,6 +423,11 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--network", type=Path, metavar="DIR",
                     help="test on this generated network instead of the scenario's (train here, "
                     "test there)")  # fmt: skip
+    ev.add_argument(
+        "--traffic",
+        choices=("fixed", "steady"),
+        help="traffic mode instead of the scenario's (steady: N_sv SVs all along)",
+    )
     ev.add_argument("--no-ssm", action="store_true",
                     help="SUMO: no surrogate safety measures (faster)")  # fmt: skip
     ev.add_argument("--out", type=Path, help="output folder (not with --snapshots)")

@@ -215,17 +215,28 @@ def test_generalization_table_by_hand_and_other_networks_stay_out_of_the_main_ta
         put_eval(tmp_path / "evals" / "tee" / f"seed{seed}", outcomes, episodes=4,
                  method="fixed-ppo", train_seed=seed, train_backend="sumo",
                  network="/nets/tee")  # fmt: skip
+    # And seed 0 in steady traffic on the scenario's network: 3 of 4 at N_sv = 6 (75%).
+    steady = [(6, "success")] * 3 + [(6, "collision")]
+    put_eval(tmp_path / "evals" / "steady" / "seed0", steady, episodes=4, method="fixed-ppo",
+             train_seed=0, train_backend="sumo", traffic="steady")  # fmt: skip
     out = tmp_path / "report"
     build_report([evals], out, CompareOptions(trace=False))
     text = (out / "report.md").read_text()
     table = text.split("## Generalization: other networks")[1]
+    header = next(ln for ln in table.splitlines() if ln.startswith("| policy"))
+    assert [c.strip() for c in header.split("|")[2:-1]] == [
+        "scenario's network",
+        "scenario's network, steady traffic",
+        "tee",
+    ]
     row = next(ln for ln in table.splitlines() if ln.startswith("| Fixed PPO, trained on sumo"))
     cells = [c.strip() for c in row.split("|")[2:-1]]
     # Home (cross4): seed 0 (100% at 0, 70% at 3) 85%; seed 1 (40% at 3 only) 40%: 62.5.
     half_home, half_tee = T95_1DF * 22.5, T95_1DF * 6.25
     assert cells[0] == f"62.5 [{max(0.0, 62.5 - half_home):.1f}, 100.0] (2)"
+    assert cells[1] == "75.0 (1)"  # one seed: no interval
     assert (
-        cells[1]
+        cells[2]
         == f"56.2 [{max(0.0, 56.25 - half_tee):.1f}, {min(100.0, 56.25 + half_tee):.1f}] (2)"
     )
     # The main tables still count only the scenario's network: 15 episodes at N_sv = 3.

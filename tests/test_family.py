@@ -169,7 +169,10 @@ def test_evaluate_tests_on_another_network(
     assert len(rows) == 1 + 6 and tasks <= {"left", "right"}  # no straight on from S on the T
     # The same test on the scenario's own network has all three tasks and no network entry.
     assert main([*argv, "--out", str(tmp_path / "own")]) == 0
-    assert read_settings(tmp_path / "own" / "eval.toml").network is None
+    own = read_settings(tmp_path / "own" / "eval.toml")
+    assert own.network is None and own.traffic == "fixed"
+    assert main([*argv, "--traffic", "steady", "--out", str(tmp_path / "steady")]) == 0
+    assert read_settings(tmp_path / "steady" / "eval.toml").traffic == "steady"
     capsys.readouterr()
     assert main([*argv, "--network", str(tmp_path), "--out", str(tmp_path / "bad")]) == 2
     err = capsys.readouterr().err

@@ -64,6 +64,8 @@ class EvalSettings:
     """"test" scenes, or "validation" scenes of the training range (tuning only)."""
     network: str | None = None
     """The network folder tested on, when ``--network`` replaced the scenario's."""
+    traffic: str = "fixed"
+    """The traffic mode tested in (``[traffic] mode``: "fixed" or "steady")."""
 
 
 def _csv_text(header: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:

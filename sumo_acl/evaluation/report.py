@@ -302,14 +302,19 @@ def _mean_success_over_n_sv(e: EvalResult) -> float:
     return float(np.mean([rate_of(g, "success").value for g in by_n]))
 
 
+def _where(e: EvalResult) -> tuple[str, str]:
+    """The network (folder name; "" the scenario's own) and traffic mode an evaluation ran."""
+    return Path(e.settings.network).name if e.settings.network else "", e.settings.traffic
+
+
 def generalization_table(on_networks: Sequence[EvalResult], home: Sequence[EvalResult]) -> str:
-    """Success % by policy (rows) and the network it was tested on (columns).
+    """Success % by policy (rows) and the network and traffic it was tested in (columns).
 
     Cells: each evaluation's success rate averaged over N_sv, then the mean over training seeds
-    [95% t-interval] (seeds). Columns: the scenario's own network (``home``: evaluations
-    without ``--network``), then every other network by folder name.
+    [95% t-interval] (seeds). Columns: the scenario's own network, then every other network by
+    folder name, each in fixed traffic and, where tested, in steady traffic.
     """
-    nets = sorted({Path(e.settings.network or "").name for e in on_networks})
+    wheres = sorted({_where(e) for e in [*on_networks, *home]}, key=lambda w: (w[0], w[1]))
     keys = {(e.method, e.train_backend, e.settings.backend) for e in on_networks}
     trains, tests = backend_order(k[1] for k in keys), backend_order(k[2] for k in keys)
     methods = method_order(k[0] for k in keys if not k[0].startswith(DRIVER_PREFIX))
@@ -327,15 +332,19 @@ def generalization_table(on_networks: Sequence[EvalResult], home: Sequence[EvalR
     rows = []
     for key in sorted(keys, key=rank):
         method, train, test = key
-        mine = [e for e in on_networks if (e.method, e.train_backend, e.settings.backend) == key]
-        at_home = [e for e in home if (e.method, e.train_backend, e.settings.backend) == key]
+        mine = [
+            e for e in [*on_networks, *home]
+            if (e.method, e.train_backend, e.settings.backend) == key
+        ]  # fmt: skip
         trained = "" if method.startswith(DRIVER_PREFIX) else f", trained on {train}"
         row = [f"{_name(method)}{trained}, tested on {BACKEND_NAMES.get(test, test)}"]
-        row.append(cell_of(at_home))
-        for net in nets:
-            row.append(cell_of([e for e in mine if Path(e.settings.network or "").name == net]))
+        row += [cell_of([e for e in mine if _where(e) == w]) for w in wheres]
         rows.append(row)
-    return _markdown(["policy", "scenario's network", *nets], rows)
+    header = [
+        (net or "scenario's network") + (", steady traffic" if traffic != "fixed" else "")
+        for net, traffic in wheres
+    ]
+    return _markdown(["policy", *header], rows)
 
 
 def tables_csv(groups: dict[tuple[str, str], list[Group]]) -> str:
@@ -420,9 +429,10 @@ def build_report(paths: Sequence[Path], out: Path, options: CompareOptions) -> P
     """Write ``report.md``, ``tables.csv`` and the figures into ``out``; returns the report."""
     start = time.perf_counter()
     evals, runs = discover(paths)
-    # Tests on other networks (evaluate --network) go to the generalization table only.
-    on_networks = [e for e in evals if e.settings.network]
-    evals = [e for e in evals if not e.settings.network]
+    # Tests on other networks (evaluate --network) or in steady traffic go to the
+    # generalization table only: the main tables are the scenario's own setting.
+    on_networks = [e for e in evals if e.settings.network or e.settings.traffic != "fixed"]
+    evals = [e for e in evals if not (e.settings.network or e.settings.traffic != "fixed")]
     groups = group(evals)
     out.mkdir(parents=True, exist_ok=True)
     md: list[str] = ["# sumo-acl results report", ""]
