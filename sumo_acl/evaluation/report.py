@@ -525,7 +525,9 @@ def build_report(paths: Sequence[Path], out: Path, options: CompareOptions) -> P
             "Success rate (%), the mean over N_sv of each policy's rate, then the mean over "
             "training seeds [95% t-interval] (the number of seeds in brackets), on the "
             "scenario's own network and on each network tested with `sumo-acl evaluate "
-            "--network` (by folder name).",
+            "--network` (by folder name), in fixed traffic and, where tested (`--traffic "
+            "steady`), in steady traffic. The tables above hold the scenario's network in "
+            "fixed traffic only.",
             "",
             generalization_table(on_networks, evals),
             "",
