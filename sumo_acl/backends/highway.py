@@ -227,7 +227,13 @@ def _connector(
             f"(tangent lengths {tangent_a:.2f} m and {tangent_b:.2f} m); it supports junctions "
             "whose turns are symmetric, such as arms at right angles"
         )
-    radius = tangent_a * math.tan(abs(turn) / 2)
+    # A tangent length t is r tan(turn / 2), so r = t / tan(turn / 2). At a right angle that
+    # equals t tan(pi / 4), the form used before, which keeps the four-way junction's floats.
+    half = abs(turn) / 2
+    if math.isclose(half, math.pi / 4, abs_tol=1e-9):
+        radius = tangent_a * math.tan(half)
+    else:
+        radius = tangent_a / math.tan(half)
     side = 1.0 if turn > 0 else -1.0  # left turns curve counter-clockwise
     normal = side * np.array([-da[1], da[0]])
     centre = a.end + radius * normal
@@ -462,6 +468,17 @@ class EgoVehicle(_NearbyLaneSearch, PathVehicle, MDPVehicle):
         lane = self.road.network.get_lane(target)
         self.lane_change_offset = float(lane.local_coordinates(self.position)[1])
         self.target_lane_index = target
+
+    @property
+    def on_road(self) -> bool:
+        """On its closest lane, or on the lane it follows.
+
+        In the junction a path overlaps others, and another path may be the closest lane of an
+        EV well on its own: highway-env's test (the closest lane only) called that off-road.
+        """
+        return bool(self.lane.on_lane(self.position)) or bool(
+            self.followed_lane().on_lane(self.position)
+        )
 
     def followed_lane(self) -> AbstractLane:
         """The lane the EV drives along.
