@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import gymnasium as gym
+import numpy as np
 import pytest
 
 import sumo_acl
@@ -241,3 +242,27 @@ def test_training_on_a_family_is_seeded_and_records_each_episodes_task(tmp_path:
     assert [[r[c] for c in keep] for r in runs[0]] == [[r[c] for c in keep] for r in runs[1]]
     assert {r["task"] for r in runs[0]} <= {"left", "straight", "right"}
     assert len({r["task"] for r in runs[0]}) >= 2
+
+
+def test_approach_frame_is_the_world_frame_on_the_default_junction() -> None:
+    """On cross4 (EV arm S at 270 degrees, 100 m arms) the two frames give the same bytes;
+    with the EV on the east arm, the approach frame sees it arrive from the south."""
+    base = load_scenario()
+    approach = dataclasses.replace(
+        base, observation=dataclasses.replace(base.observation, frame="approach")
+    )
+    for backend in (sumo_acl.SUMO_ENV_ID, sumo_acl.HIGHWAY_ENV_ID):
+        got = []
+        for scenario in (base, approach):
+            env = gym.make(backend, scenario=scenario)
+            obs, _ = env.reset(seed=3, options={"n_sv": 5})
+            steps = [obs] + [env.step(4)[0] for _ in range(4)]
+            env.close()
+            got.append(np.stack(steps))
+        assert got[0].tobytes() == got[1].tobytes(), backend
+    east = dataclasses.replace(approach, network=dataclasses.replace(base.network, ego_arm="E"))
+    env = gym.make(sumo_acl.SUMO_ENV_ID, scenario=east)
+    obs, _ = env.reset(seed=3, options={"n_sv": 0})
+    env.close()
+    x, y, _, _, sin, _ = obs[0]
+    assert y < -0.25 and abs(x) < 0.1 and sin == pytest.approx(1.0, abs=1e-3)

@@ -103,40 +103,11 @@ def test_approach_frame_rows_by_hand() -> None:
     sv = np.array([[2.0, 30.0, 5.0, -math.pi / 2]])  # north arm, heading south
     frame = approach_frame(0.0, 80.0)
     assert frame.turn == pytest.approx(3 * math.pi / 2) and frame.scale == 80.0
+    assert approach_frame(270.0, 1.0).turn == 0.0  # the default arm: no turn at all
+    assert approach_frame(315.0, 1.0).turn == pytest.approx(math.radians(315.0))  # wrapped
     obs = build_observation(ego, sv, ObservationSettings(1.0, 10.0, frame="approach"), frame)
     np.testing.assert_allclose(obs[0], [-2.0 / 80, -40.0 / 80, 0.0, 0.8, 1.0, 0.0], atol=1e-6)
     np.testing.assert_allclose(obs[1], [30.0 / 80, -2.0 / 80, -0.5, 0.0, 0.0, -1.0], atol=1e-6)
     np.testing.assert_array_equal(obs[2:], 0.0)
     with pytest.raises(ValueError, match="needs the network's ApproachFrame"):
         build_observation(ego, sv, ObservationSettings(frame="approach"))
-
-
-def test_approach_frame_is_the_world_frame_on_the_default_junction() -> None:
-    """On cross4 (EV arm S at 270 degrees, 100 m arms) the two frames give the same bytes;
-    with the EV on the east arm, the approach frame sees it arrive from the south."""
-    import dataclasses
-
-    import gymnasium as gym
-
-    import sumo_acl
-    from sumo_acl.scenario import load_scenario
-
-    base = load_scenario()
-    approach = dataclasses.replace(
-        base, observation=dataclasses.replace(base.observation, frame="approach")
-    )
-    for backend in (sumo_acl.SUMO_ENV_ID, sumo_acl.HIGHWAY_ENV_ID):
-        got = []
-        for scenario in (base, approach):
-            env = gym.make(backend, scenario=scenario)
-            obs, _ = env.reset(seed=3, options={"n_sv": 5})
-            steps = [obs] + [env.step(4)[0] for _ in range(4)]
-            env.close()
-            got.append(np.stack(steps))
-        assert got[0].tobytes() == got[1].tobytes(), backend
-    east = dataclasses.replace(approach, network=dataclasses.replace(base.network, ego_arm="E"))
-    env = gym.make(sumo_acl.SUMO_ENV_ID, scenario=east)
-    obs, _ = env.reset(seed=3, options={"n_sv": 0})
-    env.close()
-    x, y, _, _, sin, _ = obs[0]
-    assert y < -0.25 and abs(x) < 0.1 and sin == pytest.approx(1.0, abs=1e-3)

@@ -71,10 +71,10 @@ def build_observation(
     if settings.frame == "approach":
         if approach is None:
             raise ValueError('frame = "approach" needs the network\'s ApproachFrame')
+        # A turn by 0 (the default junction) is exact: cos 0 = 1.0 and sin 0 = 0.0.
         c, s, turn = math.cos(approach.turn), math.sin(approach.turn), approach.turn
-        if turn != 0.0:
-            state = _turned(state, c, s, turn)
-            others = [_turned(r, c, s, turn) for r in others]
+        state = _turned(state, c, s, turn)
+        others = [_turned(r, c, s, turn) for r in others]
         ps = approach.scale
     ex, ey, ev, epsi = state
     # Stable sort: ties keep the backend's order, so the observation is deterministic.
