@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-import dataclasses
 from pathlib import Path
 
 import pytest
+from small import small_ppo
 
 from sumo_acl.cli import main
 from sumo_acl.envs import SUMO_ENV_ID
@@ -19,10 +19,7 @@ from sumo_acl.train.trainer import read_snapshot_index
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    base = load_scenario()
-    scenario = dataclasses.replace(
-        base, ppo=dataclasses.replace(base.ppo, rollout_steps=64, minibatch_size=32, epochs=1)
-    )
+    scenario = small_ppo(load_scenario(), rollout_steps=64, minibatch_size=32, epochs=1)
     folder = tmp_path_factory.mktemp("curves") / "run"
     config = TrainConfig("random-cppo", episodes=30, seed=2, snapshot_every=10)
     Trainer(config, scenario, folder, progress=False).run()

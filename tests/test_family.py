@@ -225,14 +225,12 @@ def test_the_highway_backend_names_the_family_member_it_cannot_build() -> None:
 
 
 def test_training_on_a_family_is_seeded_and_records_each_episodes_task(tmp_path: Path) -> None:
+    from small import small_ppo
+
     from sumo_acl.train import TrainConfig, Trainer
     from sumo_acl.train.records import read_metrics
 
-    scenario = family_scenario()
-    s = scenario.ppo  # type: ignore[attr-defined]
-    tiny = dataclasses.replace(
-        scenario, ppo=dataclasses.replace(s, rollout_steps=128, minibatch_size=64, epochs=2)
-    )
+    tiny = small_ppo(family_scenario())  # type: ignore[arg-type]
     config = TrainConfig(method="random-cppo", episodes=24, seed=3, checkpoint_every=8)
     runs = []
     for name in ("a", "b"):

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import pytest
 import torch
+from small import small_ppo
 
 from sumo_acl.cli import main
 from sumo_acl.ppo import load_policy
@@ -24,12 +25,8 @@ from sumo_acl.typedconfig import ConfigError, dumps
 @pytest.fixture(scope="module")
 def scenario_file(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """The paper scenario with small PPO updates, so that short runs update often."""
-    s = load_scenario()
-    tiny = dataclasses.replace(
-        s, ppo=dataclasses.replace(s.ppo, rollout_steps=128, minibatch_size=64, epochs=2)
-    )
     path = tmp_path_factory.mktemp("scenario") / "tiny.toml"
-    path.write_text(dumps(tiny))
+    path.write_text(dumps(small_ppo(load_scenario())))
     return path
 
 
