@@ -109,5 +109,27 @@ def test_approach_frame_rows_by_hand() -> None:
     np.testing.assert_allclose(obs[0], [-2.0 / 80, -40.0 / 80, 0.0, 0.8, 1.0, 0.0], atol=1e-6)
     np.testing.assert_allclose(obs[1], [30.0 / 80, -2.0 / 80, -0.5, 0.0, 0.0, -1.0], atol=1e-6)
     np.testing.assert_array_equal(obs[2:], 0.0)
-    with pytest.raises(ValueError, match="needs the network's ApproachFrame"):
+    with pytest.raises(
+        ValueError, match=r"^frame = \"approach\" needs the network's ApproachFrame$"
+    ):
         build_observation(ego, sv, ObservationSettings(frame="approach"))
+
+
+def test_approach_frame_turns_by_any_angle() -> None:
+    """An EV arm at 225 degrees: every row turns by 45 degrees (cos and sin both 0.707)."""
+    from sumo_acl.envs.observation import approach_frame
+
+    c = s = math.sqrt(0.5)
+    ego = np.array([-30.0, -30.0, 10.0, math.pi / 4])  # on the arm, heading for the centre
+    sv = np.array([[10.0, 4.0, 6.0, math.pi]])
+    frame = approach_frame(225.0, 50.0)
+    obs = build_observation(ego, sv, ObservationSettings(1.0, 1.0, frame="approach"), frame)
+    # (x, y) -> (c x - s y, s x + c y); headings + 45 degrees.
+    np.testing.assert_allclose(obs[0], [0.0, -60.0 * s / 50, 0.0, 10.0, 1.0, 0.0], atol=1e-5)
+    x, y = c * 10.0 - s * 4.0, s * 10.0 + c * 4.0
+    psi = math.pi + math.pi / 4
+    np.testing.assert_allclose(
+        obs[1],
+        [x / 50, y / 50, 6 * math.cos(psi), 6 * math.sin(psi), math.sin(psi), math.cos(psi)],
+        atol=1e-5,
+    )
