@@ -79,7 +79,9 @@ def test_resume_after_a_kill_before_the_first_checkpoint_starts_over(
     scenario_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     whole, cut = tmp_path / "whole", tmp_path / "cut"
-    argv = train_argv(scenario_file, cut, episodes=80, every=1000)  # one checkpoint: the end
+    # One checkpoint, at the end. Rows reach the file in buffer-sized batches (about 50), so
+    # the run must be long enough to be killed well before it ends.
+    argv = train_argv(scenario_file, cut, episodes=400, every=1000)
     proc = spawn(argv)
     wait_for(lambda: rows(cut) >= 30, proc, "30 episodes were written")
     os.kill(proc.pid, signal.SIGKILL)
@@ -94,9 +96,9 @@ def test_resume_after_a_kill_before_the_first_checkpoint_starts_over(
         f"--resume: no checkpoint in {cut}; starting the run from the beginning "
         f"(dropping {left} episode rows)"
     )
-    assert main(train_argv(scenario_file, whole, episodes=80, every=1000)) == 0
+    assert main(train_argv(scenario_file, whole, episodes=400, every=1000)) == 0
     same_run(whole, cut)
-    assert rows(cut) == 80
+    assert rows(cut) == 400
 
 
 def test_resume_of_a_run_never_started(
@@ -216,7 +218,7 @@ def test_a_sweep_task_retried_after_a_kill_before_its_first_checkpoint_starts_ov
     def job(folder: Path) -> TrainJob:
         return TrainJob(
             scenario=str(scenario_file), backend="sumo", method="random-cppo", seed=2,
-            episodes=60, checkpoint_every=1000, folder=str(folder),
+            episodes=400, checkpoint_every=1000, folder=str(folder),
         )  # fmt: skip
 
     cut = tmp_path / "cut"
@@ -229,7 +231,7 @@ def test_a_sweep_task_retried_after_a_kill_before_its_first_checkpoint_starts_ov
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
     assert not (cut / "checkpoint.pt").exists()
-    assert train_task(job(cut))["episodes"] == 60  # the retry, as Ray would run it
+    assert train_task(job(cut))["episodes"] == 400  # the retry, as Ray would run it
     train_task(job(tmp_path / "whole"))
-    assert read_metrics(cut / "metrics.csv") and rows(cut) == 60
+    assert rows(cut) == 400
     same_run(tmp_path / "whole", cut)
