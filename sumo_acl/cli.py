@@ -270,7 +270,7 @@ def _evaluate(args: argparse.Namespace) -> int:
         scenario=str(args.scenario.resolve()) if args.scenario else "scenarios/paper.toml",
         method=info.method, train_seed=info.seed, train_backend=info.backend, wall_s=wall,
         split=args.split, network=scenario.network.dir if args.network else None,
-        traffic=scenario.traffic.mode,
+        traffic=scenario.traffic.mode, train_network=info.network,
     )  # fmt: skip
     out: Path = args.out
     summaries = output.write_evaluation(out, records, settings)

@@ -219,10 +219,16 @@ def test_generalization_table_by_hand_and_other_networks_stay_out_of_the_main_ta
     steady = [(6, "success")] * 3 + [(6, "collision")]
     put_eval(tmp_path / "evals" / "steady" / "seed0", steady, episodes=4, method="fixed-ppo",
              train_seed=0, train_backend="sumo", traffic="steady")  # fmt: skip
+    # A policy trained on a junction family "fam" (its run.toml says): a row of its own.
+    put_eval(tmp_path / "evals" / "fam" / "seed0", [(0, "success"), (0, "timeout")], episodes=2,
+             method="fixed-ppo", train_seed=0, train_backend="sumo", network="/nets/tee",
+             train_network="fam")  # fmt: skip
     out = tmp_path / "report"
     build_report([evals], out, CompareOptions(trace=False))
     text = (out / "report.md").read_text()
     table = text.split("## Generalization: other networks")[1]
+    fam = next(ln for ln in table.splitlines() if "trained on sumo (fam)" in ln)
+    assert [c.strip() for c in fam.split("|")[2:-1]] == ["–", "–", "50.0 (1)"]
     header = next(ln for ln in table.splitlines() if ln.startswith("| policy"))
     assert [c.strip() for c in header.split("|")[2:-1]] == [
         "scenario's network",

@@ -144,6 +144,12 @@ def test_run_info_from_run_toml_or_path(tmp_path: Path) -> None:
     )
     info = run_info(run)
     assert (info.method, info.seed, info.backend) == ("random-cppo", 7, "highway")
+    assert info.network is None
+    (run / "run.toml").write_text(
+        '[train]\nmethod = "random-cppo"\nbackend = "sumo"\nseed = 7\n'
+        '[network]\ndir = "/x/networks/families/default"\n'
+    )
+    assert run_info(run).network == "default"  # the network or family it trained on
     info = run_info(tmp_path / "highway" / "manual-cppo" / "seed2")
     assert (info.method, info.seed, info.backend) == ("manual-cppo", 2, "highway")
     assert run_info(tmp_path / "x").method is None

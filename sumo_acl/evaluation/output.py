@@ -66,6 +66,8 @@ class EvalSettings:
     """The network folder tested on, when ``--network`` replaced the scenario's."""
     traffic: str = "fixed"
     """The traffic mode tested in (``[traffic] mode``: "fixed" or "steady")."""
+    train_network: str | None = None
+    """The folder name of the network or junction family the policy trained on, if known."""
 
 
 def _csv_text(header: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
@@ -179,6 +181,9 @@ class RunInfo:
     method: str | None
     seed: int | None
     backend: str | None
+    network: str | None = None
+    """The folder name of the network (or junction family) it trained on, if ``run.toml``
+    says."""
 
 
 def run_info(folder: Path) -> RunInfo:
@@ -190,8 +195,12 @@ def run_info(folder: Path) -> RunInfo:
     config = folder / RUN_CONFIG_FILE
     if config.is_file():
         with open(config, "rb") as f:
-            train = tomllib.load(f).get("train", {})
-        return RunInfo(train.get("method"), train.get("seed"), train.get("backend"))
+            data = tomllib.load(f)
+        train, net = data.get("train", {}), data.get("network", {}).get("dir")
+        return RunInfo(
+            train.get("method"), train.get("seed"), train.get("backend"),
+            Path(net).name if net else None,
+        )  # fmt: skip
     match = re.fullmatch(r"seed(\d+)", folder.name)
     method = folder.parent.name if folder.parent.name in METHODS else None
     backend = folder.parent.parent.name if method else None

@@ -315,13 +315,17 @@ def generalization_table(on_networks: Sequence[EvalResult], home: Sequence[EvalR
     folder name, each in fixed traffic and, where tested, in steady traffic.
     """
     wheres = sorted({_where(e) for e in [*on_networks, *home]}, key=lambda w: (w[0], w[1]))
-    keys = {(e.method, e.train_backend, e.settings.backend) for e in on_networks}
+
+    def key_of(e: EvalResult) -> tuple[str, str, str, str]:
+        return e.method, e.train_backend, e.settings.backend, e.settings.train_network or ""
+
+    keys = {key_of(e) for e in on_networks}
     trains, tests = backend_order(k[1] for k in keys), backend_order(k[2] for k in keys)
     methods = method_order(k[0] for k in keys if not k[0].startswith(DRIVER_PREFIX))
     methods += sorted({k[0] for k in keys if k[0].startswith(DRIVER_PREFIX)}, key=driver_rank)
 
-    def rank(k: tuple[str, str, str]) -> tuple[int, int, int]:
-        return methods.index(k[0]), trains.index(k[1]), tests.index(k[2])
+    def rank(k: tuple[str, str, str, str]) -> tuple[int, int, int, str]:
+        return methods.index(k[0]), trains.index(k[1]), tests.index(k[2]), k[3]
 
     def cell_of(chosen: list[EvalResult]) -> str:
         if not chosen:
@@ -331,12 +335,10 @@ def generalization_table(on_networks: Sequence[EvalResult], home: Sequence[EvalR
 
     rows = []
     for key in sorted(keys, key=rank):
-        method, train, test = key
-        mine = [
-            e for e in [*on_networks, *home]
-            if (e.method, e.train_backend, e.settings.backend) == key
-        ]  # fmt: skip
-        trained = "" if method.startswith(DRIVER_PREFIX) else f", trained on {train}"
+        method, train, test, net = key
+        mine = [e for e in [*on_networks, *home] if key_of(e) == key]
+        where = f" ({net})" if net else ""
+        trained = "" if method.startswith(DRIVER_PREFIX) else f", trained on {train}{where}"
         row = [f"{_name(method)}{trained}, tested on {BACKEND_NAMES.get(test, test)}"]
         row += [cell_of([e for e in mine if _where(e) == w]) for w in wheres]
         rows.append(row)
