@@ -634,8 +634,7 @@ class HighwayBackend:
         self._rng: np.random.Generator | None = None
         self._entered = 0
         """SVs that entered during this episode (steady traffic)."""
-        self._missing = 0
-        """SVs owed to the scene: their entry was taken when they were due."""
+        self._n_sv = 0
 
     # -- reset ----------------------------------------------------------------------------
 
@@ -698,7 +697,8 @@ class HighwayBackend:
         for p in placed[1:]:
             self._add_sv(p)
         self._rng = rng
-        self._entered = self._missing = 0
+        self._entered = 0
+        self._n_sv = n_sv
         self._goal_pos = self.layout.edge_length[ego.movement.edges[1]] - ego_cfg.goal_margin
         self._steps = 0
 
@@ -733,18 +733,20 @@ class HighwayBackend:
             out.append((in_edge(_from[: -len(":src")]), lane, s + v.LENGTH / 2.0, float(v.speed)))
         return out
 
-    def _enter_svs(self, count: int) -> None:
-        """Steady traffic: ``count`` new SVs at the far ends of drawn approach arms."""
+    def _keep_traffic_steady(self) -> None:
+        """Steady traffic: as many new SVs as the scene lacks, at drawn approach arms' ends.
+
+        One whose entry is taken comes at a later step.
+        """
         assert self._rng is not None, "reset() first"
-        for _ in range(count):
+        present = sum(v in self.road.vehicles for v in self._svs)
+        for _ in range(self._n_sv - present):
             p = self._drawer.draw_entry(
                 self._rng, f"sv+{self._entered}", self._moves, self._approach_positions()
             )
-            if p is None:
-                self._missing += 1  # its entry is taken: it comes at a later step
-                continue
-            self._entered += 1
-            self._add_sv(p)
+            if p is not None:
+                self._entered += 1
+                self._add_sv(p)
 
     # -- step -----------------------------------------------------------------------------
 
@@ -823,10 +825,9 @@ class HighwayBackend:
             if not ev.on_road:
                 outcome = "offroad"
                 break
-            left = self._remove_arrived_svs()
-            if self._steady and (left or self._missing):
-                missing, self._missing = self._missing, 0
-                self._enter_svs(left + missing)
+            self._remove_arrived_svs()
+            if self._steady:
+                self._keep_traffic_steady()
         return StepEvents(
             outcome=outcome,  # type: ignore[arg-type]
             lane_changed=lane_changed,
@@ -834,16 +835,13 @@ class HighwayBackend:
             elapsed=round(self._steps * self.dt, 9),
         )
 
-    def _remove_arrived_svs(self) -> int:
-        """SVs leave at the end of their exit arm, as SUMO ends their route there; how many."""
-        left = 0
+    def _remove_arrived_svs(self) -> None:
+        """SVs leave at the end of their exit arm, as SUMO ends their route there."""
         for sv, p in zip(list(self._svs), list(self._placements[1:]), strict=False):
             dest = p.movement.destination
             end = self.layout.edge_length[out_edge(dest)]
             if sv in self.road.vehicles and self._arrived(sv, end, dest):
                 self.road.vehicles.remove(sv)
-                left += 1
-        return left
 
     # -- state ----------------------------------------------------------------------------
 

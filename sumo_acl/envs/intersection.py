@@ -360,7 +360,9 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
 
     def close(self) -> None:
         """Release the simulator; safe to call more than once."""
-        for backend in {id(b): b for b in [*self._backends.values(), self._backend] if b}.values():
-            backend.close()
+        # With shares_process the current backend is one of _backends; else _backends is empty.
+        for backend in self._backends.values() or [self._backend]:
+            if backend is not None:
+                backend.close()
         self._backends = {}
         self._backend = None

@@ -166,10 +166,7 @@ class Trainer:
                 if stored != config_text:
                     raise ValueError(self._differs())
             elif self._holds_files():
-                raise ValueError(
-                    f"run folder {self.folder}: not empty; pass --resume to continue it, or "
-                    "another --out"
-                )
+                raise ValueError(self._not_empty())
             # Nothing is written until the envs are up: bad input leaves no folder behind.
             self._config_text = config_text
             self._resume_state = self._load_checkpoint(checkpoint) if resume else None
@@ -183,6 +180,11 @@ class Trainer:
         return (
             f"--resume: {self.folder / CONFIG_FILE} differs from this command's method, seed, "
             "envs, episodes or scenario; resume with the same ones"
+        )
+
+    def _not_empty(self) -> str:
+        return (
+            f"run folder {self.folder}: not empty; pass --resume to continue it, or another --out"
         )
 
     def _holds_files(self) -> bool:
@@ -239,10 +241,7 @@ class Trainer:
         fresh = not self._lock.held
         self._lock.acquire()
         if fresh and self._holds_files():  # written by another process since the checks
-            raise ValueError(
-                f"run folder {self.folder}: not empty; pass --resume to continue it, or another "
-                "--out"
-            )
+            raise ValueError(self._not_empty())
         for path in self._restart:
             if path.is_dir():
                 shutil.rmtree(path)
