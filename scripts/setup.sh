@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Create .venv and install sumo-acl with its dev tools and Ray (for `sumo-acl sweep`). torch's
+# Create .venv and install sumo-acl with its dev tools, Ray (for `sumo-acl sweep`) and
+# stable-baselines3 (for `sumo-acl train --learner sb3`). torch's
 # CPU build goes in first, so that the project's torch range is already met and pip pulls no
 # multi-GB CUDA build.
 set -euo pipefail
@@ -7,7 +8,7 @@ cd "$(dirname "$0")/.."
 python3 -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
 .venv/bin/python -m pip install -q torch==2.13.0
-.venv/bin/python -m pip install -q -e '.[dev,ray]'
+.venv/bin/python -m pip install -q -e '.[dev,ray,sb3]'
 # Xvfb gives the test of render_mode="human" (sumo-gui) a virtual display.
 if ! command -v Xvfb >/dev/null; then
   if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then

@@ -132,13 +132,29 @@ def _train(args: argparse.Namespace) -> int:
         checkpoint_every=args.checkpoint_every,
         snapshot_every=args.snapshot_every,
     )
-    out = args.out or Path("runs") / args.backend / args.method / f"seed{args.seed}"
-    trainer = Trainer(config, scenario, out, resume=args.resume, progress=not args.no_progress)
-    if trainer.notice:
-        print(trainer.notice)
-    print(f"training {config.method} on {config.backend}, seed {config.seed}, "
-          f"{config.episodes} episodes, {config.envs} env(s) -> {out}")  # fmt: skip
-    summary = trainer.run()
+    sb3 = args.learner == "sb3"
+    if sb3 and args.resume:
+        raise UsageError("--resume: SB3 runs take no checkpoints; start again with another --out")
+    default = Path("runs") / (f"{args.backend}-sb3" if sb3 else args.backend) / args.method
+    out = args.out or default / f"seed{args.seed}"
+    learner = "stable-baselines3's PPO" if sb3 else "our PPO"
+    heading = (
+        f"training {config.method} with {learner} on {config.backend}, seed {config.seed}, "
+        f"{config.episodes} episodes, {config.envs} env(s) -> {out}"
+    )
+    if sb3:
+        from sumo_acl.integrations import require_sb3
+        from sumo_acl.train.sb3_run import train_sb3
+
+        require_sb3()  # first: without SB3, say how to install it
+        print(heading)
+        summary = train_sb3(config, scenario, out, progress=not args.no_progress)
+    else:
+        trainer = Trainer(config, scenario, out, resume=args.resume, progress=not args.no_progress)
+        if trainer.notice:
+            print(trainer.notice)
+        print(heading)
+        summary = trainer.run()
     print(f"trained {summary.episodes} episodes, {summary.steps} env steps in "
           f"{summary.wall_s:.0f} s ({summary.steps / max(summary.wall_s, 1e-9):.0f} steps/s); "
           f"success over the last episodes {100 * summary.success_rate_last:.1f}%")  # fmt: skip
@@ -246,8 +262,13 @@ def _evaluate(args: argparse.Namespace) -> int:
         info = output.RunInfo(None, None, None)
         what, source = f"the {args.driver} driver", f"driver:{args.driver}"
     else:
-        shape = PolicyShape((N_ROWS, N_COLS), len(ACTIONS), 0, "")
-        policy = load_policy(args.policy, expect=shape)
+        if args.policy.suffix == ".zip":
+            from sumo_acl.integrations import require_sb3
+
+            policy = require_sb3().load_sb3_policy(args.policy)
+        else:
+            shape = PolicyShape((N_ROWS, N_COLS), len(ACTIONS), 0, "")
+            policy = load_policy(args.policy, expect=shape)
         info = output.run_info(args.policy.resolve().parent)
         what, source = str(args.policy), str(args.policy.resolve())
     ssm = args.backend == "sumo" and not args.no_ssm
@@ -387,6 +408,9 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--scenario", type=Path, help="scenario TOML (default scenarios/paper.toml)")
     train.add_argument("--backend", choices=sorted(ENV_IDS), default="sumo", help="simulator")
     train.add_argument("--method", choices=METHODS, default="rd-acppo-exp", help="method")
+    train.add_argument("--learner", choices=("ours", "sb3"), default="ours",
+                       help="our PPO, or stable-baselines3's PPO (pip install "
+                       "'sumo-acl[sb3]') with the method's curriculum")  # fmt: skip
     # TrainConfig.episodes, spelled out: importing the trainer here would load torch for --help
     train.add_argument("--episodes", type=_positive, default=20000, help="training episodes")
     train.add_argument("--seed", type=_seed, default=0, help="run seed")
@@ -410,7 +434,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     ev = sub.add_parser("evaluate", help="test a policy: outcome rates per N_sv, every episode")
     who = ev.add_mutually_exclusive_group(required=True)
-    who.add_argument("--policy", type=Path, help="policy file (policy.pt)")
+    who.add_argument("--policy", type=Path,
+                     help="policy file: our policy.pt, or an SB3 model .zip")  # fmt: skip
     who.add_argument("--snapshots", type=Path, metavar="RUN_DIR",
                      help="every snapshot of a training run -> RUN_DIR/evals.csv")  # fmt: skip
     who.add_argument("--driver", choices=DRIVERS,

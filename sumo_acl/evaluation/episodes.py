@@ -99,14 +99,19 @@ def make_eval_env(
     return gym.make(env_id, **kwargs).unwrapped
 
 
-#: What :func:`evaluate` runs: a trained actor (greedy), or any callable obs -> action.
-Policy = Actor | Callable[[np.ndarray], int]
+#: What :func:`evaluate` runs: a trained actor (greedy), an SB3 model (deterministic), or any
+#: callable obs -> action.
+Policy = Actor | Callable[[np.ndarray], int] | Any
 
 
 def as_callable(policy: Policy) -> Callable[[np.ndarray], int]:
-    """An obs -> action function: an actor's greedy action, or the callable itself."""
+    """An obs -> action function: an actor's greedy action, an SB3 model's deterministic one, or
+    the callable itself."""
     if isinstance(policy, Actor):
         return lambda obs: int(policy.greedy(obs[None])[0])
+    predict = getattr(policy, "predict", None)
+    if callable(predict):  # a stable-baselines3 model or policy: its deterministic action
+        return lambda obs: int(predict(obs, deterministic=True)[0])
     if not callable(policy):
         raise TypeError(f"policy: an Actor or a callable obs -> action, not {type(policy)}")
     return policy

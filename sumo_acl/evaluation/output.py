@@ -174,6 +174,10 @@ def read_settings(path: Path) -> EvalSettings:
         raise ValueError(f"{path}: not an evaluation settings file ({err})") from None
 
 
+#: Joins a method and another learner in a method key: ``rd-acppo-exp+sb3``.
+LEARNER_MARK = "+"
+
+
 @dataclass(frozen=True)
 class RunInfo:
     """Where a policy came from, as far as its folder tells."""
@@ -197,10 +201,12 @@ def run_info(folder: Path) -> RunInfo:
         with open(config, "rb") as f:
             data = tomllib.load(f)
         train, net = data.get("train", {}), data.get("network", {}).get("dir")
+        method = train.get("method")
+        if method is not None and train.get("learner", "ours") != "ours":
+            method = f"{method}{LEARNER_MARK}{train['learner']}"  # not pooled with ours
         return RunInfo(
-            train.get("method"), train.get("seed"), train.get("backend"),
-            Path(net).name if net else None,
-        )  # fmt: skip
+            method, train.get("seed"), train.get("backend"), Path(net).name if net else None
+        )
     match = re.fullmatch(r"seed(\d+)", folder.name)
     method = folder.parent.name if folder.parent.name in METHODS else None
     backend = folder.parent.parent.name if method else None

@@ -18,6 +18,8 @@ PAPER_NAMES = {
 
 #: Display names of the methods that are ours, not the paper's.
 OUR_NAMES = {"rd-acppo-lp": "RD-ACPPO (LP, ours)"}
+#: Display names of the learners besides ours (``sumo-acl train --learner``).
+LEARNER_NAMES = {"sb3": "SB3 PPO"}
 
 #: Success %, N_sv = 0..6.
 PAPER_SUCCESS = {

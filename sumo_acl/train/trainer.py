@@ -28,7 +28,7 @@ from sumo_acl.curriculum import METHODS, make_curriculum
 from sumo_acl.envs import ENV_IDS
 from sumo_acl.envs.intersection import ACTIONS, network_tasks
 from sumo_acl.envs.observation import N_COLS, N_ROWS
-from sumo_acl.ppo import PPO, Rollout, save_policy
+from sumo_acl.ppo import PPO, Actor, Rollout, save_policy
 from sumo_acl.ppo.policy import atomic_torch_save, first_line
 from sumo_acl.scenario import Scenario
 from sumo_acl.seeds import TRAIN_SEED_LIMIT
@@ -406,23 +406,7 @@ class Trainer:
         return TrainSummary(done, steps, wall, _rate(outcomes), faults, self.folder)
 
     def _snapshot(self, ppo: PPO, episodes: int, steps: int, wall: float) -> None:
-        """Keep the current policy as ``snapshots/policy_EPISODES.pt`` and index it.
-
-        The index is rewritten whole (atomically) from the files present, so a snapshot taken
-        after the last checkpoint of a killed run is simply taken again, identically, on resume.
-        """
-        folder = self.folder / SNAPSHOT_DIR
-        folder.mkdir(exist_ok=True)
-        name = f"policy_{episodes:07d}.pt"
-        save_policy(ppo.actor, folder / name)
-        index = self.folder / SNAPSHOT_INDEX
-        rows = read_snapshot_index(index) if index.exists() else []
-        rows = [r for r in rows if r[0] < episodes] + [(episodes, steps, wall, name)]
-        atomic_write_text(
-            index,
-            "episode,step,wall_s,file\n"
-            + "".join(f"{e},{st},{w:.3f},{SNAPSHOT_DIR}/{n}\n" for e, st, w, n in rows),
-        )
+        write_snapshot(self.folder, ppo.actor, episodes, steps, wall)
 
     def _save_checkpoint(
         self,
@@ -455,6 +439,25 @@ class Trainer:
             },
             self.folder / CHECKPOINT_FILE,
         )
+
+
+def write_snapshot(folder: Path, actor: Actor, episodes: int, steps: int, wall: float) -> None:
+    """Keep ``actor`` as ``folder/snapshots/policy_EPISODES.pt`` and index it.
+
+    The index is rewritten whole (atomically) from the files present, so a snapshot taken
+    after the last checkpoint of a killed run is simply taken again, identically, on resume.
+    """
+    (folder / SNAPSHOT_DIR).mkdir(exist_ok=True)
+    name = f"policy_{episodes:07d}.pt"
+    save_policy(actor, folder / SNAPSHOT_DIR / name)
+    index = folder / SNAPSHOT_INDEX
+    rows = read_snapshot_index(index) if index.exists() else []
+    rows = [r for r in rows if r[0] < episodes] + [(episodes, steps, wall, name)]
+    atomic_write_text(
+        index,
+        "episode,step,wall_s,file\n"
+        + "".join(f"{e},{st},{w:.3f},{SNAPSHOT_DIR}/{n}\n" for e, st, w, n in rows),
+    )
 
 
 def read_snapshot_index(path: Path) -> list[tuple[int, int, float, str]]:
