@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
 # Create .venv and install sumo-acl with its dev tools, Ray (for `sumo-acl sweep`) and
-# stable-baselines3 (for `sumo-acl train --learner sb3`). torch's
-# CPU build goes in first, so that the project's torch range is already met and pip pulls no
-# multi-GB CUDA build.
+# stable-baselines3 (for `sumo-acl train --learner sb3`). torch's CPU build goes in first, so
+# that the project's torch range is already met and pip pulls no multi-GB CUDA build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 python3 -m venv .venv
