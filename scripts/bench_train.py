@@ -1,13 +1,14 @@
-"""Training throughput of our PPO against stable-baselines3's PPO on the same SUMO env.
+"""Our PPO against stable-baselines3's PPO, both driven by the same curriculum, on the SUMO env.
 
-Both learners use the paper's hyperparameters (rollout 2048 steps, minibatch 256, 20 epochs,
-gamma 0.9, GAE 0.95, clip 0.2, entropy 0.01, actor 128 / critic 64 tanh, one env, one torch
-thread) and train for the same number of env steps; N_sv is drawn uniformly per episode
-(our ``random-cppo``; the env's own uniform draw for SB3). Figures: env steps/s including
-updates, and seconds per PPO update. SB3 has one optimiser for both networks, so it runs at
-the actor's learning rate; that does not change its speed.
+Both learners get the scenario's PPO settings (SB3's through ``sb3_ppo_kwargs``, see the README
+for the three it cannot express), one env, one torch thread, and the method's curriculum (by
+default RD-ACPPO (Exp)'s bandit; ``CurriculumCallback`` for SB3). Ours trains ``--episodes``
+episodes; SB3 then trains for the same number of env steps (rounded up to whole rollouts, as
+SB3 learns). Figures: env steps/s including updates, the median seconds of a PPO update, and
+each greedy policy's success on the test scenes (``--test-episodes`` per N_sv = 0..6, Wilson
+95%): one seed each, so the success figures are a sanity check, not a comparison of methods.
 
-    .venv/bin/python scripts/bench_train.py [--steps 8192] [--seed 0]
+    .venv/bin/python scripts/bench_train.py [--episodes 8000] [--method rd-acppo-exp] [--seed 0]
 """
 
 from __future__ import annotations
@@ -16,33 +17,30 @@ import argparse
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import torch
 
+from sumo_acl.curriculum import make_curriculum
 from sumo_acl.envs import SUMO_ENV_ID
-from sumo_acl.ppo import PPO, Rollout
+from sumo_acl.evaluation import evaluate
+from sumo_acl.evaluation.episodes import Policy, summarize
+from sumo_acl.ppo import PPO, Rollout, load_policy
 from sumo_acl.scenario import load_scenario
 from sumo_acl.train import TrainConfig, Trainer
-from sumo_acl.train.envpool import make_env
 
 
-def ours(steps: int, seed: int) -> tuple[float, float, int]:
-    """Our trainer: env steps/s, mean update seconds, steps run."""
-    scenario = load_scenario()
-    # Episodes are about 13 steps; ask for enough and read the steps actually run.
-    episodes = max(1, steps // 13)
+def ours(episodes: int, method: str, seed: int) -> tuple[float, int, Policy]:
+    """Our trainer: env steps/s, steps run, the trained actor."""
     with tempfile.TemporaryDirectory() as tmp:
-        trainer = Trainer(
-            TrainConfig("random-cppo", episodes=episodes, seed=seed, checkpoint_every=10**9),
-            scenario,
-            Path(tmp) / "run",
-            progress=False,
-        )
+        config = TrainConfig(method, episodes=episodes, seed=seed, checkpoint_every=10**9)
+        trainer = Trainer(config, load_scenario(), Path(tmp) / "run", progress=False)
         start = time.perf_counter()
         summary = trainer.run()
         wall = time.perf_counter() - start
-    return summary.steps / wall, ours_update_seconds(seed), summary.steps
+        actor = load_policy(Path(tmp) / "run" / "policy.pt")
+    return summary.steps / wall, summary.steps, actor
 
 
 def ours_update_seconds(seed: int) -> float:
@@ -63,22 +61,18 @@ def ours_update_seconds(seed: int) -> float:
     return float(np.median(times))
 
 
-def sb3(steps: int, seed: int) -> tuple[float, float, int]:
-    """stable-baselines3 PPO: env steps/s, mean update seconds, steps run."""
+def sb3(steps: int, method: str, seed: int) -> tuple[float, float, int, Any]:
+    """SB3 PPO with the curriculum: env steps/s, median update s, steps run, the model."""
     from stable_baselines3 import PPO as SB3PPO
     from stable_baselines3.common.callbacks import BaseCallback
-    from stable_baselines3.common.vec_env import DummyVecEnv
 
-    p = load_scenario().ppo
-    env = DummyVecEnv([lambda: make_env(SUMO_ENV_ID, load_scenario())])
+    from sumo_acl.integrations.sb3 import CurriculumCallback, make_sb3_env, sb3_ppo_kwargs
+
+    scenario = load_scenario()
+    env = make_sb3_env("sumo", scenario, n_envs=1, seed=seed)
     model = SB3PPO(
-        "MlpPolicy", env, n_steps=p.rollout_steps, batch_size=p.minibatch_size,
-        n_epochs=p.epochs, gamma=p.gamma, gae_lambda=p.gae_lambda, clip_range=p.clip,
-        ent_coef=p.entropy_coef, max_grad_norm=p.max_grad_norm, learning_rate=p.actor_lr,
-        policy_kwargs={"net_arch": {"pi": [p.actor_hidden], "vf": [p.critic_hidden]},
-                       "activation_fn": torch.nn.Tanh},
-        seed=seed, device="cpu", verbose=0,
-    )  # fmt: skip
+        "MlpPolicy", env, seed=seed, device="cpu", verbose=0, **sb3_ppo_kwargs(scenario.ppo, 1)
+    )
 
     class UpdateTimer(BaseCallback):
         """Times the gap between the end of a rollout and the start of the next: the update."""
@@ -99,25 +93,44 @@ def sb3(steps: int, seed: int) -> tuple[float, float, int]:
             return True
 
     timer = UpdateTimer()
+    curriculum = CurriculumCallback(make_curriculum(method, scenario.curriculum, seed))
     start = time.perf_counter()
-    model.learn(total_timesteps=steps, callback=timer)
+    model.learn(total_timesteps=steps, callback=[curriculum, timer])
     wall = time.perf_counter() - start
     env.close()
-    return model.num_timesteps / wall, float(np.median(timer.updates or [np.nan])), steps
+    return model.num_timesteps / wall, float(np.median(timer.updates or [np.nan])), steps, model
+
+
+def success(policy: Policy, episodes: int, seed: int) -> tuple[str, str]:
+    """Mean success % over N_sv 0..6 and success % [Wilson 95%] at N_sv = 6, test scenes."""
+    summaries = summarize(evaluate(policy, SUMO_ENV_ID, load_scenario(), range(7), episodes, seed))
+    mean = 100 * np.mean([s.rates["success"].value for s in summaries])
+    six = summaries[-1].rates["success"]
+    return f"{mean:.1f}", f"{100 * six.value:.1f} [{100 * six.low:.1f}, {100 * six.high:.1f}]"
 
 
 def main() -> None:
     """Run both and print the figures side by side."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--steps", type=int, default=8192, help="env steps per learner")
+    parser.add_argument("--episodes", type=int, default=8000, help="our trainer's episodes")
+    parser.add_argument("--method", default="rd-acppo-exp", help="the curriculum of both")
+    parser.add_argument("--test-episodes", type=int, default=100, help="test episodes per N_sv")
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
     torch.set_num_threads(1)
-    sps_ours, upd_ours, n_ours = ours(args.steps, args.seed)
-    sps_sb3, upd_sb3, n_sb3 = sb3(args.steps, args.seed)
-    print(f"{'learner':<28} {'env steps':>9} {'steps/s':>8} {'update s':>9}")
-    print(f"{'sumo-acl PPO':<28} {n_ours:>9} {sps_ours:>8.0f} {upd_ours:>9.3f}")
-    print(f"{'stable-baselines3 PPO':<28} {n_sb3:>9} {sps_sb3:>8.0f} {upd_sb3:>9.3f}")
+    sps_ours, n_ours, actor = ours(args.episodes, args.method, args.seed)
+    upd_ours = ours_update_seconds(args.seed)
+    sps_sb3, upd_sb3, _, model = sb3(n_ours, args.method, args.seed)
+    n_sb3 = model.num_timesteps
+    rows = [
+        ("sumo-acl PPO", n_ours, sps_ours, upd_ours, *success(actor, args.test_episodes, 0)),
+        ("stable-baselines3 PPO", n_sb3, sps_sb3, upd_sb3, *success(model, args.test_episodes, 0)),
+    ]
+    print(f"method {args.method}, seed {args.seed}; test: {args.test_episodes} episodes per N_sv")
+    print(f"{'learner':<24} {'env steps':>9} {'steps/s':>8} {'update s':>9} "
+          f"{'success % 0..6':>14} {'success % at N_sv=6':>22}")  # fmt: skip
+    for name, n, sps, upd, mean, six in rows:
+        print(f"{name:<24} {n:>9} {sps:>8.0f} {upd:>9.3f} {mean:>14} {six:>22}")
     print(f"throughput ours / SB3: {sps_ours / sps_sb3:.2f}x; update time SB3 / ours: "
           f"{upd_sb3 / upd_ours:.2f}x")  # fmt: skip
 
