@@ -5,6 +5,9 @@
 #      machine, see results/README.md for the times);
 #   2. train the same six methods on highway-env, seeds HIGHWAY_TRAIN_SEEDS (0-2), the paper's
 #      8000 episodes each (scripts/train_results.sh with BACKEND=highway);
+#   2b. train SB3_METHODS (rd-acppo-exp) with stable-baselines3's PPO on SUMO, seeds
+#      SB3_SEEDS (0-2), 20000 episodes (LEARNER=sb3 scripts/train_results.sh), into
+#      results/sumo-sb3/: the report's rows "... with SB3 PPO";
 #   3. test every policy on SUMO (200 episodes per N_sv, with SUMO's safety measures) and on
 #      highway-env (HIGHWAY_EPISODES, 200 by default, per N_sv): every cell of the
 #      cross-backend matrix from every training seed;
@@ -31,6 +34,8 @@ HIGHWAY_EPISODES=${HIGHWAY_EPISODES:-200}      # highway-env test episodes per N
 HIGHWAY_TRAIN_SEEDS=${HIGHWAY_TRAIN_SEEDS:-"0 1 2"}
 HIGHWAY_TRAIN_METHODS=${HIGHWAY_TRAIN_METHODS-"rd-acppo-exp rd-acppo-equal random-cppo manual-cppo fixed-ppo rd-acppo-lp"}
 HIGHWAY_TRAIN_EPISODES=${HIGHWAY_TRAIN_EPISODES:-8000}
+SB3_METHODS=${SB3_METHODS-"rd-acppo-exp"}         # trained with SB3's PPO too ("": none)
+SB3_SEEDS=${SB3_SEEDS:-"0 1 2"}
 DRIVERS=${DRIVERS-"keep faster gap"}             # reference drivers tested on both backends
 TEST_BACKENDS=${TEST_BACKENDS:-"sumo highway"}   # backends the policies and drivers are tested on
 SNAPSHOT_EPISODES=${SNAPSHOT_EPISODES:-0}        # >0: test every SUMO run's snapshots (learning curves)
@@ -57,6 +62,10 @@ if [[ "$SKIP_TRAIN" != 1 ]]; then
     timed "training on highway-env ($HIGHWAY_TRAIN_METHODS x seeds $HIGHWAY_TRAIN_SEEDS, $HIGHWAY_TRAIN_EPISODES episodes, $JOBS at a time)" \
       env BACKEND=highway SEEDS="$HIGHWAY_TRAIN_SEEDS" JOBS="$JOBS" \
       EPISODES="$HIGHWAY_TRAIN_EPISODES" METHODS="$HIGHWAY_TRAIN_METHODS" bash scripts/train_results.sh
+  fi
+  if [[ -n "$SB3_METHODS" ]]; then
+    timed "training with SB3's PPO on SUMO ($SB3_METHODS x seeds $SB3_SEEDS, $JOBS at a time)" \
+      env LEARNER=sb3 SEEDS="$SB3_SEEDS" JOBS="$JOBS" METHODS="$SB3_METHODS" bash scripts/train_results.sh
   fi
 fi
 

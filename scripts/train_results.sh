@@ -6,7 +6,11 @@
 #   bash scripts/train_results.sh                 # SUMO, seeds 0-4, 20000 episodes, 2 at a time
 #   BACKEND=highway SEEDS="0 1 2" EPISODES=8000 bash scripts/train_results.sh
 #   SEEDS="0 1 2" JOBS=1 EPISODES=8000 METHODS=fixed-ppo bash scripts/train_results.sh
-# Run folders (checkpoints, TensorBoard) go to runs/BACKEND/; a stopped run is resumed.
+#   LEARNER=sb3 SEEDS="0 1 2" METHODS=rd-acppo-exp bash scripts/train_results.sh   # SB3's PPO
+# Run folders (checkpoints, TensorBoard) go to runs/BACKEND/; a stopped run is resumed. With
+# LEARNER=sb3 (stable-baselines3's PPO with the method's curriculum) the folders are
+# runs/BACKEND-sb3/ and results/BACKEND-sb3/, which also keep run.toml (it names the learner)
+# and SB3's model.zip; an SB3 run cannot be resumed, so a stopped one starts over.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BACKEND=${BACKEND:-sumo}
@@ -15,22 +19,29 @@ JOBS=${JOBS:-2}
 EPISODES=${EPISODES:-20000}
 METHODS=${METHODS:-"rd-acppo-exp rd-acppo-equal random-cppo manual-cppo fixed-ppo rd-acppo-lp"}
 BIN=${BIN:-.venv/bin/sumo-acl}
+LEARNER=${LEARNER:-ours}
+FOLDER=$BACKEND
+[[ "$LEARNER" == ours ]] || FOLDER="$BACKEND-$LEARNER"
 
 one() {
-  local method=$1 seed=$2 run="runs/$BACKEND/$1/seed$2" keep="results/$BACKEND/$1/seed$2"
-  local resume=()
+  local method=$1 seed=$2 run="runs/$FOLDER/$1/seed$2" keep="results/$FOLDER/$1/seed$2"
+  local resume=() extra=()
   [[ -f "$run/checkpoint.pt" ]] && resume=(--resume)
-  "$BIN" train --backend "$BACKEND" --method "$method" --seed "$seed" --episodes "$EPISODES" \
-    --eval-episodes 0 --no-progress --out "$run" "${resume[@]}" > "$run.log" 2>&1 \
-    || { echo "FAILED: $method seed $seed (see $run.log)"; return 1; }
+  if [[ "$LEARNER" != ours ]]; then
+    rm -rf "$run"  # no checkpoints: a stopped run starts over
+    extra=("$run/run.toml" "$run/model.zip")
+  fi
+  "$BIN" train --learner "$LEARNER" --backend "$BACKEND" --method "$method" --seed "$seed" \
+    --episodes "$EPISODES" --eval-episodes 0 --no-progress --out "$run" "${resume[@]}" \
+    > "$run.log" 2>&1 || { echo "FAILED: $method seed $seed (see $run.log)"; return 1; }
   mkdir -p "$keep"
   rm -rf "$keep/snapshots"
-  cp -r "$run/metrics.csv" "$run/policy.pt" "$run/snapshots.csv" "$run/snapshots" "$keep/" \
-    || { echo "FAILED: copying $run to $keep"; return 1; }
+  cp -r "$run/metrics.csv" "$run/policy.pt" "$run/snapshots.csv" "$run/snapshots" "${extra[@]}" \
+    "$keep/" || { echo "FAILED: copying $run to $keep"; return 1; }
   echo "$method seed $seed: $(grep '^trained' "$run.log")"
 }
 export -f one
-export BIN EPISODES BACKEND
-for m in $METHODS; do mkdir -p "runs/$BACKEND/$m"; done
+export BIN EPISODES BACKEND LEARNER FOLDER
+for m in $METHODS; do mkdir -p "runs/$FOLDER/$m"; done
 for m in $METHODS; do for s in $SEEDS; do echo "$m $s"; done; done \
   | xargs -P "$JOBS" -L 1 bash -c 'one "$0" "$1"'
