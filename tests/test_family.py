@@ -190,9 +190,11 @@ def family_scenario(split: str = "default") -> object:
     return dataclasses.replace(base, network=dataclasses.replace(base.network, dir=str(folder)))
 
 
-def test_an_env_on_a_family_draws_a_member_per_episode_from_its_seed() -> None:
+@pytest.mark.parametrize("backend", ["sumo", "highway"])
+def test_an_env_on_a_family_draws_a_member_per_episode_from_its_seed(backend: str) -> None:
+    """On both backends: before the TurnLane, highway-env refused every member of the family."""
     scenario = family_scenario()
-    env = gym.make(sumo_acl.SUMO_ENV_ID, scenario=scenario)
+    env = gym.make(sumo_acl.envs.ENV_IDS[backend], scenario=scenario)
     try:
         seen = []
         for seed in range(12):
@@ -217,11 +219,6 @@ def test_an_env_on_a_family_draws_a_member_per_episode_from_its_seed() -> None:
             evaluate(lambda obs: 4, sumo_acl.SUMO_ENV_ID, scenario, [0], 1, 0)
     finally:
         env.close()
-
-
-def test_the_highway_backend_names_the_family_member_it_cannot_build() -> None:
-    with pytest.raises(ValueError, match=r"^family member .*default-\d{3}: highway backend: "):
-        gym.make(sumo_acl.HIGHWAY_ENV_ID, scenario=family_scenario())
 
 
 def test_training_on_a_family_is_seeded_and_records_each_episodes_task(tmp_path: Path) -> None:

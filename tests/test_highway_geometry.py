@@ -8,11 +8,12 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 import pytest
-from highway_env.road.lane import CircularLane
+from highway_env.road.lane import CircularLane, StraightLane
 from highway_env.vehicle.kinematics import Vehicle
 
 import sumo_acl
 from sumo_acl.backends.highway import build_network
+from sumo_acl.backends.turn_lane import TurnLane
 from sumo_acl.netgen import load_spec, network_files
 from sumo_acl.netgen.layout import read_layout
 
@@ -23,17 +24,11 @@ NETWORKS = [REPO / "networks" / "cross4", *sorted((REPO / "networks" / "families
 @pytest.mark.parametrize("folder", NETWORKS, ids=lambda p: p.name)
 def test_every_junction_path_joins_its_approach_and_exit_lanes(folder: Path) -> None:
     """Each path starts where its approach lane ends and ends where an exit lane starts, in
-    that lane's heading; or the backend refuses the junction in one line (every family member:
-    their arms are off right angles, so turns are not symmetric)."""
+    that lane's heading. Before the TurnLane the backend refused every family member (arms off
+    right angles: turns that are not symmetric cannot be one circular arc)."""
     files = network_files(folder)
-    try:
-        net = build_network(load_spec(files.spec), read_layout(files.net))
-    except ValueError as err:
-        assert str(err).startswith("highway backend: the ") and "one circular arc" in str(err)
-        assert folder.name != "cross4"
-        return
-    assert folder.name in ("cross4", "y") or not folder.name.startswith(("default", "heldout"))
-    turns = 0
+    net = build_network(load_spec(files.spec), read_layout(files.net))
+    turns = pieces = 0
     for a, tos in net.graph.items():
         if not a.endswith(":stop"):
             continue
@@ -50,8 +45,32 @@ def test_every_junction_path_joins_its_approach_and_exit_lanes(folder: Path) -> 
                 assert gap < 1e-9, (a, b, gap)
                 kink = lane.heading_at(lane.length) - exit_lane.heading_at(0)
                 assert abs(math.remainder(kink, math.tau)) < 1e-9, (a, b, kink)
-                turns += isinstance(lane, CircularLane)
+                turns += isinstance(lane, (CircularLane, TurnLane))
+                if isinstance(lane, TurnLane):
+                    pieces += 1
+                    assert_smooth(lane)
     assert turns > 0
+    if folder.name.startswith(("default", "heldout")):
+        assert pieces > 0  # their arms are off right angles: some turns are not symmetric
+
+
+def assert_smooth(lane: TurnLane) -> None:
+    """Position and heading continuous at the join; local_coordinates inverts position."""
+    before, after = lane.join - 1e-7, lane.join + 1e-7
+    assert float(np.linalg.norm(lane.position(before, 0.8) - lane.position(after, 0.8))) < 1e-5
+    assert abs(math.remainder(lane.heading_at(before) - lane.heading_at(after), math.tau)) < 1e-6
+    for s in np.linspace(0.0, lane.length, 23):
+        for r in (-1.5, 0.0, 1.5):
+            got = lane.local_coordinates(lane.position(float(s), r))
+            assert np.allclose(got, (s, r), atol=1e-9), (s, r, got)
+
+
+def test_a_turn_lane_refuses_pieces_that_do_not_join() -> None:
+    first = StraightLane([0.0, 0.0], [10.0, 0.0])
+    with pytest.raises(ValueError, match="do not join"):
+        TurnLane(first, StraightLane([10.0, 1.0], [20.0, 1.0]), 3.0, (0, 0), 10.0, 0)
+    with pytest.raises(ValueError, match="do not join"):
+        TurnLane(first, StraightLane([10.0, 0.0], [10.0, 10.0]), 3.0, (0, 0), 10.0, 0)
 
 
 Y_SPEC = """name = "y120"

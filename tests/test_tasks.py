@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections import Counter
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -84,3 +85,38 @@ def test_evaluate_on_a_t_junction_alternates_its_tasks(t_scenario: Scenario) -> 
     assert [r.task for r in records] == ["left", "right", "left", "right"]
     assert all(r.n_sv == 2 for r in records)
     assert {r.outcome for r in records} <= {"success", "collision", "timeout"}
+
+
+def spoke_spec(n: int) -> JunctionSpec:
+    """A junction of ``n`` arms at equal angles, the EV's arm S at 270 degrees."""
+    arms = tuple(
+        ArmSpec("S" if i == 0 else f"A{i}", (270.0 + 360.0 / n * i) % 360.0) for i in range(n)
+    )
+    return JunctionSpec(name=f"spokes{n}", arms=arms)
+
+
+@pytest.mark.parametrize("backend", ["sumo", "highway"])
+@pytest.mark.parametrize("arms", [5, 6])
+def test_five_and_six_arm_junctions_run_each_task_with_exact_n_sv(
+    tmp_path: Path, arms: int, backend: str
+) -> None:
+    """Arms off right angles: the highway backend refused these before its TurnLane."""
+    folder = generate(spoke_spec(arms), tmp_path / "net").folder
+    base = load_scenario()
+    scenario = dataclasses.replace(base, network=dataclasses.replace(base.network, dir=folder))
+    env = gym.make(sumo_acl.envs.ENV_IDS[backend], scenario=scenario)
+    try:
+        assert env.unwrapped.tasks == TASKS
+        for task in TASKS:
+            for n_sv in (0, 5):
+                _, info = env.reset(seed=7, options={"n_sv": n_sv, "task": task})
+                assert len(env.unwrapped.backend.sv_states()) == n_sv
+                while True:
+                    _, _, terminated, truncated, info = env.step(1)
+                    if terminated or truncated:
+                        break
+                assert info["outcome"] in ("success", "collision", "timeout")
+                if n_sv == 0:
+                    assert info["outcome"] == "success", (task, info)
+    finally:
+        env.close()

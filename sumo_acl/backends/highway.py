@@ -50,6 +50,7 @@ from sumo_acl.backends.fast_road import (
     lane_box,
 )
 from sumo_acl.backends.junction_road import JunctionRoad, PathVehicle
+from sumo_acl.backends.turn_lane import TurnLane
 from sumo_acl.netgen import JunctionSpec, Movement, movements, network_files
 from sumo_acl.netgen.layout import NetLayout, read_layout
 from sumo_acl.netgen.spec import arm_direction, in_edge, out_edge
@@ -91,7 +92,8 @@ def arm_priority(spec: JunctionSpec, arm: str) -> int:
 IDM_DELTA = 4.0
 #: A turn whose heading change is within this many degrees is a straight path.
 STRAIGHT_TOLERANCE_DEG = 1.0
-#: Tangent lengths of a turn's two ends may differ by this much, m, for one circular arc.
+#: Tangent lengths of a turn's two ends may differ by this much, m, for one circular arc (a
+#: larger difference takes a straight piece too: :class:`~turn_lane.TurnLane`).
 ARC_TOLERANCE_M = 1e-6
 #: Sideways deceleration, m/s^2, with which the EV eases into the new lane at the end of a
 #: lane change: the highest its heading loop follows at 4.5 m/s, keeping the profile close to
@@ -203,8 +205,10 @@ def _connector(
 ) -> AbstractLane:
     """The path from the end of lane ``a`` to the start of lane ``b``, in highway-env's plane.
 
-    A straight lane when the heading does not change, else one circular arc tangent to both
-    lanes (SUMO draws a Bezier curve through the same ends: about 3% longer on this junction).
+    A straight lane when the heading does not change; else one circular arc tangent to both
+    lanes when the turn is symmetric (SUMO draws a Bezier curve through the same ends: about
+    3% longer on the default junction), and a :class:`TurnLane` (a straight piece along the
+    longer side, then the arc, or the arc then the piece) when it is not.
     """
     turn = math.remainder(b.heading - a.heading, 2 * math.pi)
     none = (LineType.NONE, LineType.NONE)
@@ -221,45 +225,75 @@ def _connector(
     db = np.array([math.cos(b.heading), math.sin(b.heading)])
     # The lane lines meet at a.end + ta * da = b.start - tb * db; an arc needs ta == tb.
     tangent_a, tangent_b = np.linalg.solve(np.column_stack([da, db]), b.start - a.end)
-    if tangent_a <= 0 or abs(tangent_a - tangent_b) > ARC_TOLERANCE_M:
+    if tangent_a <= 0 or tangent_b <= 0:
         raise ValueError(
-            f"highway backend: the {name} path cannot be one circular arc on this junction "
-            f"(tangent lengths {tangent_a:.2f} m and {tangent_b:.2f} m); it supports junctions "
-            "whose turns are symmetric, such as arms at right angles"
+            f"highway backend: the {name} path cannot join its lanes on this junction (their "
+            f"lines cross behind a lane end: tangent lengths {tangent_a:.2f} m and "
+            f"{tangent_b:.2f} m)"
         )
+    lane = {"width": width, "line_types": none, "speed_limit": speed, "priority": priority}
+    if abs(tangent_a - tangent_b) <= ARC_TOLERANCE_M:
+        return _arc(a.end, da, turn, float(tangent_a), lane)
+    if tangent_a > tangent_b:  # the straight piece first, along the approach's heading
+        join = a.end + (tangent_a - tangent_b) * da
+        first: AbstractLane = StraightLane(_to_hw(a.end), _to_hw(join), **lane)
+        second: AbstractLane = _arc(join, da, turn, float(tangent_b), lane)
+    else:  # the arc first, then the straight piece along the exit's heading
+        join = b.start - (tangent_b - tangent_a) * db
+        first = _arc(a.end, da, turn, float(tangent_a), lane)
+        second = StraightLane(_to_hw(join), _to_hw(b.start), **lane)
+    return TurnLane(first, second, **lane)  # type: ignore[arg-type]
+
+
+def _arc(
+    start: np.ndarray, direction: np.ndarray, turn: float, tangent: float, lane: dict[str, Any]
+) -> CircularLane:
+    """The arc from ``start`` (heading ``direction``) turning by ``turn``, tangent ``tangent``.
+
+    Given in our plane, built in highway-env's.
+    """
     # A tangent length t is r tan(turn / 2), so r = t / tan(turn / 2). At a right angle that
     # equals t tan(pi / 4), the form used before, which keeps the four-way junction's floats.
     half = abs(turn) / 2
     if math.isclose(half, math.pi / 4, abs_tol=1e-9):
-        radius = tangent_a * math.tan(half)
+        radius = tangent * math.tan(half)
     else:
-        radius = tangent_a / math.tan(half)
+        radius = tangent / math.tan(half)
     side = 1.0 if turn > 0 else -1.0  # left turns curve counter-clockwise
-    normal = side * np.array([-da[1], da[0]])
-    centre = a.end + radius * normal
-    phase0 = math.atan2(a.end[1] - centre[1], a.end[0] - centre[0])
+    normal = side * np.array([-direction[1], direction[0]])
+    centre = start + radius * normal
+    phase0 = math.atan2(start[1] - centre[1], start[0] - centre[0])
     # In highway-env's plane (y down) angles change sign, so does the sense of rotation.
     return CircularLane(
-        _to_hw(centre),
-        radius,
-        -phase0,
-        -(phase0 + turn),
-        clockwise=turn < 0,
-        width=width,
-        line_types=none,
-        speed_limit=speed,
-        priority=priority,
+        _to_hw(centre), radius, -phase0, -(phase0 + turn), clockwise=turn < 0, **lane
     )
+
+
+def _path_connections(layout: NetLayout) -> dict[tuple[str, str, int], Any]:
+    """(approach edge, exit edge, approach lane) -> the one SUMO lane connection it follows.
+
+    SUMO may connect one approach lane to two exit lanes (a lane that fans out); a highway-env
+    path follows one: the exit lane nearest the approach lane's index, the lower on a tie.
+    """
+    chosen: dict[tuple[str, str, int], Any] = {}
+    for c in sorted(layout.connections, key=lambda c: (c.from_edge, c.to_edge, c.from_lane)):
+        key = (c.from_edge, c.to_edge, c.from_lane)
+        best = chosen.get(key)
+        if best is None or (abs(c.to_lane - c.from_lane), c.to_lane) < (
+            abs(best.to_lane - best.from_lane), best.to_lane,
+        ):  # fmt: skip
+            chosen[key] = c
+    return chosen
 
 
 def connector_lanes(layout: NetLayout) -> dict[tuple[str, str, int], tuple[int, int]]:
     """(approach edge, exit edge, approach lane) -> (junction path lane id, exit lane)."""
     out: dict[tuple[str, str, int], tuple[int, int]] = {}
     count: dict[tuple[str, str], int] = {}
-    for c in sorted(layout.connections, key=lambda c: (c.from_edge, c.to_edge, c.from_lane)):
-        k = count.get((c.from_edge, c.to_edge), 0)
-        count[(c.from_edge, c.to_edge)] = k + 1
-        out[(c.from_edge, c.to_edge, c.from_lane)] = (k, c.to_lane)
+    for key, c in sorted(_path_connections(layout).items()):
+        k = count.get(key[:2], 0)
+        count[key[:2]] = k + 1
+        out[key] = (k, c.to_lane)
     return out
 
 
@@ -289,7 +323,7 @@ def build_network(spec: JunctionSpec, layout: NetLayout) -> RoadNetwork:
                 straight(arm.name, lane, geo.approach(arm.name, lane)),
             )
     kinds = {m.edges: m for m in movements(spec)}
-    by_link = {(c.from_edge, c.to_edge, c.from_lane): c for c in layout.connections}
+    by_link = _path_connections(layout)
     # In lane-id order, so that the k-th lane added to a road is its lane k.
     for key, (_, to_lane) in sorted(
         connector_lanes(layout).items(), key=lambda kv: (kv[0][:2], kv[1][0])

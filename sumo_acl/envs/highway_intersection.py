@@ -19,7 +19,8 @@ class HighwayIntersectionEnv(IntersectionEnv):
     ``sumo_acl/SumoIntersection-v0`` and the same scenario file. The road is the SUMO
     network's junction rebuilt in highway-env: the spec's arms, two lanes per direction, lane
     width and arm length, the junction size and lane connections netconvert chose, and each
-    turn one circular arc between SUMO's lane ends. highway-env runs at ``1 / step_length``
+    turn one circular arc between SUMO's lane ends (with a straight piece where the turn is
+    not symmetric). highway-env runs at ``1 / step_length``
     Hz. Pure Python, with highway-env's hot paths cached (``fast``): about 13x slower per step
     than SUMO (``scripts/bench_env.py``).
 
