@@ -105,7 +105,7 @@ def test_cli_generates_a_family_and_each_member_runs_on_sumo(tmp_path: Path) -> 
     assert not (tmp_path / "none").exists()
 
 
-@pytest.mark.parametrize(("split", "count", "seed"), [("default", 12, 0), ("heldout", 6, 1)])
+@pytest.mark.parametrize(("split", "count", "seed"), [("default", 48, 0), ("heldout", 6, 1)])
 def test_committed_families_are_their_specs_draws(
     repo: Path, split: str, count: int, seed: int
 ) -> None:
@@ -124,7 +124,7 @@ def test_held_out_junctions_differ_from_the_training_ones(repo: Path) -> None:
         return {(s.lanes, s.lane_width, s.arm_length, s.speed_limit, s.arms) for s in specs}
 
     train, held = shapes("default"), shapes("heldout")
-    assert len(train) == 12 and len(held) == 6 and not train & held
+    assert len(train) == 48 and len(held) == 6 and not train & held
 
 
 def test_generate_family_rejects_a_zero_count(tmp_path: Path) -> None:

@@ -18,7 +18,7 @@ from sumo_acl.netgen import load_spec, network_files
 from sumo_acl.netgen.layout import read_layout
 
 REPO = Path(__file__).resolve().parents[1]
-NETWORKS = [REPO / "networks" / "cross4", *sorted((REPO / "networks" / "families").glob("*/*-0*"))]
+NETWORKS = [REPO / "networks" / "cross4", *sorted((REPO / "networks" / "families").glob("*/*-00*"))]
 
 
 @pytest.mark.parametrize("folder", NETWORKS, ids=lambda p: p.name)
