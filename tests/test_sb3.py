@@ -264,3 +264,17 @@ def test_simulator_faults_end_the_episode_and_skip_the_curriculum(tmp_path: Path
     assert callback.episodes + callback.faults == finished
     assert curriculum.episodes == callback.episodes == len(rows)
     assert all(r["outcome"] in ("success", "collision", "offroad", "timeout") for r in rows)
+
+
+def test_callback_drives_the_highway_env_too(tmp_path: Path) -> None:
+    env = make_sb3_env("highway", load_scenario(), n_envs=1, seed=2)
+    rows: list[dict[str, Any]] = []
+    try:
+        curriculum = BanditCurriculum(6, n_mab=N_MAB, alpha=0.05)
+        callback = CurriculumCallback(curriculum, on_episode=rows.append)
+        small_model(env).learn(total_timesteps=128, callback=callback)
+        (finished,) = env.get_attr("episodes_finished")
+    finally:
+        env.close()
+    assert len(rows) == finished >= 5
+    replay_draws(rows, 1, 6)
