@@ -105,8 +105,10 @@ Policy = Actor | Callable[[np.ndarray], int] | Any
 
 
 def as_callable(policy: Policy) -> Callable[[np.ndarray], int]:
-    """An obs -> action function: an actor's greedy action, an SB3 model's deterministic one, or
-    the callable itself."""
+    """An obs -> action function.
+
+    An actor's greedy action, an SB3 model's deterministic one, or the callable itself.
+    """
     if isinstance(policy, Actor):
         return lambda obs: int(policy.greedy(obs[None])[0])
     predict = getattr(policy, "predict", None)

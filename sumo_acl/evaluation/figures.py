@@ -11,7 +11,7 @@ from matplotlib.figure import Figure
 
 from sumo_acl.atomic import atomic_write
 from sumo_acl.evaluation.efficiency import Curve, on_grid
-from sumo_acl.evaluation.paper import OUR_NAMES, PAPER_NAMES
+from sumo_acl.evaluation.paper import PAPER_NAMES, method_name
 from sumo_acl.evaluation.stats import savgol
 from sumo_acl.evaluation.trace import Trace
 
@@ -35,7 +35,7 @@ def _save(fig: Figure, path: Path) -> None:
 
 
 def _label(method: str) -> str:
-    return PAPER_NAMES.get(method) or OUR_NAMES.get(method, method)
+    return method_name(method)
 
 
 def _stack(series: Sequence[np.ndarray]) -> np.ndarray:

@@ -21,6 +21,7 @@ from sumo_acl.atomic import atomic_write_text
 from sumo_acl.curriculum import METHODS
 from sumo_acl.envs import ENV_IDS
 from sumo_acl.evaluation.episodes import EpisodeRecord, SafetySummary, Summary, summarize
+from sumo_acl.evaluation.paper import LEARNER_MARK
 from sumo_acl.sim.events import OUTCOMES
 from sumo_acl.typedconfig import dumps
 
@@ -172,10 +173,6 @@ def read_settings(path: Path) -> EvalSettings:
         return EvalSettings(**data)
     except (KeyError, TypeError) as err:
         raise ValueError(f"{path}: not an evaluation settings file ({err})") from None
-
-
-#: Joins a method and another learner in a method key: ``rd-acppo-exp+sb3``.
-LEARNER_MARK = "+"
 
 
 @dataclass(frozen=True)

@@ -20,6 +20,16 @@ PAPER_NAMES = {
 OUR_NAMES = {"rd-acppo-lp": "RD-ACPPO (LP, ours)"}
 #: Display names of the learners besides ours (``sumo-acl train --learner``).
 LEARNER_NAMES = {"sb3": "SB3 PPO"}
+#: Joins a method and another learner in a method key: ``rd-acppo-exp+sb3``.
+LEARNER_MARK = "+"
+
+
+def method_name(method: str) -> str:
+    """A method key's display name: "RD-ACPPO (Exp)", "RD-ACPPO (Exp) with SB3 PPO", ..."""
+    base, mark, learner = method.partition(LEARNER_MARK)
+    name = PAPER_NAMES.get(base) or OUR_NAMES.get(base, base)
+    return f"{name} with {LEARNER_NAMES.get(learner, learner)}" if mark else name
+
 
 #: Success %, N_sv = 0..6.
 PAPER_SUCCESS = {

@@ -41,7 +41,6 @@ from sumo_acl.evaluation.efficiency import THRESHOLDS, Curve, curve, efficiency_
 from sumo_acl.evaluation.episodes import PET_CONFLICT_S, TTC_CONFLICT_S
 from sumo_acl.evaluation.output import (
     EPISODES_FILE,
-    LEARNER_MARK,
     RUN_METRICS_FILE,
     SETTINGS_FILE,
     atomic_write_text,
@@ -49,7 +48,7 @@ from sumo_acl.evaluation.output import (
     read_settings,
     run_info,
 )
-from sumo_acl.evaluation.paper import LEARNER_NAMES, OUR_NAMES, PAPER_NAMES, paper_rates
+from sumo_acl.evaluation.paper import PAPER_NAMES, method_name, paper_rates
 from sumo_acl.evaluation.stats import SeedInterval, t_interval
 from sumo_acl.evaluation.targets import check_targets, format_targets
 from sumo_acl.sim.events import OUTCOMES
@@ -154,9 +153,7 @@ def _interval(s: SeedInterval) -> str:
 def _name(method: str) -> str:
     if method.startswith(DRIVER_PREFIX):
         return f"*{method.removeprefix(DRIVER_PREFIX)}* driver (reference)"
-    base, mark, learner = method.partition(LEARNER_MARK)
-    name = PAPER_NAMES.get(base) or OUR_NAMES.get(base, base)
-    return f"{name} with {LEARNER_NAMES.get(learner, learner)}" if mark else name
+    return method_name(method)
 
 
 def _markdown(header: Sequence[str], rows: Sequence[Sequence[str]], right_from: int = 1) -> str:
