@@ -40,6 +40,12 @@ DRIVERS=${DRIVERS-"keep faster gap"}             # reference drivers tested on b
 TEST_BACKENDS=${TEST_BACKENDS:-"sumo highway"}   # backends the policies and drivers are tested on
 SNAPSHOT_EPISODES=${SNAPSHOT_EPISODES:-0}        # >0: test every SUMO run's snapshots (learning curves)
 RESULTS=${RESULTS:-results}
+# The run folders under RESULTS that are trained on the scenario's own network (cross4): their
+# policies fill the main tables. results/sumo-family/ (trained on a junction family) is tested on
+# held-out junctions by scripts/generalization.sh, whose results/generalization/ feeds the
+# report's generalization table; results/sb3-comparison/ repeats evaluations made here.
+TRAIN_DIRS=${TRAIN_DIRS:-"sumo highway sumo-sb3"}
+GENERALIZATION=${GENERALIZATION:-results/generalization}
 EVALS=${EVALS:-runs/eval}
 OUT=${OUT:-reports}
 export OMP_NUM_THREADS=1 BIN EPISODES HIGHWAY_EPISODES EVALS
@@ -86,13 +92,13 @@ export -f one_eval
 
 evaluations() {
   local policy rest train method seed
-  for policy in "$RESULTS"/*/*/seed*/policy.pt; do
+  for dir in $TRAIN_DIRS; do for policy in "$RESULTS/$dir"/*/seed*/policy.pt; do
     [[ -f "$policy" ]] || continue
     rest=${policy#"$RESULTS"/}
     IFS=/ read -r train method seed _ <<< "$rest"
     tests sumo && echo "$policy $train $method $seed sumo"
     tests highway && echo "$policy $train $method $seed highway"
-  done
+  done; done
   for driver in $DRIVERS; do  # the reference drivers, on the same test scenes
     tests sumo && echo "driver:$driver drivers $driver ref sumo"
     tests highway && echo "driver:$driver drivers $driver ref highway"
@@ -105,7 +111,7 @@ tests() { [[ " $TEST_BACKENDS " == *" $1 "* ]]; }  # is backend $1 among TEST_BA
 mkdir -p "$EVALS"
 evaluations > "$EVALS/list.txt"
 n=$(wc -l < "$EVALS/list.txt")
-[[ "$n" -gt 0 ]] || { echo "no policies under $RESULTS/*/*/seed*/: train first"; exit 1; }
+[[ "$n" -gt 0 ]] || { echo "no policies under $RESULTS/{${TRAIN_DIRS// /,}}/*/seed*/: train first"; exit 1; }
 done_before=0
 while read -r policy train method seed test; do
   [[ -f "$EVALS/$train/$test/$method/$seed/eval.toml" ]] && done_before=$((done_before + 1))
@@ -127,5 +133,6 @@ if [[ "$SNAPSHOT_EPISODES" -gt 0 ]]; then  # RUN/evals.csv of each run, resumabl
   timed "snapshot evaluations ($SNAPSHOT_EPISODES episodes per N_sv and snapshot)" snapshots
 fi
 timed "report (sumo-acl compare)" \
-  "$BIN" compare "$RESULTS" "$EVALS" --out "$OUT" --timings "$TIMINGS"
+  "$BIN" compare $(for d in $TRAIN_DIRS; do [[ -d "$RESULTS/$d" ]] && echo "$RESULTS/$d"; done) \
+    $([[ -d "$GENERALIZATION" ]] && echo "$GENERALIZATION") "$EVALS" --out "$OUT" --timings "$TIMINGS"
 echo "report: $OUT/report.md"
