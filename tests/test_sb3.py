@@ -201,6 +201,7 @@ def test_ppo_settings_map_onto_sb3(scenario: Scenario) -> None:
     s = load_scenario().ppo
     kwargs = sb3_ppo_kwargs(s, n_envs=3)
     assert kwargs["n_steps"] == math.ceil(s.rollout_steps / 3)
+    kwargs = sb3_ppo_kwargs(s, n_envs=1)
     assert (kwargs["batch_size"], kwargs["n_epochs"]) == (s.minibatch_size, s.epochs)
     assert (kwargs["gamma"], kwargs["gae_lambda"], kwargs["clip_range"]) == (
         s.gamma, s.gae_lambda, s.clip,
@@ -221,6 +222,8 @@ def test_ppo_settings_map_onto_sb3(scenario: Scenario) -> None:
         make_sb3_env("sumo", n_envs=2, subprocess=False)
 
 
+# SB3 warns that the training env (in this process) and the eval env (a subprocess) differ.
+@pytest.mark.filterwarnings("ignore:Training and eval env are not of the same type")
 def test_eval_callback_and_evaluate_policy_with_a_subprocess_eval_env(tmp_path: Path) -> None:
     train_env = make_sb3_env("sumo", load_scenario(), n_envs=1, seed=1)  # SUMO in this process
     try:
