@@ -281,3 +281,18 @@ def test_callback_drives_the_highway_env_too(tmp_path: Path) -> None:
         env.close()
     assert len(rows) == finished >= 5
     replay_draws(rows, 1, 6)
+
+
+def test_a_second_learn_continues_the_metrics(tmp_path: Path) -> None:
+    env = make_sb3_env("sumo", load_scenario(), n_envs=1, seed=3)
+    try:
+        callback = CurriculumCallback(BanditCurriculum(2, n_mab=N_MAB), tmp_path)
+        model = small_model(env)
+        model.learn(total_timesteps=128, callback=callback)
+        first = callback.episodes
+        model.learn(total_timesteps=128, callback=callback, reset_num_timesteps=False)
+    finally:
+        env.close()
+    rows = read_metrics(tmp_path / "metrics.csv")
+    assert callback.episodes > first > 0
+    assert [int(r["episode"]) for r in rows] == list(range(callback.episodes))

@@ -253,7 +253,8 @@ class CurriculumCallback(BaseCallback):
             self._push(i)
         self._length = [0] * n
         if self.folder is not None:
-            self._metrics = MetricsCsv(self.folder, None)
+            # A second learn() with this callback continues the file (its rows so far kept).
+            self._metrics = MetricsCsv(self.folder, self.episodes or None)
         self._start = time.perf_counter()
 
     def _on_step(self) -> bool:
