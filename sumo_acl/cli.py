@@ -244,7 +244,7 @@ def _evaluate(args: argparse.Namespace) -> int:
     from sumo_acl.drivers import make_driver
     from sumo_acl.envs import ENV_IDS
     from sumo_acl.envs.intersection import ACTIONS
-    from sumo_acl.envs.observation import N_COLS, N_ROWS
+    from sumo_acl.envs.observation import observation_shape
     from sumo_acl.evaluation import evaluate, format_table, output
     from sumo_acl.evaluation.episodes import Policy
     from sumo_acl.ppo import load_policy
@@ -262,13 +262,13 @@ def _evaluate(args: argparse.Namespace) -> int:
         info = output.RunInfo(None, None, None)
         what, source = f"the {args.driver} driver", f"driver:{args.driver}"
     else:
+        obs_shape = observation_shape(scenario.observation)
         if args.policy.suffix == ".zip":
             from sumo_acl.integrations import require_sb3
 
-            policy = require_sb3().load_sb3_policy(args.policy)
+            policy = require_sb3().load_sb3_policy(args.policy, obs_shape)
         else:
-            shape = PolicyShape((N_ROWS, N_COLS), len(ACTIONS), 0, "")
-            policy = load_policy(args.policy, expect=shape)
+            policy = load_policy(args.policy, expect=PolicyShape(obs_shape, len(ACTIONS), 0, ""))
         info = output.run_info(args.policy.resolve().parent)
         what, source = str(args.policy), str(args.policy.resolve())
     ssm = args.backend == "sumo" and not args.no_ssm

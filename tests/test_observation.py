@@ -7,7 +7,13 @@ import math
 import numpy as np
 import pytest
 
-from sumo_acl.envs.observation import COLUMNS, N_COLS, N_ROWS, build_observation
+from sumo_acl.envs.observation import (
+    COLUMNS,
+    N_COLS,
+    N_ROWS,
+    build_observation,
+    observation_shape,
+)
 from sumo_acl.scenario.schema import ObservationSettings
 
 SCALES = ObservationSettings(position_scale=100.0, velocity_scale=20.0)
@@ -133,3 +139,20 @@ def test_approach_frame_turns_by_any_angle() -> None:
         [x / 50, y / 50, 6 * math.cos(psi), 6 * math.sin(psi), math.sin(psi), math.cos(psi)],
         atol=1e-5,
     )
+
+
+def test_clock_row_is_the_share_of_the_episode_left_clipped() -> None:
+    clock = ObservationSettings(position_scale=100.0, velocity_scale=20.0, clock=True)
+    assert observation_shape(SCALES) == (7, 6) and observation_shape(clock) == (8, 6)
+    ego = np.array([0.0, -30.0, 9.0, math.pi / 2])
+    svs = np.array([[0.0, -20.0, 4.0, -math.pi / 2], [40.0, 1.75, 10.0, math.pi]])
+    plain = build_observation(ego, svs, SCALES)
+    for left, want in ((0.25, 0.25), (1.0, 1.0), (1.3, 1.0), (0.0, 0.0), (-0.2, 0.0)):
+        obs = build_observation(ego, svs, clock, time_left=left)
+        assert obs.shape == (8, 6) and obs.dtype == np.float32
+        np.testing.assert_array_equal(obs[:7], plain)  # the other rows as without the clock
+        np.testing.assert_array_equal(obs[7], [want, 0, 0, 0, 0, 0])
+    with pytest.raises(ValueError, match="clock = true needs the share of the episode left"):
+        build_observation(ego, svs, clock)
+    # Without the clock a time_left is ignored.
+    np.testing.assert_array_equal(build_observation(ego, svs, SCALES, time_left=0.5), plain)

@@ -64,7 +64,8 @@ class GapAcceptanceDriver:
     def __call__(self, obs: np.ndarray) -> int:
         """The action for one (7, 6) observation."""
         s = self.settings
-        rows = np.asarray(obs, dtype=np.float64).reshape(N_ROWS, N_COLS)
+        # The EV and SV rows (a clock row, if any, comes after them and is not read).
+        rows = np.asarray(obs, dtype=np.float64).reshape(-1, N_COLS)[:N_ROWS]
         ego = rows[0]
         if s.ego_frame:  # back to the world frame (on a copy); absent rows stay zero
             rows = rows.copy()

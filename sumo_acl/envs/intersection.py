@@ -12,7 +12,13 @@ from typing import Any, Protocol, SupportsFloat
 import gymnasium as gym
 import numpy as np
 
-from sumo_acl.envs.observation import N_ROWS, ApproachFrame, approach_frame, build_observation
+from sumo_acl.envs.observation import (
+    N_COLS,
+    N_ROWS,
+    ApproachFrame,
+    approach_frame,
+    build_observation,
+)
 from sumo_acl.envs.reward import reward_terms
 from sumo_acl.netgen import JunctionSpec, check_network_files, load_spec, network_files
 from sumo_acl.netgen.family import FAMILY_FILE, members
@@ -149,7 +155,11 @@ def observation_space(scenario: Scenario, junction: JunctionSpec) -> gym.spaces.
     high = np.tile(row, (N_ROWS, 1))
     if obs.frame == "ego":  # a difference of two vehicles' positions or velocities
         high[1:, :4] *= 2.0
-    return gym.spaces.Box(low=-high, high=high, dtype=np.float32)
+    low = -high
+    if obs.clock:  # the share of the episode left, then zeros: all within [0, 1]
+        low = np.vstack([low, np.zeros((1, N_COLS), dtype=np.float32)])
+        high = np.vstack([high, np.ones((1, N_COLS), dtype=np.float32)])
+    return gym.spaces.Box(low=low, high=high, dtype=np.float32)
 
 
 def resolve_scenario(scenario: Scenario | str | Path | None) -> Scenario:
@@ -280,11 +290,14 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
             )
         return int(n_sv), str(task)
 
-    def _observe(self) -> np.ndarray:
+    def _observe(self, elapsed: float = 0.0) -> np.ndarray:
+        """The observation now, ``elapsed`` seconds into the episode (for the clock row)."""
         backend = self.backend
+        left = 1.0 - elapsed / self.scenario.episode.t_max
         return build_observation(
-            backend.ego_state(), backend.sv_states(), self.scenario.observation, self._approach
-        )
+            backend.ego_state(), backend.sv_states(), self.scenario.observation, self._approach,
+            left,
+        )  # fmt: skip
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
@@ -330,7 +343,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         episode = self.scenario.episode
         try:
             events = self.backend.step(int(action))
-            obs = self._observe()
+            obs = self._observe(events.elapsed)
         except SimulatorFault:
             self._done = True
             self._needs_restart = True

@@ -1,6 +1,7 @@
 """The 7 x 6 observation, shared by both backends.
 
-Row 0 is the EV, rows 1..6 the SVs nearest the EV first, zero rows for absent vehicles.
+Row 0 is the EV, rows 1..6 the SVs nearest the EV first, zero rows for absent vehicles; with
+the [ours] option ``clock = true`` row 7 holds the share of the episode left in its first column.
 Columns: x, y, vx, vy, sin(psi), cos(psi) in the world frame (origin at the junction centre,
 x east, y north, psi counter-clockwise from east), positions divided by the position scale and
 velocities by the velocity scale. With the [ours] option ``frame = "ego"``, the SV rows' x, y,
@@ -22,11 +23,16 @@ import numpy as np
 
 from sumo_acl.scenario.schema import MAX_SV, ObservationSettings
 
-#: Rows: the EV and up to MAX_SV SVs.
+#: Rows: the EV and up to MAX_SV SVs (and the clock row with ``clock = true``).
 N_ROWS = MAX_SV + 1
 #: Columns of a row.
 COLUMNS = ("x", "y", "vx", "vy", "sin_psi", "cos_psi")
 N_COLS = len(COLUMNS)
+
+
+def observation_shape(settings: ObservationSettings) -> tuple[int, int]:
+    """(rows, columns) of the observation: 7 x 6, or 8 x 6 with the clock row."""
+    return (N_ROWS + 1 if settings.clock else N_ROWS, N_COLS)
 
 
 @dataclass(frozen=True)
@@ -56,13 +62,15 @@ def build_observation(
     svs: np.ndarray,
     settings: ObservationSettings,
     approach: ApproachFrame | None = None,
+    time_left: float | None = None,
 ) -> np.ndarray:
     """The float32 (7, 6) observation from the EV's and the SVs' (x, y, speed, psi) states.
 
     ``ego`` has shape (4,), ``svs`` shape (n, 4) with n <= 6, in any order; ``approach`` is
-    required with ``settings.frame == "approach"``. Built row by row in plain Python: at
-    7 x 6, numpy's per-call cost outweighs its arithmetic (measured: about 30 us a call with
-    array operations, a third of that this way).
+    required with ``settings.frame == "approach"``, ``time_left`` (the share of the episode
+    left, clipped to [0, 1]) with ``settings.clock``, which adds it as an eighth row. Built row
+    by row in plain Python: at 7 x 6, numpy's per-call cost outweighs its arithmetic
+    (measured: about 30 us a call with array operations, a third of that this way).
     """
     if svs.shape[0] > MAX_SV:
         raise ValueError(f"{svs.shape[0]} SVs given; the observation holds at most {MAX_SV}")
@@ -90,6 +98,10 @@ def build_observation(
             ((x - ox) / ps, (y - oy) / ps, (speed * cos - ovx) / vs, (speed * sin - ovy) / vs,
              sin, cos)
         )  # fmt: skip
-    obs = np.zeros((N_ROWS, N_COLS), dtype=np.float32)
+    obs = np.zeros(observation_shape(settings), dtype=np.float32)
     obs[: len(rows)] = rows
+    if settings.clock:
+        if time_left is None:
+            raise ValueError("clock = true needs the share of the episode left (time_left)")
+        obs[N_ROWS, 0] = min(max(time_left, 0.0), 1.0)
     return obs

@@ -656,15 +656,16 @@ def _learning(
 def _trace(policy: Path, out: Path, options: CompareOptions) -> list[str]:
     from sumo_acl.envs import SUMO_ENV_ID
     from sumo_acl.envs.intersection import ACTIONS
-    from sumo_acl.envs.observation import N_COLS, N_ROWS
+    from sumo_acl.envs.observation import observation_shape
     from sumo_acl.evaluation.trace import find_episode
     from sumo_acl.netgen import load_spec, network_files
     from sumo_acl.ppo import load_policy
     from sumo_acl.ppo.policy import PolicyShape
     from sumo_acl.scenario import load_scenario
 
-    actor = load_policy(policy, expect=PolicyShape((N_ROWS, N_COLS), len(ACTIONS), 0, ""))
     scenario = load_scenario(options.scenario)
+    shape = PolicyShape(observation_shape(scenario.observation), len(ACTIONS), 0, "")
+    actor = load_policy(policy, expect=shape)
     extent = load_spec(network_files(scenario.network.dir).spec).arm_length
     trace = find_episode(actor, SUMO_ENV_ID, scenario, TRACE_N_SV, TRACE_TASK)
     what = (f"{TRACE_TASK} turn among {TRACE_N_SV} SVs on SUMO, env seed {trace.seed}: "

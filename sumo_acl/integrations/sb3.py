@@ -403,11 +403,12 @@ class Sb3Policy:
         return int(action)
 
 
-def load_sb3_policy(path: str | Path) -> Sb3Policy:
+def load_sb3_policy(path: str | Path, obs_shape: tuple[int, ...] = (N_ROWS, N_COLS)) -> Sb3Policy:
     """The policy of a model saved by SB3's ``model.save`` (PPO, A2C, DQN, ...), on the CPU.
 
-    Checked against the env's observation (7 x 6) and actions (5); a clear ``ValueError``
-    otherwise. As with SB3's own ``load``, the file is unpickled: load only files you trust.
+    Checked against the env's observation (``obs_shape``: 7 x 6, 8 x 6 with the clock row) and
+    actions (5); a clear ``ValueError`` otherwise. As with SB3's own ``load``, the file is
+    unpickled: load only files you trust.
     """
     path = Path(path)
     if not path.is_file():
@@ -421,7 +422,7 @@ def load_sb3_policy(path: str | Path) -> Sb3Policy:
     if not data or "policy_class" not in data or not params or "policy" not in params:
         raise ValueError(f"policy file {path}: a .zip without an SB3 policy")
     obs_space, act_space = data.get("observation_space"), data.get("action_space")
-    want = (N_ROWS, N_COLS)
+    want = tuple(obs_shape)
     if getattr(obs_space, "shape", None) != want or getattr(act_space, "n", None) != len(ACTIONS):
         raise ValueError(
             f"policy file {path}: observation {getattr(obs_space, 'shape', None)} and "

@@ -168,7 +168,7 @@ class EpisodeSettings:
 
 @dataclass(frozen=True)
 class ObservationSettings:
-    """Scales of the 7 x 6 observation."""
+    """Scales and frame of the 7 x 6 observation (8 x 6 with the clock row)."""
 
     position_scale: float = setting(100.0, gt=0.0)
     """x and y are divided by this, m."""
@@ -179,6 +179,10 @@ class ObservationSettings:
     "approach": every row turned about the junction centre so that the EV's arm points south,
     positions divided by the network's arm length instead of ``position_scale`` (a frame that
     transfers between junctions of other arm angles and sizes)."""
+    clock: bool = False
+    """[ours] An eighth row ``[1 - t / t_max, 0, 0, 0, 0, 0]``, the share of the episode left.
+    Without it an EV standing before an empty junction sees the same state early, when going
+    still pays, and late, when the time-out can no longer be escaped (the paper has no clock)."""
 
 
 @dataclass(frozen=True)

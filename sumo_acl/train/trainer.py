@@ -27,7 +27,7 @@ from sumo_acl.atomic import atomic_write_text, remove_leftovers, remove_leftover
 from sumo_acl.curriculum import METHODS, make_curriculum
 from sumo_acl.envs import ENV_IDS
 from sumo_acl.envs.intersection import ACTIONS, network_tasks
-from sumo_acl.envs.observation import N_COLS, N_ROWS
+from sumo_acl.envs.observation import observation_shape
 from sumo_acl.ppo import PPO, Actor, Rollout, save_policy
 from sumo_acl.ppo.policy import atomic_torch_save, first_line
 from sumo_acl.scenario import Scenario
@@ -257,7 +257,7 @@ class Trainer:
         curriculum = make_curriculum(cfg.method, scenario.curriculum, cfg.seed)
         rng = np.random.default_rng(loop_seed)
         state = self._resume_state
-        obs_shape = (N_ROWS, N_COLS)
+        obs_shape = observation_shape(scenario.observation)
         ppo = PPO(s, obs_shape, len(ACTIONS), ppo_seed)
         done = steps = faults = 0
         wall_before = 0.0
