@@ -73,6 +73,7 @@ def _demo(args: argparse.Namespace) -> int:
 
     from sumo_acl.envs import SUMO_ENV_ID
     from sumo_acl.envs.intersection import ACTIONS
+    from sumo_acl.envs.observation import N_ROWS
     from sumo_acl.netgen import JunctionSpec, generate
     from sumo_acl.scenario import load_scenario
 
@@ -95,9 +96,10 @@ def _demo(args: argparse.Namespace) -> int:
               f"{'nearest SV/m':>12} {'reward':>7}")  # fmt: skip
         total = 0.0
         while True:
-            relative = obs[1:, :2] - (obs[0, :2] if scenario.observation.frame == "world" else 0)
+            svs = obs[1:N_ROWS]  # not the clock row, if any
+            relative = svs[:, :2] - (obs[0, :2] if scenario.observation.frame == "world" else 0)
             gaps = np.hypot(*relative.T) * pos
-            present = np.abs(obs[1:]).sum(axis=1) > 0
+            present = np.abs(svs).sum(axis=1) > 0
             nearest = float(gaps[present].min()) if present.any() else float("inf")
             action = 3 if nearest < DEMO_SAFETY_GAP_M else 1
             obs, reward, terminated, truncated, info = env.step(action)

@@ -55,7 +55,8 @@ class HighwayIntersectionEnv(IntersectionEnv):
 
     ## Observation Space
     ``Box(-inf, inf, (7, 6), float32)``. Row 0 the EV, rows 1-6 the SVs nearest the EV first,
-    zero rows for absent vehicles. World frame (with ``observation.frame = "ego"`` the SV rows'
+    zero rows for absent vehicles (with ``observation.clock`` an eighth row, the share of the
+    episode left). World frame (with ``observation.frame = "ego"`` the SV rows'
     x, y, vx, vy are relative to the EV's): origin at the junction centre, x east, y north,
     psi counter-clockwise from east (highway-env's y-down plane is converted); positions of
     vehicle centres.
