@@ -152,7 +152,9 @@ def test_clock_row_is_the_share_of_the_episode_left_clipped() -> None:
         assert obs.shape == (8, 6) and obs.dtype == np.float32
         np.testing.assert_array_equal(obs[:7], plain)  # the other rows as without the clock
         np.testing.assert_array_equal(obs[7], [want, 0, 0, 0, 0, 0])
-    with pytest.raises(ValueError, match="clock = true needs the share of the episode left"):
+    with pytest.raises(
+        ValueError, match=r"^clock = true needs the share of the episode left \(time_left\)$"
+    ):
         build_observation(ego, svs, clock)
     # Without the clock a time_left is ignored.
     np.testing.assert_array_equal(build_observation(ego, svs, SCALES, time_left=0.5), plain)
