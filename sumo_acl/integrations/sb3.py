@@ -43,7 +43,7 @@ from sumo_acl.ppo.policy import Actor, PolicyShape, first_line
 from sumo_acl.scenario import Scenario, load_scenario
 from sumo_acl.scenario.schema import PpoSettings
 from sumo_acl.sim.events import SimulatorFault
-from sumo_acl.train.records import MetricsCsv
+from sumo_acl.train.records import MetricsCsv, metrics_row
 
 #: The scenario's PPO settings that SB3's PPO cannot express, and what SB3 does instead.
 UNMAPPED = {
@@ -288,12 +288,10 @@ class CurriculumCallback(BaseCallback):
         ret = float(info["episode_return"])
         self.curriculum.update(n_sv, ret)
         probs = self.curriculum.probabilities()
-        row = {
-            "episode": self.episodes, "env": env, "n_sv": n_sv, "task": info["task"],
-            "outcome": info["outcome"], "return": ret, "length": length, "time": info["time"],
-            "step": self.num_timesteps, "wall_s": time.perf_counter() - self._start,
-            **{f"prob_{k}": float(p) for k, p in enumerate(probs)},
-        }  # fmt: skip
+        row = metrics_row(
+            self.episodes, env, n_sv, info["task"], info["outcome"], ret, length, info["time"],
+            self.num_timesteps, self.elapsed, probs,
+        )  # fmt: skip
         self.episodes += 1
         self._outcomes.append(info["outcome"] == "success")
         if self._metrics is not None:
@@ -391,20 +389,10 @@ def actor_from_sb3(policy: BasePolicy) -> Actor:
     return actor
 
 
-class Sb3Policy:
-    """A policy of an SB3 ``.zip`` (any algorithm) as an obs -> action callable (greedy)."""
-
-    def __init__(self, policy: BasePolicy) -> None:
-        self.policy = policy
-
-    def __call__(self, obs: np.ndarray) -> int:
-        """The deterministic action of one observation."""
-        action, _ = self.policy.predict(obs, deterministic=True)
-        return int(action)
-
-
-def load_sb3_policy(path: str | Path, obs_shape: tuple[int, ...] = (N_ROWS, N_COLS)) -> Sb3Policy:
+def load_sb3_policy(path: str | Path, obs_shape: tuple[int, ...] = (N_ROWS, N_COLS)) -> BasePolicy:
     """The policy of a model saved by SB3's ``model.save`` (PPO, A2C, DQN, ...), on the CPU.
+
+    ``sumo_acl.evaluation.evaluate`` runs it greedily (its ``predict(deterministic=True)``).
 
     Checked against the env's observation (``obs_shape``: 7 x 6, 8 x 6 with the clock row) and
     actions (5); a clear ``ValueError`` otherwise. As with SB3's own ``load``, the file is
@@ -433,4 +421,4 @@ def load_sb3_policy(path: str | Path, obs_shape: tuple[int, ...] = (N_ROWS, N_CO
     policy = data["policy_class"](obs_space, act_space, lambda _: 0.0, **kwargs)
     policy.load_state_dict(params["policy"])
     policy.set_training_mode(False)
-    return Sb3Policy(policy)
+    return policy

@@ -16,6 +16,11 @@ from typing import IO
 LOCK_FILE = "run.lock"
 
 
+def holds_run_files(folder: Path) -> bool:
+    """Whether ``folder`` exists and holds anything but its lock file."""
+    return folder.is_dir() and any(p.name != LOCK_FILE for p in folder.iterdir())
+
+
 class FolderLockedError(RuntimeError):
     """Another process writes this run folder."""
 

@@ -25,6 +25,18 @@ COLUMNS = (
 WALL_COLUMNS = ("wall_s",)
 
 
+def metrics_row(
+    episode: int, env: int, n_sv: int, task: str, outcome: str, ret: float, length: int,
+    time: float, step: int, wall_s: float, probs: np.ndarray,
+) -> dict[str, Any]:  # fmt: skip
+    """One finished episode's row of :data:`COLUMNS`; ``probs`` the curriculum's after it."""
+    return {
+        "episode": episode, "env": env, "n_sv": n_sv, "task": task, "outcome": outcome,
+        "return": ret, "length": length, "time": time, "step": step, "wall_s": wall_s,
+        **{f"prob_{k}": float(p) for k, p in enumerate(probs)},
+    }  # fmt: skip
+
+
 def read_metrics(path: str | Path) -> list[dict[str, str]]:
     """The rows of a run's ``metrics.csv`` as dicts of strings."""
     with open(path, newline="") as f:

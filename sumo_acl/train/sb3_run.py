@@ -12,17 +12,18 @@ from __future__ import annotations
 
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import torch
 
 from sumo_acl.atomic import atomic_write, atomic_write_text
-from sumo_acl.curriculum import N_ARMS, make_curriculum
+from sumo_acl.curriculum import make_curriculum
 from sumo_acl.integrations import require_sb3
 from sumo_acl.ppo import save_policy
 from sumo_acl.scenario import Scenario
 from sumo_acl.seeds import TRAIN_SEED_LIMIT
-from sumo_acl.train.lock import LOCK_FILE, RunLock
+from sumo_acl.train.lock import RunLock, holds_run_files
 from sumo_acl.train.records import TENSORBOARD_DIR, Progress
 from sumo_acl.train.trainer import (
     CONFIG_FILE,
@@ -55,7 +56,7 @@ def train_sb3(
     lock = RunLock(folder)
     if folder.is_dir():
         lock.acquire()
-        if any(p.name != LOCK_FILE for p in folder.iterdir()):
+        if holds_run_files(folder):
             lock.release()
             raise ValueError(
                 f"run folder {folder}: not empty; SB3 runs cannot be resumed, pass another --out"
@@ -82,10 +83,10 @@ def train_sb3(
         bar = Progress(config.episodes, 0, progress)
         start = time.perf_counter()
 
-        def on_episode(row: dict[str, float]) -> None:
+        def on_episode(row: dict[str, Any]) -> None:
             assert bar is not None
-            probs = np.array([row[f"prob_{k}"] for k in range(N_ARMS)])
-            bar.episode(row["outcome"] == "success", probs, row["step"] / max(row["wall_s"], 1e-9))
+            speed = row["step"] / max(row["wall_s"], 1e-9)
+            bar.episode(row["outcome"] == "success", curriculum.probabilities(), speed)
 
         counter = sb3.CurriculumCallback(
             curriculum, folder, max_episodes=config.episodes, on_episode=on_episode

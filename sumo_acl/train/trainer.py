@@ -33,13 +33,14 @@ from sumo_acl.ppo.policy import atomic_torch_save, first_line
 from sumo_acl.scenario import Scenario
 from sumo_acl.seeds import TRAIN_SEED_LIMIT
 from sumo_acl.train.envpool import EnvPool, Fault, StepResult
-from sumo_acl.train.lock import LOCK_FILE, RunLock
+from sumo_acl.train.lock import LOCK_FILE, RunLock, holds_run_files
 from sumo_acl.train.records import (
     METRICS_FILE,
     TENSORBOARD_DIR,
     MetricsCsv,
     Progress,
     TensorBoard,
+    metrics_row,
     read_metrics,
 )
 from sumo_acl.typedconfig import dumps
@@ -165,7 +166,7 @@ class Trainer:
                 stored = (self.folder / CONFIG_FILE).read_text()
                 if stored != config_text:
                     raise ValueError(self._differs())
-            elif self._holds_files():
+            elif holds_run_files(self.folder):
                 raise ValueError(self._not_empty())
             # Nothing is written until the envs are up: bad input leaves no folder behind.
             self._config_text = config_text
@@ -186,10 +187,6 @@ class Trainer:
         return (
             f"run folder {self.folder}: not empty; pass --resume to continue it, or another --out"
         )
-
-    def _holds_files(self) -> bool:
-        """Whether the folder holds anything but its lock file."""
-        return self.folder.is_dir() and any(p.name != LOCK_FILE for p in self.folder.iterdir())
 
     def _files_of_unstarted_run(self, config_text: str) -> list[Path]:
         """What a run killed before its first checkpoint left (to remove), checked to be that.
@@ -240,7 +237,7 @@ class Trainer:
         self.folder.mkdir(parents=True, exist_ok=True)
         fresh = not self._lock.held
         self._lock.acquire()
-        if fresh and self._holds_files():  # written by another process since the checks
+        if fresh and holds_run_files(self.folder):  # written by another process since the checks
             raise ValueError(self._not_empty())
         for path in self._restart:
             if path.is_dir():
@@ -356,12 +353,10 @@ class Trainer:
                     curriculum.update(ep.n_sv, ep.ret)
                     probs = curriculum.probabilities()
                     wall = wall_before + time.perf_counter() - start
-                    row = {
-                        "episode": done, "env": i, "n_sv": ep.n_sv, "task": r.task,
-                        "outcome": r.outcome, "return": ep.ret, "length": len(ep.actions),
-                        "time": r.time, "step": steps, "wall_s": wall,
-                        **{f"prob_{k}": float(p) for k, p in enumerate(probs)},
-                    }  # fmt: skip
+                    row = metrics_row(
+                        done, i, ep.n_sv, r.task, r.outcome, ep.ret, len(ep.actions), r.time,
+                        steps, wall, probs,
+                    )  # fmt: skip
                     metrics.write(row)
                     board.episode(row)
                     outcomes.append(r.outcome == "success")
