@@ -11,11 +11,12 @@ growing window after window.
 from __future__ import annotations
 
 import argparse
-import csv
 import sys
 from pathlib import Path
 
 import numpy as np
+
+from sumo_acl.train.records import metrics_path, read_metrics
 
 ARMS = range(7)
 
@@ -40,12 +41,11 @@ def main() -> int:
         return 2
     tables, last, lengths = [], [], []
     for run in args.runs:
-        path = run / "metrics.csv"
-        if not path.is_file():
+        path = metrics_path(run)
+        if path is None:
             print(f"{run}: no metrics.csv (not a sumo-acl train folder)", file=sys.stderr)
             return 2
-        with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
+        rows = read_metrics(path)
         if not rows:
             print(f"{path}: no episodes", file=sys.stderr)
             return 2

@@ -19,7 +19,7 @@ REPORT=${REPORT:-reports/generalization}
 LOGS=${LOGS:-runs/generalization-logs}
 export BIN EPISODES LOGS
 
-evaluations() {  # one line each: policy, network, traffic, output folder
+evaluations() {  # one line each: policy, network, traffic, output folder, scenario it trained on
   local net name sub s d
   for net in networks/families/heldout/heldout-*/; do
     net=${net%/}
@@ -28,24 +28,26 @@ evaluations() {  # one line each: policy, network, traffic, output folder
       sub=$name
       [[ "$traffic" == steady ]] && sub="$name-steady"
       for s in $SEEDS; do
-        echo "results/sumo-family/rd-acppo-exp/seed$s/policy.pt $net $traffic $OUT/family/$sub/rd-acppo-exp/seed$s"
-        echo "results/sumo/rd-acppo-exp/seed$s/policy.pt $net $traffic $OUT/cross4/$sub/rd-acppo-exp/seed$s"
+        echo "results/sumo-family/rd-acppo-exp/seed$s/policy.pt $net $traffic $OUT/family/$sub/rd-acppo-exp/seed$s scenarios/family.toml"
+        echo "results/sumo/rd-acppo-exp/seed$s/policy.pt $net $traffic $OUT/cross4/$sub/rd-acppo-exp/seed$s scenarios/paper.toml"
       done
       for d in $DRIVERS; do
-        echo "driver:$d $net $traffic $OUT/drivers/$sub/$d/ref"
+        echo "driver:$d $net $traffic $OUT/drivers/$sub/$d/ref scenarios/paper.toml"
       done
     done
   done
 }
 
 one() {
-  local policy=$1 net=$2 traffic=$3 out=$4 who log
+  local policy=$1 net=$2 traffic=$3 out=$4 scenario=$5 who log
   [[ -f "$out/eval.toml" ]] && return 0
   who=(--policy "$policy")
   [[ "$policy" == driver:* ]] && who=(--driver "${policy#driver:}")
   log="$LOGS/${out//\//_}.log"
   mkdir -p "$(dirname "$out")" "$LOGS"
-  "$BIN" evaluate "${who[@]}" --network "$net" --traffic "$traffic" --episodes "$EPISODES" \
+  # Each policy is tested with the observation it trained on (the family's has no clock row).
+  "$BIN" evaluate "${who[@]}" --scenario "$scenario" --network "$net" --traffic "$traffic" \
+    --episodes "$EPISODES" \
     --no-ssm --no-progress --out "$out" > "$log" 2>&1 \
     || { echo "FAILED: $policy on $net, $traffic traffic (see $log)"; return 1; }
 }

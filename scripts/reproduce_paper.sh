@@ -12,8 +12,8 @@
 #      highway-env (HIGHWAY_EPISODES, 200 by default, per N_sv): every cell of the
 #      cross-backend matrix from every training seed;
 #   4. test the reference drivers (keep, faster, gap) on both backends, the same scenes;
-#   5. with SNAPSHOT_EPISODES > 0, test every run's snapshots on its own backend (learning
-#      curves: RUN/evals.csv);
+#   5. test every run's policy snapshots on its own backend, SNAPSHOT_EPISODES (50) per N_sv
+#      (learning curves: results/BACKEND/METHOD/seedS/evals.csv; the snapshots are in runs/);
 #   6. build the report (sumo-acl compare).
 #
 #   bash scripts/reproduce_paper.sh                       # everything
@@ -38,8 +38,9 @@ SB3_METHODS=${SB3_METHODS-"rd-acppo-exp"}         # trained with SB3's PPO too (
 SB3_SEEDS=${SB3_SEEDS:-"0 1 2"}
 DRIVERS=${DRIVERS-"keep faster gap"}             # reference drivers tested on both backends
 TEST_BACKENDS=${TEST_BACKENDS:-"sumo highway"}   # backends the policies and drivers are tested on
-SNAPSHOT_EPISODES=${SNAPSHOT_EPISODES:-0}        # >0: test every SUMO run's snapshots (learning curves)
+SNAPSHOT_EPISODES=${SNAPSHOT_EPISODES:-50}       # >0: test every run's snapshots (learning curves); 0: none
 RESULTS=${RESULTS:-results}
+RUNS=${RUNS:-runs}                               # the run folders, where the snapshots are
 # The run folders under RESULTS that are trained on the scenario's own network (cross4): their
 # policies fill the main tables. results/sumo-family/ (trained on a junction family) is tested on
 # held-out junctions by scripts/generalization.sh, whose results/generalization/ feeds the
@@ -120,13 +121,24 @@ timed "evaluation ($n policy x backend pairs, $done_before of them done by an ea
   xargs -P "$JOBS" -L 1 bash -c 'one_eval "$@"' _ < "$EVALS/list.txt"
 if [[ "$SNAPSHOT_EPISODES" -gt 0 ]]; then  # RUN/evals.csv of each run, resumable
   snapshots() {
-    local run backend
-    for backend in $TEST_BACKENDS; do
-      for run in "$RESULTS/$backend"/*/seed*/; do
+    local run backend dir
+    for dir in $TRAIN_DIRS; do  # each run's snapshots on the backend it trained on
+      backend=${dir%%-*}  # sumo-sb3: sumo
+      tests "$backend" || continue
+      for run in "$RESULTS/$dir"/*/seed*; do
         [[ -f "$run/snapshots.csv" ]] || continue
-        "$BIN" evaluate --snapshots "$run" --backend "$backend" --episodes "$SNAPSHOT_EPISODES" \
+        local from=$run
+        if [[ ! -d "$run/snapshots" ]]; then  # results/ keeps the index; the snapshots stay in runs/
+          from=$RUNS/${run#"$RESULTS"/}
+          [[ -d "$from/snapshots" ]] \
+            || { echo "FAILED: the snapshots of $run are in neither $run nor $from"; return 1; }
+        fi
+        "$BIN" evaluate --snapshots "$from" --backend "$backend" --episodes "$SNAPSHOT_EPISODES" \
           --jobs "$JOBS" --no-progress >> "$EVALS/snapshots.log" 2>&1 \
-          || { echo "FAILED: snapshots of $run"; return 1; }
+          || { echo "FAILED: snapshots of $from"; return 1; }
+        if [[ "$from" != "$run" ]]; then
+          cp "$from/evals.csv" "$run/evals.csv.tmp" && mv "$run/evals.csv.tmp" "$run/evals.csv"
+        fi
       done
     done
   }

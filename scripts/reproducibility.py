@@ -33,7 +33,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from sumo_acl.ppo import load_policy  # noqa: E402
-from sumo_acl.train.records import COLUMNS, WALL_COLUMNS, read_metrics  # noqa: E402
+from sumo_acl.train.records import COLUMNS, WALL_COLUMNS, metrics_path, read_metrics  # noqa: E402
 
 BIN = ROOT / ".venv" / "bin" / "sumo-acl"
 #: The second stack: torch's portable CPU kernels.
@@ -111,7 +111,7 @@ def main() -> None:
         f"N_sv = 0..6, {args.test_episodes} test episodes per N_sv (evaluation seed 0)"
     )
     for (stack, s), f in folder.items():
-        diff = first_difference(committed[s] / "metrics.csv", f / "metrics.csv")
+        diff = first_difference(metrics_path(committed[s]) or committed[s], f / "metrics.csv")
         weights = same_weights(committed[s] / "policy.pt", f / "policy.pt")
         rows = "identical rows" if diff is None else f"first differing row: episode {diff}"
         print(f"  {stack} stack, seed {s}: {rows}; final policy bit-equal: {weights}")

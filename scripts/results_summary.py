@@ -13,7 +13,7 @@ import argparse
 from pathlib import Path
 
 from sumo_acl.curriculum import METHODS
-from sumo_acl.train.records import read_metrics
+from sumo_acl.train.records import metrics_path, read_metrics
 
 TAIL = 500
 
@@ -31,7 +31,7 @@ def main() -> None:
             (args.folder / method).glob("seed*"), key=lambda p: int(p.name.removeprefix("seed"))
         )
         for run in runs:
-            rows = read_metrics(run / "metrics.csv")
+            rows = read_metrics(metrics_path(run) or run / "metrics.csv")
             last = rows[-1]
             tail = rows[-TAIL:]
             success = sum(r["outcome"] == "success" for r in tail) / len(tail)

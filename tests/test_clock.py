@@ -1,5 +1,6 @@
-"""The [ours] clock row (``observation.clock``): the share of the episode left, on both backends,
-through training and evaluation; off, the observation is the paper's 7 x 6."""
+"""The [ours] clock row (``observation.clock``, on in ``scenarios/paper.toml``): the share of the
+episode left, on both backends, through training and evaluation; off, the observation is the
+paper's 7 x 6."""
 
 from __future__ import annotations
 
@@ -19,14 +20,18 @@ from sumo_acl.scenario import Scenario, load_scenario
 from sumo_acl.typedconfig import dumps
 
 
-def clock_scenario() -> Scenario:
+def with_clock(on: bool) -> Scenario:
     base = load_scenario()
-    return dataclasses.replace(base, observation=dataclasses.replace(base.observation, clock=True))
+    return dataclasses.replace(base, observation=dataclasses.replace(base.observation, clock=on))
+
+
+def test_the_committed_scenario_has_the_clock() -> None:
+    assert load_scenario().observation.clock
 
 
 @pytest.mark.parametrize("backend", ["sumo", "highway"])
 def test_the_clock_row_counts_the_episode_down_to_zero(backend: str) -> None:
-    scenario = clock_scenario()
+    scenario = with_clock(True)
     t_max = scenario.episode.t_max
     env = gym.make(ENV_IDS[backend], scenario=scenario)  # Gymnasium's checker included
     gap = make_driver("gap", scenario)
@@ -45,7 +50,7 @@ def test_the_clock_row_counts_the_episode_down_to_zero(backend: str) -> None:
         assert truncated and info["outcome"] == "timeout" and obs[7, 0] == 0.0
     finally:
         env.close()
-    plain = gym.make(ENV_IDS[backend])
+    plain = gym.make(ENV_IDS[backend], scenario=with_clock(False))
     try:
         obs, _ = plain.reset(seed=4, options={"n_sv": 0, "task": "left"})
         assert obs.shape == (7, 6)
@@ -58,7 +63,9 @@ def test_a_clock_policy_trains_and_is_tested_only_with_the_clock(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     scenario_file = tmp_path / "clock.toml"
-    scenario_file.write_text(dumps(small_ppo(clock_scenario())))
+    scenario_file.write_text(dumps(small_ppo(with_clock(True))))
+    plain_file = tmp_path / "plain.toml"
+    plain_file.write_text(dumps(with_clock(False)))
     run = tmp_path / "run"
     argv = ["train", "--scenario", str(scenario_file), "--episodes", "30", "--seed", "1",
             "--eval-episodes", "0", "--no-progress", "--out", str(run)]  # fmt: skip
@@ -68,6 +75,6 @@ def test_a_clock_policy_trains_and_is_tested_only_with_the_clock(
             "--no-ssm", "--no-progress"]  # fmt: skip
     assert main([*test, "--scenario", str(scenario_file), "--out", str(tmp_path / "e")]) == 0
     capsys.readouterr()
-    assert main([*test, "--out", str(tmp_path / "f")]) == 2  # the paper scenario: no clock
+    assert main([*test, "--scenario", str(plain_file), "--out", str(tmp_path / "f")]) == 2
     err = capsys.readouterr().err
     assert "observation (8, 6)" in err and "the env has observation (7, 6)" in err

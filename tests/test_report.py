@@ -77,9 +77,11 @@ def test_paper_tables_have_methods_seeds_and_the_papers_numbers(report: Path) ->
     assert collision[2][1:] == ["*0 / 22.5*", "*24.5 / 0*"]
     assert all(" / " in c for row in collision[1:] for c in row[1:])
     matrix = table_after(text, "## Cross-backend matrix")
-    assert matrix[0] == ["policy", "tested on SUMO", "tested on highway-env"]
+    assert matrix[0] == ["policy", "tested on SUMO", "tested on highway-env",
+                         "highway-env minus SUMO, points, paired by training seed"]  # fmt: skip
     exp = next(row for row in matrix if row[0] == "RD-ACPPO (Exp), trained on SUMO")
     assert "(2 seeds, N_sv 0-3, 2 ep. each)" in exp[1] and "(1 seed," in exp[2]
+    assert exp[3].endswith("(1 seed)")  # only seed 0 was tested on highway-env
     safety = table_after(text, "## Surrogate safety measures")
     assert len(safety) == 3 and safety[0] == ["method", "N_sv=0", "N_sv=3"]
     assert safety[1][1] == "0 / 0 (– / –)"  # no SV, no encounter
@@ -142,3 +144,69 @@ def test_the_report_says_what_is_reproducible(report: Path) -> None:
     section = text.split("## Reproducibility")[1].split("\n## ")[0]
     assert "bit for bit on one machine and software stack" in section
     assert "scripts/reproducibility.py" in section and "spread over seeds" in section
+
+
+def test_a_gzipped_metrics_file_is_read_as_the_plain_one(
+    fixture_dirs: tuple[Path, Path], tmp_path: Path
+) -> None:
+    import gzip
+    import shutil
+
+    from sumo_acl.evaluation.report import discover
+    from sumo_acl.train.records import metrics_path, read_metrics
+
+    plain = fixture_dirs[0] / "sumo" / METHODS[0] / "seed0"
+    kept = tmp_path / "sumo" / METHODS[0] / "seed0"  # as results/ keeps a finished run
+    kept.mkdir(parents=True)
+    shutil.copy(plain / "policy.pt", kept)
+    with open(plain / "metrics.csv", "rb") as f, gzip.open(kept / "metrics.csv.gz", "wb") as g:
+        g.write(f.read())
+    assert metrics_path(kept) == kept / "metrics.csv.gz"
+    assert metrics_path(plain) == plain / "metrics.csv"
+    assert metrics_path(tmp_path) is None
+    rows = read_metrics(kept / "metrics.csv.gz")
+    assert rows == read_metrics(plain / "metrics.csv") and len(rows) == 12
+    _, runs = discover([tmp_path])
+    (run,) = runs
+    _, (ref, *_) = discover([plain])
+    assert (run.method, run.seed, run.backend) == (METHODS[0], 0, "sumo")
+    np.testing.assert_array_equal(run.returns, ref.returns)
+    np.testing.assert_array_equal(run.probs, ref.probs)
+    shutil.copy(plain / "metrics.csv", kept)  # both: one run, read from the plain file
+    assert len(discover([tmp_path])[1]) == 1
+
+
+def _eval(backend: str, train_seed: int | None, outcomes: str) -> object:
+    """An evaluation on ``backend`` of training seed ``train_seed``: one episode per outcome
+    letter (s success, c collision)."""
+    from sumo_acl.evaluation.cells import EvalResult
+    from sumo_acl.evaluation.episodes import EpisodeRecord
+    from sumo_acl.evaluation.output import EvalSettings
+
+    settings = EvalSettings(
+        "p.pt", backend, len(outcomes), (3,), 0, False, "s.toml", method="rd-acppo-exp",
+        train_seed=train_seed, train_backend="sumo",
+    )  # fmt: skip
+    records = [
+        EpisodeRecord(3, "left", i, "success" if o == "s" else "collision", 10.0, 0.0)
+        for i, o in enumerate(outcomes)
+    ]
+    return EvalResult(Path("."), settings, records)
+
+
+def test_the_backend_shift_pairs_each_training_seed_with_itself() -> None:
+    from sumo_acl.evaluation.report import backend_shift, cross_backend_table
+
+    # Seed 0: 100% -> 50%; seed 1: 50% -> 50%; seed 2 was tested on SUMO only and drops out.
+    sumo = [_eval("sumo", 0, "ss"), _eval("sumo", 1, "sc"), _eval("sumo", 2, "cc")]
+    highway = [_eval("highway", 1, "cs"), _eval("highway", 0, "sc")]
+    # Paired: (-50 + 0) / 2 = -25, t-interval -25 -+ 12.706 * 35.355 / sqrt(2) = -+ 317.6;
+    # unpaired means would give 50 - 200/3 = -16.7.
+    assert backend_shift(sumo, highway) == "-25.0 [-342.6, +292.6] (2 seeds)"
+    assert backend_shift(highway, sumo) == "+25.0 [-292.6, +342.6] (2 seeds)"
+    assert backend_shift(sumo[2:], highway) == "–"
+    assert backend_shift(sumo[:1], highway) == "-50.0 (1 seed)"
+    matrix = cross_backend_table([*sumo, *highway])
+    header, _, row = matrix.splitlines()
+    assert header.endswith("| highway-env minus SUMO, points, paired by training seed |")
+    assert row.endswith("| -25.0 [-342.6, +292.6] (2 seeds) |")

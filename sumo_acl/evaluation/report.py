@@ -52,6 +52,7 @@ from sumo_acl.evaluation.paper import PAPER_NAMES, method_name, paper_rates
 from sumo_acl.evaluation.stats import SeedInterval, t_interval
 from sumo_acl.evaluation.targets import check_targets, format_targets
 from sumo_acl.sim.events import OUTCOMES
+from sumo_acl.train.records import metrics_path, read_metrics
 
 REPORT_FILE = "report.md"
 TABLES_FILE = "tables.csv"
@@ -84,20 +85,18 @@ class RunResult:
         return path if path.is_file() else None
 
 
-def _read_run(folder: Path) -> RunResult:
-    with open(folder / RUN_METRICS_FILE, newline="") as f:
-        rows = list(csv.DictReader(f))
+def _read_run(metrics: Path) -> RunResult:
+    folder = metrics.parent
+    rows = read_metrics(metrics)
     if not rows:
-        raise ValueError(f"{folder / RUN_METRICS_FILE}: no episodes")
+        raise ValueError(f"{metrics}: no episodes")
     info = run_info(folder)
     try:
         returns = np.array([float(r["return"]) for r in rows])
         probs = np.array([[float(r[f"prob_{i}"]) for i in range(N_ARMS)] for r in rows])
         wall = float(rows[-1]["wall_s"])
     except (KeyError, ValueError) as err:
-        raise ValueError(
-            f"{folder / RUN_METRICS_FILE}: not a training metrics file ({err})"
-        ) from None
+        raise ValueError(f"{metrics}: not a training metrics file ({err})") from None
     evals = folder / EVALS_FILE
     try:
         learning = curve(read_evals(evals)) if evals.is_file() else None
@@ -126,9 +125,10 @@ def discover(paths: Iterable[Path]) -> tuple[list[EvalResult], list[RunResult]]:
                         "report takes test evaluations only"
                     )
                 evals[folder] = EvalResult(folder, read, read_episodes(folder / EPISODES_FILE))
-        for metrics in sorted(path.rglob(RUN_METRICS_FILE)):
-            folder = metrics.parent.resolve()
-            runs.setdefault(folder, _read_run(folder))
+        for found in sorted({m.parent.resolve() for m in path.rglob(RUN_METRICS_FILE + "*")}):
+            metrics = metrics_path(found)  # a plain metrics.csv first, else the gzipped one
+            if metrics is not None and found not in runs:
+                runs[found] = _read_run(metrics)
     if not evals and not runs:
         raise ValueError(
             "no evaluation (eval.toml from sumo-acl evaluate) or training run (metrics.csv) in "
@@ -261,8 +261,33 @@ def safety_table(groups: Sequence[Group]) -> str:
     return _markdown(["method"] + [f"N_sv={n}" for n in n_svs], rows)
 
 
+def backend_shift(first: Sequence[EvalResult], second: Sequence[EvalResult]) -> str:
+    """How far success moves from the first test backend to the second, in points.
+
+    The mean over training seeds of each seed's own difference (paired, so the seeds' spread
+    cancels), with its 95% t-interval; "–" if no seed was tested on both.
+    """
+    a = {e.settings.train_seed: rate_of(e.records, "success").value for e in first}
+    b = {e.settings.train_seed: rate_of(e.records, "success").value for e in second}
+    paired = sorted(set(a) & set(b), key=lambda s: -1 if s is None else s)
+    if not paired:
+        return "–"
+    s = t_interval([100.0 * (b[k] - a[k]) for k in paired])
+    n = (
+        f"{len(paired)} seed{'s' if len(paired) != 1 else ''}"
+        if paired != [None]
+        else "same scenes"
+    )
+    if s.low is None or s.high is None:
+        return f"{s.mean:+.1f} ({n})"
+    return f"{s.mean:+.1f} [{s.low:+.1f}, {s.high:+.1f}] ({n})"
+
+
 def cross_backend_table(evals: Sequence[EvalResult]) -> str:
-    """Success % over all tested N_sv, by method and training backend (rows), test (columns)."""
+    """Success % over all tested N_sv, by method and training backend (rows), test (columns).
+
+    With two test backends a last column gives the paired shift from the first to the second.
+    """
     tests = backend_order(e.settings.backend for e in evals)
     trains = backend_order(e.train_backend for e in evals)
     rows = []
@@ -274,8 +299,9 @@ def cross_backend_table(evals: Sequence[EvalResult]) -> str:
             trained = "" if reference else f", trained on {BACKEND_NAMES.get(train, train)}"
             row = [f"{_name(method)}{trained}"]
             found = False
+            by_test: dict[str, list[EvalResult]] = {}
             for test in tests:
-                chosen = [
+                chosen = by_test[test] = [
                     e for e in evals
                     if (e.method, e.train_backend, e.settings.backend) == (method, train, test)
                 ]  # fmt: skip
@@ -289,9 +315,14 @@ def cross_backend_table(evals: Sequence[EvalResult]) -> str:
                 episodes = min(len(e.records) // len(n_sv) for e in chosen)
                 seeds = f"{len(chosen)} seed{'s' if len(chosen) != 1 else ''}"
                 row.append(f"{_interval(s)} ({seeds}, {span}, {episodes} ep. each)")
+            if len(tests) == 2:
+                row.append(backend_shift(by_test[tests[0]], by_test[tests[1]]))
             if found:
                 rows.append(row)
     header = ["policy"] + [f"tested on {BACKEND_NAMES.get(t, t)}" for t in tests]
+    if len(tests) == 2:
+        names = [BACKEND_NAMES.get(t, t) for t in tests]
+        header.append(f"{names[1]} minus {names[0]}, points, paired by training seed")
     return _markdown(header, rows)
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import gzip
 import os
 import sys
 from collections import deque
@@ -17,6 +18,8 @@ from sumo_acl.curriculum import N_ARMS
 #: TensorBoard event files, in this subfolder of the run folder.
 TENSORBOARD_DIR = "tb"
 METRICS_FILE = "metrics.csv"
+#: The same file gzipped, as ``results/`` keeps finished runs (a quarter of the size).
+METRICS_FILE_GZ = METRICS_FILE + ".gz"
 COLUMNS = (
     "episode", "env", "n_sv", "task", "outcome", "return", "length", "time", "step",
     *(f"prob_{i}" for i in range(N_ARMS)), "wall_s",
@@ -38,9 +41,20 @@ def metrics_row(
 
 
 def read_metrics(path: str | Path) -> list[dict[str, str]]:
-    """The rows of a run's ``metrics.csv`` as dicts of strings."""
+    """The rows of a run's ``metrics.csv`` (or gzipped ``metrics.csv.gz``) as dicts of strings."""
+    if str(path).endswith(".gz"):
+        with gzip.open(path, "rt", newline="") as f:
+            return list(csv.DictReader(f))
     with open(path, newline="") as f:
         return list(csv.DictReader(f))
+
+
+def metrics_path(folder: Path) -> Path | None:
+    """The run folder's ``metrics.csv``, else its ``metrics.csv.gz``, else None."""
+    for name in (METRICS_FILE, METRICS_FILE_GZ):
+        if (folder / name).is_file():
+            return folder / name
+    return None
 
 
 class MetricsCsv:
