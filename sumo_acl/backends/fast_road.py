@@ -33,7 +33,7 @@ from typing import Any, NamedTuple
 import numpy as np
 from highway_env import utils
 from highway_env.road.lane import AbstractLane, CircularLane, StraightLane
-from highway_env.road.road import LaneIndex
+from highway_env.road.road import LaneIndex, RoadNetwork
 from highway_env.vehicle.kinematics import Vehicle
 from highway_env.vehicle.objects import Landmark
 
@@ -116,11 +116,61 @@ def box_distance(box: Box, x: float, y: float) -> float:
     return math.sqrt(dx * dx + dy * dy)
 
 
+#: Projections a lane keeps before it forgets them all: a few simulation steps' worth at
+#: N_sv = 6, so that memory stays bounded over an episode of any length.
+PROJECTIONS_KEPT = 256
+_FLOAT64 = np.dtype(np.float64)
+
+
+def cached_local_coordinates(lane: AbstractLane) -> Any:
+    """``lane.local_coordinates``, remembered per exact position.
+
+    A lane's projection of a position depends on nothing but the two (the lane does not
+    change): the memo's key is the position's bytes, so that no two positions share an entry
+    (not even 0.0 and -0.0, which compare equal), and a hit returns the very tuple the lane's
+    own method returned. Anything but a float64 pair is projected afresh.
+    """
+    compute = type(lane).local_coordinates
+    memo: dict[bytes, tuple[float, float]] = {}
+
+    def local_coordinates(position: Any) -> tuple[float, float]:
+        if (
+            type(position) is not np.ndarray
+            or position.dtype is not _FLOAT64
+            or position.shape != (2,)
+        ):
+            return compute(lane, position)
+        key = position.tobytes()
+        found = memo.get(key)
+        if found is None:
+            if len(memo) >= PROJECTIONS_KEPT:
+                memo.clear()
+            found = memo[key] = compute(lane, position)
+        return found
+
+    return local_coordinates
+
+
+def cache_projections(network: RoadNetwork) -> None:
+    """Give every lane of ``network`` a :func:`cached_local_coordinates` (once per lane).
+
+    An instance attribute, which every highway-env call ``lane.local_coordinates(...)`` (the
+    lane's ``on_lane``, ``after_end``, ``distance_with_heading``, the controllers, the
+    leader search) finds before the class's method; the class is not touched, so a road built
+    on another network (``fast=False``) runs highway-env's own.
+    """
+    for lane in network.lanes_list():
+        if "local_coordinates" not in vars(lane):
+            lane.local_coordinates = cached_local_coordinates(lane)  # type: ignore[method-assign]
+
+
 class FastRegulatedRoad(JunctionRoad):
     """:class:`JunctionRoad` with exact caches of its leader search and conflict prediction."""
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
+        if self.network is not None:
+            cache_projections(self.network)
         # (id(lane), x, y) -> s on the lane, None if off it: valid for as long as the road
         # lives, since a projection depends only on these; cleared every act() to stay small.
         self._projections: dict[tuple[int, float, float], Any] = {}
