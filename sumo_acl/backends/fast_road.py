@@ -28,7 +28,7 @@ runs both roads side by side). The installed package is not modified.
 from __future__ import annotations
 
 import math
-from typing import Any, NamedTuple
+from typing import Any
 
 import numpy as np
 from highway_env import utils
@@ -37,11 +37,13 @@ from highway_env.road.road import LaneIndex, RoadNetwork
 from highway_env.vehicle.kinematics import Vehicle
 from highway_env.vehicle.objects import Landmark
 
-from sumo_acl.backends.junction_road import JunctionRoad
+from sumo_acl.backends.junction_road import JunctionRoad, PathVehicle
+from sumo_acl.backends.turn_lane import TurnLane
 
 #: highway-env's prediction times in ``RegulatedRoad.is_conflict_possible`` (its defaults
 #: horizon 3 s, step 0.25 s).
 PREDICTION_TIMES = np.arange(0.25, 3, 0.25)
+PREDICTION_TIMES_LIST: list[float] = PREDICTION_TIMES.tolist()
 #: A pair is skipped only if its closest predicted approach exceeds the pre-check distance by
 #: this much, m: far above the rounding of the vectorised distance, so that no pair the exact
 #: per-time test would flag is skipped.
@@ -54,13 +56,144 @@ ON_LANE_MARGIN_M = 1.0
 Box = tuple[float, float, float, float] | None
 
 
-class Prediction(NamedTuple):
-    """A vehicle's trajectory predicted by highway-env, and its positions' array and box."""
+class Prediction:
+    """A vehicle's trajectory predicted by highway-env, its box, and its rectangles at each time.
 
-    positions: tuple[Any, ...]
-    headings: tuple[Any, ...]
-    xy: np.ndarray
-    box: tuple[float, float, float, float]
+    ``xy[k]`` and ``headings[k]`` are highway-env's predicted position and heading at
+    ``PREDICTION_TIMES[k]``; ``box`` holds every position. The conflict rectangle at time ``k``
+    (1.5 length x 0.9 width, as ``RegulatedRoad.is_conflict_possible`` draws it) is made
+    once, on first use, by :meth:`rectangle`.
+    """
+
+    __slots__ = ("_rectangles", "box", "headings", "length", "width", "xy")
+
+    def __init__(self, xy: np.ndarray, headings: np.ndarray, length: float, width: float) -> None:
+        self.xy, self.headings = xy, headings
+        lo, hi = xy.min(axis=0).tolist(), xy.max(axis=0).tolist()
+        self.box = (lo[0], hi[0], lo[1], hi[1])
+        self.length, self.width = length, width
+        self._rectangles: dict[int, Rectangle] = {}
+
+    def rectangle(self, k: int) -> Rectangle:
+        """The conflict rectangle at time ``k``, made by highway-env's own operations."""
+        found = self._rectangles.get(k)
+        if found is None:
+            found = self._rectangles[k] = Rectangle(
+                self.xy[k], 1.5 * self.length, 0.9 * self.width, self.headings[k]
+            )
+        return found
+
+
+class Rectangle:
+    """A rotated rectangle of ``highway_env.utils``: its points and rotation, made once.
+
+    ``utils.rotated_rectangles_intersect(a, b)`` builds each rectangle's nine points
+    (``rect_corners``) and, for every point it tests, the other's rotation matrix
+    (``point_in_rotated_rectangle``); here both are built once, by the same calls, and
+    :meth:`has_point_inside` then runs the same tests on them.
+    """
+
+    __slots__ = ("angle", "center", "length", "points", "rotation", "width")
+
+    def __init__(self, center: np.ndarray, length: float, width: float, angle: float) -> None:
+        self.center, self.length, self.width, self.angle = center, length, width, angle
+        self.points = utils.rect_corners(
+            center, length, width, angle, include_midpoints=True, include_center=True
+        )
+        c, s = np.cos(angle), np.sin(angle)  # as point_in_rotated_rectangle
+        self.rotation = np.array([[c, -s], [s, c]])
+
+    def has_point_inside(self, other: Rectangle) -> bool:
+        """``utils.has_corner_inside(self, other)``: one of this one's points in ``other``."""
+        center, rotation = other.center, other.rotation
+        low, high = (-other.length / 2, -other.width / 2), (other.length / 2, other.width / 2)
+        for point in self.points:
+            if utils.point_in_rectangle(rotation.dot(point - center), low, high):
+                return True  # highway-env tests the other points too: the answer is the same
+        return False
+
+    def intersects(self, other: Rectangle) -> bool:
+        """``utils.rotated_rectangles_intersect(self, other)``."""
+        return self.has_point_inside(other) or other.has_point_inside(self)
+
+
+def predict_along_path(vehicle: PathVehicle, times: list[float]) -> tuple[np.ndarray, list[Any]]:
+    """:meth:`PathVehicle.predict_trajectory_constant_speed` for all ``times`` at once.
+
+    Positions (n, 2) and headings. Per time, the operations of highway-env's
+    ``RoadNetwork.position_heading_along_route`` and its lanes' ``position`` and
+    ``heading_at``, in their order, on floats: numpy's sums and products of float64 are
+    the same correctly rounded IEEE operations as Python's, and the cosines and sines of the
+    circular lanes' points are numpy's, in one call (numpy applies them element by element).
+    """
+    network = vehicle.road.network
+    graph, current = network.graph, vehicle.lane_index
+    lanes = []
+    for index in vehicle._path():
+        if index[2] is None:  # position_heading_along_route's guess: the current lane id
+            lane_id = current[2] if current[2] < len(graph[current[0]][current[1]]) else 0
+            index = (index[0], index[1], lane_id)
+        lanes.append(network.get_lane(index))
+    last = len(lanes) - 1
+    s = vehicle.lane.local_coordinates(vehicle.position)[0]
+    speed = vehicle.speed
+    pieces: list[tuple[Any, Any]] = []
+    for t in times:
+        longitudinal = s + speed * t
+        k = 0
+        while k < last and longitudinal > lanes[k].length:  # its walk along the route
+            longitudinal -= lanes[k].length
+            k += 1
+        lane = lanes[k]
+        while type(lane) is TurnLane:  # TurnLane.position and heading_at: the piece's
+            if longitudinal < lane.join:
+                lane = lane.first
+            else:
+                lane, longitudinal = lane.second, longitudinal - lane.join
+        pieces.append((lane, longitudinal))
+    lateral = 0  # position_heading_along_route's lateral coordinate
+    phis = [
+        lane.direction * longitudinal / lane.radius + lane.start_phase
+        for lane, longitudinal in pieces
+        if type(lane) is CircularLane
+    ]
+    cosines, sines = np.cos(phis).tolist(), np.sin(phis).tolist()
+    points, headings = [], []
+    arc = 0
+    for lane, longitudinal in pieces:
+        if type(lane) is StraightLane:
+            (x0, y0), (dx, dy), (lx, ly) = _straight(lane)
+            points.append(
+                (x0 + longitudinal * dx + lateral * lx, y0 + longitudinal * dy + lateral * ly)
+            )
+            headings.append(lane.heading)
+        elif type(lane) is CircularLane:
+            cx, cy = _center(lane)
+            ring = lane.radius - lateral * lane.direction
+            points.append((cx + ring * cosines[arc], cy + ring * sines[arc]))
+            headings.append(phis[arc] + np.pi / 2 * lane.direction)
+            arc += 1
+        else:
+            points.append(tuple(lane.position(longitudinal, lateral).tolist()))
+            headings.append(lane.heading_at(longitudinal))
+    return np.array(points), headings
+
+
+def _straight(lane: StraightLane) -> tuple[tuple[float, float], ...]:
+    """A straight lane's start, direction and lateral direction, as floats (read once)."""
+    found = vars(lane).get("_floats")
+    if found is None:
+        vectors = (lane.start, lane.direction, lane.direction_lateral)
+        found = lane._floats = tuple((float(v[0]), float(v[1])) for v in vectors)  # type: ignore[attr-defined]
+    return found
+
+
+def _center(lane: CircularLane) -> tuple[float, float]:
+    """A circular lane's centre, as floats (read once)."""
+    found = vars(lane).get("_floats")
+    if found is None:
+        found = lane._floats = (float(lane.center[0]), float(lane.center[1]))  # type: ignore[attr-defined]
+    return found
 
 
 def on_lane_box(lane: AbstractLane) -> Box:
@@ -275,23 +408,23 @@ class FastRegulatedRoad(JunctionRoad):
         """Vehicle ``i``'s constant-speed trajectory, made once per ``enforce_road_rules``."""
         predicted = self._predicted
         assert predicted is not None, "only inside enforce_road_rules"
-        if i not in predicted:
-            positions, headings = self.vehicles[i].predict_trajectory_constant_speed(
-                PREDICTION_TIMES
-            )
-            xy = np.array(positions)
-            lo, hi = xy.min(axis=0).tolist(), xy.max(axis=0).tolist()
-            predicted[i] = Prediction(positions, headings, xy, (lo[0], hi[0], lo[1], hi[1]))
-        return predicted[i]
+        found = predicted.get(i)
+        if found is None:
+            v = self.vehicles[i]
+            if isinstance(v, PathVehicle):
+                xy, headings = predict_along_path(v, PREDICTION_TIMES_LIST)
+            else:
+                positions, heads = v.predict_trajectory_constant_speed(PREDICTION_TIMES)
+                xy, headings = np.array(positions), np.array(heads)
+            found = predicted[i] = Prediction(xy, headings, v.LENGTH, v.WIDTH)
+        return found
 
     def _conflicting(self, i: int, j: int) -> bool:
         """``RegulatedRoad.is_conflict_possible`` on the cached predictions."""
-        return self._conflict(
-            self.vehicles[i], self.vehicles[j], self._prediction(i), self._prediction(j)
-        )
+        return self._conflict(self.vehicles[i], self._prediction(i), self._prediction(j))
 
     @staticmethod
-    def _conflict(v1: Any, v2: Any, p1: Prediction, p2: Prediction) -> bool:
+    def _conflict(v1: Any, p1: Prediction, p2: Prediction) -> bool:
         """``RegulatedRoad.is_conflict_possible`` on predictions made beforehand."""
         reach = v1.LENGTH + SKIP_MARGIN_M
         # The boxes of the two predicted paths: no two positions are nearer than the boxes.
@@ -299,17 +432,12 @@ class FastRegulatedRoad(JunctionRoad):
         dx, dy = max(b0 - a1, a0 - b1, 0.0), max(b2 - a3, a2 - b3, 0.0)
         if dx * dx + dy * dy > reach * reach:
             return False
-        if np.hypot(*(p2.xy - p1.xy).T).min() > reach:
-            return False  # the per-time pre-check below would skip every time
-        for position_1, heading_1, position_2, heading_2 in zip(
-            p1.positions, p1.headings, p2.positions, p2.headings, strict=False
-        ):
-            if np.linalg.norm(position_2 - position_1) > v1.LENGTH:
-                continue
-            if utils.rotated_rectangles_intersect(
-                (position_1, 1.5 * v1.LENGTH, 0.9 * v1.WIDTH, heading_1),
-                (position_2, 1.5 * v2.LENGTH, 0.9 * v2.WIDTH, heading_2),
-            ):
+        # Times the pre-check below would skip anyway are not looked at.
+        near = np.flatnonzero(np.hypot(*(p2.xy - p1.xy).T) <= reach).tolist()
+        for k in near:
+            if np.linalg.norm(p2.xy[k] - p1.xy[k]) > v1.LENGTH:
+                continue  # highway-env's pre-check
+            if p1.rectangle(k).intersects(p2.rectangle(k)):
                 return True
         return False
 
