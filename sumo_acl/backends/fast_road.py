@@ -304,35 +304,65 @@ class FastRegulatedRoad(JunctionRoad):
         super().__init__(*args, **kwargs)
         if self.network is not None:
             cache_projections(self.network)
-        # (id(lane), x, y) -> s on the lane, None if off it: valid for as long as the road
-        # lives, since a projection depends only on these; cleared every act() to stay small.
-        self._projections: dict[tuple[int, float, float], Any] = {}
         self._connected: dict[tuple[LaneIndex, bool], list[tuple[AbstractLane, float, Box]]] = {}
-        self._xy: dict[int, list[float]] | None = None
         self._predicted: dict[int, Prediction] | None = None
+        # The scene (every vehicle and its position) the memos below were made in, and whether
+        # they are in use: only while the vehicles decide (act) or the rules are checked,
+        # when nobody moves.
+        self._scene: tuple[Any, ...] = ()
+        self._open = False
+        self._movers: list[tuple[Any, float, float]] = []
+        """The vehicles the leader search looks at (highway-env's skips landmarks), and their
+        positions as floats (for the lane boxes)."""
+        self._on: dict[tuple[int, int], Any] = {}
+        """(id(lane), id(vehicle)) -> its coordinate along the lane, None if it is off it."""
+        self._leaders: dict[tuple[int, bytes, LaneIndex], tuple[Any, tuple[Any, Any]]] = {}
+        """(id(vehicle), its position, lane) -> (vehicle, its leader and follower there)."""
+
+    def _open_memos(self) -> None:
+        """Use the memos from here on, emptied first if any vehicle moved, came or left.
+
+        The scene holds the vehicles themselves (compared by identity) and the bytes of their
+        positions: the memos are kept only while every one of them is the same.
+        """
+        scene = tuple(x for v in self.vehicles + self.objects for x in (v, v.position.tobytes()))
+        if scene != self._scene:
+            self._scene = scene
+            self._movers = self._moving()
+            self._on = {}
+            self._leaders = {}
+        self._open = True
 
     def act(self) -> None:
-        """Decide every vehicle's action (highway-env's), with a fresh projection cache."""
-        self._projections.clear()
-        # No vehicle moves while the vehicles decide: their positions are read once.
-        self._xy = {id(v): v.position.tolist() for v in self.vehicles}
+        """Decide every vehicle's action (highway-env's), no vehicle moving meanwhile."""
+        self._open_memos()
         try:
             super().act()
         finally:
-            self._xy = None
+            self._open = False
 
-    def _project(self, lane: AbstractLane, position: np.ndarray, x: float, y: float) -> Any:
-        """The longitudinal coordinate of ``position`` on ``lane``, None if it is off the lane.
+    def _moving(self) -> list[tuple[Any, float, float]]:
+        """The vehicles and objects but landmarks, with their positions as floats."""
+        return [
+            (v, *v.position.tolist())
+            for v in self.vehicles + self.objects
+            if not isinstance(v, Landmark)
+        ]
+
+    def _project(self, lane: AbstractLane, v: Any) -> Any:
+        """The longitudinal coordinate of ``v`` on ``lane``, None if it is off the lane.
 
         highway-env's ``local_coordinates`` and ``on_lane(margin=1)``, once per (lane,
-        position) and act().
+        vehicle) while the memos are open.
         """
-        key = (id(lane), x, y)
-        if key in self._projections:
-            return self._projections[key]
+        key = (id(lane), id(v))
+        if self._open and key in self._on:
+            return self._on[key]
+        position = v.position
         s, lateral = lane.local_coordinates(position)
         hit = s if lane.on_lane(position, s, lateral, margin=1) else None
-        self._projections[key] = hit
+        if self._open:
+            self._on[key] = hit
         return hit
 
     def _lanes_searched(self, lane_index: LaneIndex) -> list[tuple[AbstractLane, float, Box]]:
@@ -366,26 +396,30 @@ class FastRegulatedRoad(JunctionRoad):
         return found
 
     def _neighbours(self, vehicle: Any, lane_index: LaneIndex | None) -> tuple[Any, Any]:
-        """highway-env's leader and follower search, faster.
+        """highway-env's leader and follower search, once per vehicle and lane in a scene.
 
         A vehicle outside a lane's box is not projected onto it.
         """
         lane_index = lane_index or vehicle.lane_index
         if not lane_index:
             return None, None
+        leaders = self._leaders if self._open else None
+        if leaders is not None:
+            key = (id(vehicle), vehicle.position.tobytes(), lane_index)
+            found = leaders.get(key)
+            if found is not None and found[0] is vehicle:
+                return found[1]
         searched = self._lanes_searched(lane_index)
         s = searched[0][0].local_coordinates(vehicle.position)[0]
         s_front = s_rear = None
         v_front = v_rear = None
-        xy = self._xy
-        for v in self.vehicles + self.objects:
-            if v is vehicle or isinstance(v, Landmark):
+        for v, x, y in self._movers if self._open else self._moving():
+            if v is vehicle:
                 continue
-            x, y = xy[id(v)] if xy is not None and id(v) in xy else v.position.tolist()
             for lane, offset, box in searched:
                 if box is not None and not (box[0] <= x <= box[1] and box[2] <= y <= box[3]):
                     continue  # cannot be on this lane
-                s_v = self._project(lane, v.position, x, y)
+                s_v = self._project(lane, v)
                 if s_v is None:
                     continue
                 s_v += offset
@@ -394,15 +428,30 @@ class FastRegulatedRoad(JunctionRoad):
                 if s_v < s and (s_rear is None or s_v > s_rear):
                     s_rear, v_rear = s_v, v
                 break  # the first lane it is on decides, as in highway-env
+        if leaders is not None:
+            leaders[key] = (vehicle, (v_front, v_rear))
         return v_front, v_rear
+
+    def _leader_without(self, vehicle: Any, lane_index: LaneIndex | None, skipped: Any) -> Any:
+        """:class:`JunctionRoad`'s search without ``skipped``, made afresh.
+
+        Without ``skipped`` the road is not the scene the memos hold.
+        """
+        was_open, self._open = self._open, False
+        try:
+            return super()._leader_without(vehicle, lane_index, skipped)
+        finally:
+            self._open = was_open
 
     def enforce_road_rules(self) -> None:
         """:class:`JunctionRoad`'s rules, each vehicle's trajectory predicted once per call."""
         self._predicted = {}
+        self._open_memos()
         try:
             super().enforce_road_rules()
         finally:
             self._predicted = None
+            self._open = False
 
     def _prediction(self, i: int) -> Prediction:
         """Vehicle ``i``'s constant-speed trajectory, made once per ``enforce_road_rules``."""

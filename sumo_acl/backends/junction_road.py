@@ -117,14 +117,17 @@ class JunctionRoad(RegulatedRoad):
             and self.respect_priorities(vehicle, front) is front
             and self._neighbours(front, front.lane_index)[0] is vehicle
         ):
-            mutual = front
-            at = self.vehicles.index(mutual)
-            del self.vehicles[at]  # the next leader on the lane, as if ``mutual`` were not there
-            try:
-                front = self._neighbours(vehicle, lane_index)[0]
-            finally:
-                self.vehicles.insert(at, mutual)
+            front = self._leader_without(vehicle, lane_index, front)
         return front, rear
+
+    def _leader_without(self, vehicle: Any, lane_index: LaneIndex | None, skipped: Any) -> Any:
+        """The leader highway-env's search finds for ``vehicle`` if ``skipped`` were not there."""
+        at = self.vehicles.index(skipped)
+        del self.vehicles[at]
+        try:
+            return self._neighbours(vehicle, lane_index)[0]
+        finally:
+            self.vehicles.insert(at, skipped)
 
     def _neighbours(self, vehicle: Any, lane_index: LaneIndex | None) -> tuple[Any, Any]:
         """highway-env's leader and follower search."""
