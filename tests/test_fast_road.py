@@ -224,12 +224,13 @@ def test_predicted_paths_equal_highway_envs_prediction(folder: Path | None) -> N
 
 def test_conflict_rectangles_and_checks_equal_highway_envs() -> None:
     """A :class:`Rectangle` pair intersects exactly when highway-env's
-    ``rotated_rectangles_intersect`` says so, and the fast conflict check of every vehicle pair
-    (cached predictions and rectangles) equals ``RegulatedRoad.is_conflict_possible``."""
+    ``rotated_rectangles_intersect`` says so (also touching, or a hair apart), and the fast
+    conflict check of every vehicle pair (cached predictions and rectangles) equals
+    ``RegulatedRoad.is_conflict_possible``."""
     from highway_env import utils
     from highway_env.road.regulation import RegulatedRoad
 
-    from sumo_acl.backends.fast_road import Rectangle
+    from sumo_acl.backends.fast_road import EDGE_MARGIN_M, Rectangle
 
     rng = np.random.default_rng(1)
     hits = 0
@@ -240,6 +241,14 @@ def test_conflict_rectangles_and_checks_equal_highway_envs() -> None:
         assert Rectangle(*a).intersects(Rectangle(*b)) == want
         hits += want
     assert 300 < hits < 2700
+    # Touching and nearly touching: decided by highway-env's own test, within the margin.
+    for angle in (0.0, np.pi / 2, 0.3):
+        for gap in (0.0, 1e-12, -1e-12, 1e-9, 0.5 * EDGE_MARGIN_M, 2 * EDGE_MARGIN_M):
+            direction = np.array([np.cos(angle), np.sin(angle)])
+            a = (np.array([3.0, -2.0]), 4.0, 2.0, angle)
+            b = (a[0] + (4.0 + gap) * direction, 4.0, 2.0, angle)
+            want = utils.rotated_rectangles_intersect(a, b)
+            assert Rectangle(*a).intersects(Rectangle(*b)) == want, (angle, gap)
     conflicts = pairs = 0
     for backend in fast_scenes(2, 40):
         road = backend.road

@@ -54,28 +54,34 @@ ON_LANE_MARGIN_M = 1.0
 
 #: An axis-aligned box (x min, x max, y min, y max), or None for no bound.
 Box = tuple[float, float, float, float] | None
+#: A lane a leader search looks at: the lane, the offset of its coordinates, its box.
+SearchedLane = tuple[AbstractLane, float, Box]
+#: No bound: every position is in this box.
+UNBOUNDED = (-math.inf, math.inf, -math.inf, math.inf)
 
 
 class Prediction:
     """A vehicle's trajectory predicted by highway-env, its box, and its rectangles at each time.
 
     ``xy[k]`` and ``headings[k]`` are highway-env's predicted position and heading at
-    ``PREDICTION_TIMES[k]``; ``box`` holds every position. The conflict rectangle at time ``k``
-    (1.5 length x 0.9 width, as ``RegulatedRoad.is_conflict_possible`` draws it) is made
-    once, on first use, by :meth:`rectangle`.
+    ``PREDICTION_TIMES[k]`` (``points[k]``: the position as floats); ``box`` holds every
+    position. The conflict rectangle at time ``k`` (1.5 length x 0.9 width, as
+    ``RegulatedRoad.is_conflict_possible`` draws it) is made once, on first use, by
+    :meth:`rectangle`.
     """
 
-    __slots__ = ("_rectangles", "box", "headings", "length", "width", "xy")
+    __slots__ = ("_rectangles", "box", "headings", "length", "points", "width", "xy")
 
-    def __init__(self, xy: np.ndarray, headings: np.ndarray, length: float, width: float) -> None:
+    def __init__(self, xy: np.ndarray, headings: Any, length: float, width: float) -> None:
         self.xy, self.headings = xy, headings
-        lo, hi = xy.min(axis=0).tolist(), xy.max(axis=0).tolist()
-        self.box = (lo[0], hi[0], lo[1], hi[1])
+        self.points: list[tuple[float, float]] = [(p[0], p[1]) for p in xy.tolist()]
+        xs, ys = [p[0] for p in self.points], [p[1] for p in self.points]
+        self.box = (min(xs), max(xs), min(ys), max(ys))
         self.length, self.width = length, width
         self._rectangles: dict[int, Rectangle] = {}
 
     def rectangle(self, k: int) -> Rectangle:
-        """The conflict rectangle at time ``k``, made by highway-env's own operations."""
+        """The conflict rectangle at time ``k``, as highway-env's check draws it."""
         found = self._rectangles.get(k)
         if found is None:
             found = self._rectangles[k] = Rectangle(
@@ -84,37 +90,78 @@ class Prediction:
         return found
 
 
-class Rectangle:
-    """A rotated rectangle of ``highway_env.utils``: its points and rotation, made once.
+#: The rectangle test is decided on floats only for points farther than this from an edge,
+#: m: far above the rounding differences (some 1e-13 m here) between those floats and
+#: highway-env's numpy arithmetic, which may fuse a product and a sum; nearer, highway-env's
+#: own test decides.
+EDGE_MARGIN_M = 1e-6
 
-    ``utils.rotated_rectangles_intersect(a, b)`` builds each rectangle's nine points
-    (``rect_corners``) and, for every point it tests, the other's rotation matrix
-    (``point_in_rotated_rectangle``); here both are built once, by the same calls, and
-    :meth:`has_point_inside` then runs the same tests on them.
+
+class Rectangle:
+    """A rotated rectangle of ``highway_env.utils`` (centre, length, width, angle).
+
+    ``utils.rotated_rectangles_intersect(a, b)`` asks whether one of nine points of either
+    (corners, edge midpoints, centre: ``rect_corners``) is in the other, as
+    ``point_in_rotated_rectangle`` computes it. :meth:`intersects` computes the same points
+    and tests on floats, once per rectangle, and answers from them when every point it relies
+    on is farther than :data:`EDGE_MARGIN_M` from an edge (the floats and numpy's values
+    cannot then disagree on its side); otherwise it asks highway-env's function.
     """
 
-    __slots__ = ("angle", "center", "length", "points", "rotation", "width")
+    __slots__ = ("angle", "center", "cos", "length", "points", "sin", "width", "x", "y")
 
     def __init__(self, center: np.ndarray, length: float, width: float, angle: float) -> None:
         self.center, self.length, self.width, self.angle = center, length, width, angle
-        self.points = utils.rect_corners(
-            center, length, width, angle, include_midpoints=True, include_center=True
-        )
-        c, s = np.cos(angle), np.sin(angle)  # as point_in_rotated_rectangle
-        self.rotation = np.array([[c, -s], [s, c]])
+        self.x, self.y = float(center[0]), float(center[1])
+        self.cos, self.sin = math.cos(angle), math.sin(angle)
+        half_l, half_w = length / 2, width / 2
+        c, s, x, y = self.cos, self.sin, self.x, self.y
+        self.points = [  # rect_corners' rotation [[c, -s], [s, c]] of each point, then the shift
+            (x + c * u - s * v, y + s * u + c * v)
+            for u, v in (
+                (-half_l, -half_w),
+                (-half_l, half_w),
+                (half_l, half_w),
+                (half_l, -half_w),
+                (0.0, 0.0),
+                (-half_l, 0.0),
+                (half_l, 0.0),
+                (0.0, -half_w),
+                (0.0, half_w),
+            )
+        ]
 
-    def has_point_inside(self, other: Rectangle) -> bool:
-        """``utils.has_corner_inside(self, other)``: one of this one's points in ``other``."""
-        center, rotation = other.center, other.rotation
-        low, high = (-other.length / 2, -other.width / 2), (other.length / 2, other.width / 2)
-        for point in self.points:
-            if utils.point_in_rectangle(rotation.dot(point - center), low, high):
-                return True  # highway-env tests the other points too: the answer is the same
-        return False
+    def _point_inside(self, other: Rectangle) -> bool | None:
+        """``utils.has_corner_inside(self, other)``, or None if too near an edge to tell."""
+        c, s, x, y = other.cos, other.sin, other.x, other.y
+        half_l, half_w, m = other.length / 2, other.width / 2, EDGE_MARGIN_M
+        unsure = False
+        for px, py in self.points:
+            dx, dy = px - x, py - y
+            # point_in_rotated_rectangle: the same rotation [[c, -s], [s, c]] of the offset
+            u, v = c * dx - s * dy, s * dx + c * dy
+            if abs(u) < half_l - m and abs(v) < half_w - m:
+                return True
+            if not (abs(u) > half_l + m or abs(v) > half_w + m):
+                unsure = True  # near an edge (or not a number)
+        return None if unsure else False
 
     def intersects(self, other: Rectangle) -> bool:
         """``utils.rotated_rectangles_intersect(self, other)``."""
-        return self.has_point_inside(other) or other.has_point_inside(self)
+        mine = self._point_inside(other)
+        if mine:
+            return True
+        theirs = other._point_inside(self)
+        if theirs:
+            return True
+        if mine is False and theirs is False:
+            return False
+        return bool(
+            utils.rotated_rectangles_intersect(
+                (self.center, self.length, self.width, self.angle),
+                (other.center, other.length, other.width, other.angle),
+            )
+        )
 
 
 def predict_along_path(vehicle: PathVehicle, times: list[float]) -> tuple[np.ndarray, list[Any]]:
@@ -304,7 +351,9 @@ class FastRegulatedRoad(JunctionRoad):
         super().__init__(*args, **kwargs)
         if self.network is not None:
             cache_projections(self.network)
-        self._connected: dict[tuple[LaneIndex, bool], list[tuple[AbstractLane, float, Box]]] = {}
+        self._connected: dict[
+            tuple[LaneIndex, bool], tuple[list[SearchedLane], tuple[float, float, float, float]]
+        ] = {}
         self._predicted: dict[int, Prediction] | None = None
         # The scene (every vehicle and its position) the memos below were made in, and whether
         # they are in use: only while the vehicles decide (act) or the rules are checked,
@@ -365,12 +414,15 @@ class FastRegulatedRoad(JunctionRoad):
             self._on[key] = hit
         return hit
 
-    def _lanes_searched(self, lane_index: LaneIndex) -> list[tuple[AbstractLane, float, Box]]:
+    def _lanes_searched(
+        self, lane_index: LaneIndex
+    ) -> tuple[list[SearchedLane], tuple[float, float, float, float]]:
         """The lanes a leader search on ``lane_index`` looks at, in highway-env's order.
 
         The lane and, with connected lanes on, its next and previous lanes, each with the
         offset that turns its longitudinal coordinate into the lane's and its
-        :func:`on_lane_box`.
+        :func:`on_lane_box`; and the box holding all those boxes (:data:`UNBOUNDED` if one
+        lane has none).
         """
         key = (lane_index, self.neighbour_vehicles_connected_lanes)
         found = self._connected.get(key)
@@ -391,8 +443,17 @@ class FastRegulatedRoad(JunctionRoad):
                 if lanes:
                     before = lanes[_id] if _id < len(lanes) else lanes[0]
                     lanes_offsets.append((before, -before.length))
-        found = [(ln, offset, on_lane_box(ln)) for ln, offset in lanes_offsets]
-        self._connected[key] = found
+        searched = [(ln, offset, on_lane_box(ln)) for ln, offset in lanes_offsets]
+        boxes = [box for _, _, box in searched]
+        union: tuple[float, float, float, float] = UNBOUNDED
+        if all(box is not None for box in boxes):
+            union = (
+                min(b[0] for b in boxes),  # type: ignore[index]
+                max(b[1] for b in boxes),  # type: ignore[index]
+                min(b[2] for b in boxes),  # type: ignore[index]
+                max(b[3] for b in boxes),  # type: ignore[index]
+            )
+        found = self._connected[key] = (searched, union)
         return found
 
     def _neighbours(self, vehicle: Any, lane_index: LaneIndex | None) -> tuple[Any, Any]:
@@ -409,13 +470,13 @@ class FastRegulatedRoad(JunctionRoad):
             found = leaders.get(key)
             if found is not None and found[0] is vehicle:
                 return found[1]
-        searched = self._lanes_searched(lane_index)
+        searched, (x0, x1, y0, y1) = self._lanes_searched(lane_index)
         s = searched[0][0].local_coordinates(vehicle.position)[0]
         s_front = s_rear = None
         v_front = v_rear = None
         for v, x, y in self._movers if self._open else self._moving():
-            if v is vehicle:
-                continue
+            if v is vehicle or not (x0 <= x <= x1 and y0 <= y <= y1):
+                continue  # outside every searched lane's box: on none of them
             for lane, offset, box in searched:
                 if box is not None and not (box[0] <= x <= box[1] and box[2] <= y <= box[3]):
                     continue  # cannot be on this lane
@@ -475,17 +536,21 @@ class FastRegulatedRoad(JunctionRoad):
     @staticmethod
     def _conflict(v1: Any, p1: Prediction, p2: Prediction) -> bool:
         """``RegulatedRoad.is_conflict_possible`` on predictions made beforehand."""
-        reach = v1.LENGTH + SKIP_MARGIN_M
+        length = v1.LENGTH
+        reach = length + SKIP_MARGIN_M
         # The boxes of the two predicted paths: no two positions are nearer than the boxes.
         (a0, a1, a2, a3), (b0, b1, b2, b3) = p1.box, p2.box
         dx, dy = max(b0 - a1, a0 - b1, 0.0), max(b2 - a3, a2 - b3, 0.0)
         if dx * dx + dy * dy > reach * reach:
             return False
-        # Times the pre-check below would skip anyway are not looked at.
-        near = np.flatnonzero(np.hypot(*(p2.xy - p1.xy).T) <= reach).tolist()
-        for k in near:
-            if np.linalg.norm(p2.xy[k] - p1.xy[k]) > v1.LENGTH:
-                continue  # highway-env's pre-check
+        sure = length - SKIP_MARGIN_M
+        for k, ((x1, y1), (x2, y2)) in enumerate(zip(p1.points, p2.points, strict=True)):
+            dx, dy = x2 - x1, y2 - y1
+            d2 = dx * dx + dy * dy
+            if d2 > reach * reach:
+                continue  # highway-env's pre-check skips it
+            if d2 >= sure * sure and np.linalg.norm(p2.xy[k] - p1.xy[k]) > length:
+                continue  # too near the pre-check's bound to tell on floats: its own test
             if p1.rectangle(k).intersects(p2.rectangle(k)):
                 return True
         return False
