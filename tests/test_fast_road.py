@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -47,7 +49,7 @@ def test_fast_road_gives_the_same_trajectories_bit_for_bit(junction: str, tmp_pa
     scenario = load_scenario()
     if junction == "skewed":
         scenario = dataclasses.replace(
-            scenario, network=dataclasses.replace(scenario.network, dir=SKEWED)
+            scenario, network=dataclasses.replace(scenario.network, dir=str(SKEWED))
         )
     elif junction != "default":
         from sumo_acl.netgen import JunctionSpec, generate
@@ -143,12 +145,12 @@ def test_lane_boxes_hold_every_point_on_the_lane() -> None:
         env.close()
 
 
-def fast_scenes(seed: int, steps: int, folder: Path | None = None):  # type: ignore[no-untyped-def]
+def fast_scenes(seed: int, steps: int, folder: Path | None = None) -> Iterator[Any]:
     """The fast backend after each of ``steps`` random actions (a new episode when one ends)."""
     scenario = load_scenario()
     if folder is not None:
         scenario = dataclasses.replace(
-            scenario, network=dataclasses.replace(scenario.network, dir=folder)
+            scenario, network=dataclasses.replace(scenario.network, dir=str(folder))
         )
     env = gym.make(sumo_acl.HIGHWAY_ENV_ID, scenario=scenario)
     try:
@@ -158,7 +160,7 @@ def fast_scenes(seed: int, steps: int, folder: Path | None = None):  # type: ign
             _, _, terminated, truncated, _ = env.step(
                 int(rng.choice(5, p=[0.1, 0.3, 0.1, 0.1, 0.4]))
             )
-            yield env.unwrapped.backend
+            yield env.unwrapped.backend  # type: ignore[attr-defined]
             if terminated or truncated:
                 seed += 1
                 env.reset(seed=seed, options={"n_sv": 6})

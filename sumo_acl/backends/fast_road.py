@@ -183,7 +183,7 @@ def predict_along_path(vehicle: PathVehicle, times: list[float]) -> tuple[np.nda
         lanes.append(network.get_lane(index))
     last = len(lanes) - 1
     s = vehicle.lane.local_coordinates(vehicle.position)[0]
-    speed = vehicle.speed
+    speed = vehicle.speed  # type: ignore[attr-defined]
     pieces: list[tuple[Any, Any]] = []
     for t in times:
         longitudinal = s + speed * t
@@ -231,7 +231,7 @@ def _straight(lane: StraightLane) -> tuple[tuple[float, float], ...]:
     found = vars(lane).get("_floats")
     if found is None:
         vectors = (lane.start, lane.direction, lane.direction_lateral)
-        found = lane._floats = tuple((float(v[0]), float(v[1])) for v in vectors)  # type: ignore[attr-defined]
+        found = lane._floats = tuple((float(v[0]), float(v[1])) for v in vectors)
     return found
 
 
@@ -239,7 +239,7 @@ def _center(lane: CircularLane) -> tuple[float, float]:
     """A circular lane's centre, as floats (read once)."""
     found = vars(lane).get("_floats")
     if found is None:
-        found = lane._floats = (float(lane.center[0]), float(lane.center[1]))  # type: ignore[attr-defined]
+        found = lane._floats = (float(lane.center[0]), float(lane.center[1]))
     return found
 
 
@@ -341,7 +341,7 @@ def cache_projections(network: RoadNetwork) -> None:
     """
     for lane in network.lanes_list():
         if "local_coordinates" not in vars(lane):
-            lane.local_coordinates = cached_local_coordinates(lane)  # type: ignore[method-assign]
+            lane.local_coordinates = cached_local_coordinates(lane)
 
 
 class FastRegulatedRoad(JunctionRoad):
@@ -525,7 +525,7 @@ class FastRegulatedRoad(JunctionRoad):
                 xy, headings = predict_along_path(v, PREDICTION_TIMES_LIST)
             else:
                 positions, heads = v.predict_trajectory_constant_speed(PREDICTION_TIMES)
-                xy, headings = np.array(positions), np.array(heads)
+                xy, headings = np.array(positions), list(heads)
             found = predicted[i] = Prediction(xy, headings, v.LENGTH, v.WIDTH)
         return found
 
