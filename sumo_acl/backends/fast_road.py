@@ -2,27 +2,46 @@
 
 Profiled on the default junction at N_sv = 6 (``scripts/bench_env.py``), most of a highway
 step went to methods of highway-env 1.12 that recompute what does not change between their
-calls, or spend their time in numpy's per-call overhead on single numbers:
+calls, or spend their time in numpy's per-call overhead on single numbers. What the fast road
+(``fast=True``) keeps, and why each kept value is the one highway-env would compute:
 
-* ``RegulatedRoad.neighbour_vehicles`` (each SV's IDM leader search, every simulation step)
-  projects every vehicle onto its lane and the lanes connected to it, to keep those on the
-  lane. Here a vehicle outside a lane's bounding box (the region ``on_lane`` accepts, padded)
-  is not projected, since it cannot be on the lane; the rest are projected with highway-env's
-  own ``local_coordinates`` and ``on_lane``, once per (lane, position); and the connected
-  lanes of a lane are found once per road (the network does not change).
-* ``JunctionRoad.enforce_road_rules`` (highway-env's rules, twice a second) predicts both
-  vehicles' trajectories for every pair: each vehicle's prediction is made 6 times at
-  N_sv = 6. Here it is made once per call, and a pair whose predicted positions stay farther
-  apart than the pre-check distance at every time is skipped without the per-time test,
-  which could only have said "no conflict" for it.
+* Lane projections (:func:`cache_projections`). Within a step highway-env projects a vehicle
+  onto the same lane many times (the lane search, ``follow_road``, the steering law, the
+  leader search, the IDM gap, the path prediction): each lane of the fast road's network
+  remembers ``local_coordinates`` per position, about two calls in three being answered
+  from it. A projection is a function of the lane (which never changes) and the position
+  alone, and the key is the position's exact bytes (0.0 and -0.0 differ), so an answer is
+  the very value the lane computed for that position; a memo forgets all past
+  :data:`PROJECTIONS_KEPT` entries.
+* Leader searches (``RegulatedRoad.neighbour_vehicles``, each SV's IDM leader every
+  simulation step, and again in the rules' checks). A search depends on the positions of
+  the vehicles and the list of vehicles only: its result is kept per (vehicle, lane) for as
+  long as the scene (every vehicle, by identity, and the bytes of its position) is the one
+  it was made in. The scene is compared when the vehicles start deciding (``act``) and when
+  the rules are checked, and the memos are used only inside those two, when nobody moves;
+  each vehicle's projection onto each lane is made once per scene. A vehicle outside a
+  lane's box (the region ``on_lane(margin=1)`` accepts, padded), or outside all the
+  searched lanes' boxes, is not projected: it cannot be on those lanes.
+* Conflict prediction (``enforce_road_rules``, twice a second). highway-env predicts both
+  vehicles' paths for every pair, each path 6 times at N_sv = 6: here once per check, all
+  11 times in one pass (:func:`predict_along_path`) with highway-env's operations in its
+  order on floats (the same correctly rounded float64 sums and products).
+* Conflict rectangles (:class:`Rectangle`). Each vehicle's rectangle at each predicted time
+  is built once per check, not once per pair. The distance pre-check and the rectangle test
+  are decided on floats when each distance is farther than 1e-6 m from its bound (the
+  rounding differences to highway-env's numpy arithmetic are of 1e-13 m), by highway-env's
+  own functions otherwise; a pair whose path boxes are farther apart is skipped.
 * ``IDMVehicle``'s decision clips single numbers with ``np.clip`` six times per vehicle and
   step: :class:`FastIDM` clips them with ``min`` and ``max`` (the same value).
 * The backend's own lane search per vehicle and step skips a lane whose centre line is
   farther than the best distance found (:func:`box_distance`, a lower bound).
 
 Every value these return is one highway-env's code computes, from the same inputs, by the
-same operations: trajectories stay equal bit for bit (``tests/test_fast_road.py``
-runs both roads side by side). The installed package is not modified.
+same operations, and every decision taken on floats is one highway-env's arithmetic takes
+too: trajectories stay equal bit for bit (``tests/test_fast_road.py`` runs both roads side
+by side on three junctions, and holds each memo against highway-env's own function on the
+same state). The installed package is not modified: the lanes' memos are attributes of the
+fast road's own lanes, and the rest lives in this module's subclasses.
 """
 
 from __future__ import annotations
@@ -43,10 +62,12 @@ from sumo_acl.backends.turn_lane import TurnLane
 #: highway-env's prediction times in ``RegulatedRoad.is_conflict_possible`` (its defaults
 #: horizon 3 s, step 0.25 s).
 PREDICTION_TIMES = np.arange(0.25, 3, 0.25)
+#: The same times as floats (the same values), s.
 PREDICTION_TIMES_LIST: list[float] = PREDICTION_TIMES.tolist()
-#: A pair is skipped only if its closest predicted approach exceeds the pre-check distance by
-#: this much, m: far above the rounding of the vectorised distance, so that no pair the exact
-#: per-time test would flag is skipped.
+#: A pair (or one of its times) is skipped only if its predicted positions are farther apart
+#: than the pre-check distance by this much, m, and a time is tested without the pre-check
+#: only if they are nearer by this much: far above the rounding differences between the
+#: floats and ``np.linalg.norm`` (some 1e-13 m), so that both decide as the pre-check would.
 SKIP_MARGIN_M = 1e-6
 #: ``neighbour_vehicles``' lateral margin around a lane (highway-env's ``on_lane(margin=1)``).
 ON_LANE_MARGIN_M = 1.0
