@@ -12,10 +12,12 @@ import torch
 
 import sumo_acl
 from sumo_acl.cli import main, parse_n_sv
+from sumo_acl.envs.observation import observation_shape
 from sumo_acl.evaluation import eval_seeds
 from sumo_acl.evaluation.output import read_episodes, read_settings, run_info
 from sumo_acl.ppo import save_policy
 from sumo_acl.ppo.policy import Actor, PolicyShape
+from sumo_acl.scenario import load_scenario
 from sumo_acl.seeds import is_training_seed
 
 SLOWER, FASTER = 3, 4
@@ -73,8 +75,10 @@ def test_n_sv_ranges_and_lists(text: str, values: tuple[int, ...]) -> None:
     assert parse_n_sv(text) == values
 
 
-def _policy(path: Path, obs_shape: tuple[int, ...] = (7, 6)) -> Path:
-    actor = Actor(PolicyShape(obs_shape, 5, 8, "tanh"), torch.Generator().manual_seed(0))
+def _policy(path: Path, obs_shape: tuple[int, ...] | None = None) -> Path:
+    """An untrained actor saved to ``path``, by default for the paper scenario's observation."""
+    shape = obs_shape or observation_shape(load_scenario().observation)
+    actor = Actor(PolicyShape(shape, 5, 8, "tanh"), torch.Generator().manual_seed(0))
     save_policy(actor, path)
     return path
 
