@@ -20,6 +20,7 @@ from contact_recorder import after_each_step
 from episode_runner import run_episode
 
 import sumo_acl
+from sumo_acl.envs.observation import N_ROWS
 from sumo_acl.scenario import Scenario, load_scenario
 from sumo_acl.sim.physics import LANE_CHANGE_DURATION_S
 
@@ -216,8 +217,8 @@ def test_success_step_observes_the_ev_at_its_goal(backend: str) -> None:
             goal = env.unwrapped.junction.arm_length - s.ego.goal_margin
             # Within one simulation step's travel of the goal (SUMO ends the trip there).
             assert goal - ARRIVAL_EPS_M <= front <= goal + speed * s.episode.step_length + 0.2
-            present = np.abs(obs[1:]).sum(axis=1) > 0
-            d = np.hypot(*(obs[1:][present, :2] - obs[0, :2]).T)
+            present = np.abs(obs[1:N_ROWS]).sum(axis=1) > 0
+            d = np.hypot(*(obs[1:N_ROWS][present, :2] - obs[0, :2]).T)
             assert np.all(np.diff(d) >= 0)  # sorted against this EV row
     finally:
         env.close()

@@ -14,6 +14,7 @@ from episode_runner import run_episode
 from gymnasium.utils.env_checker import check_env
 
 import sumo_acl
+from sumo_acl.envs.observation import N_ROWS
 from sumo_acl.envs.reward import TERMS
 from sumo_acl.scenario import Scenario, load_scenario
 
@@ -106,7 +107,7 @@ def test_exactly_k_svs_after_reset(env: gym.Env) -> None:
         for seed in range(4):
             obs, info = env.reset(seed=seed, options={"n_sv": k})
             assert info["n_sv"] == k
-            present = np.abs(obs).sum(axis=1) > 0
+            present = np.abs(obs[:N_ROWS]).sum(axis=1) > 0  # the vehicle rows, not the clock
             assert present[0] and present[1:].sum() == k and not present[1 + k :].any()
             backend = env.unwrapped.backend
             assert len(backend.road.vehicles) == k + 1
@@ -137,7 +138,7 @@ def test_no_spawning_and_svs_leave_only_at_the_end_of_their_exit(env: gym.Env) -
 
 def test_nearest_sv_first(env: gym.Env) -> None:
     obs, _ = env.reset(seed=3, options={"n_sv": 6})
-    d = np.hypot(obs[1:, 0] - obs[0, 0], obs[1:, 1] - obs[0, 1])
+    d = np.hypot(obs[1:N_ROWS, 0] - obs[0, 0], obs[1:N_ROWS, 1] - obs[0, 1])
     assert np.all(np.diff(d) >= 0)
 
 

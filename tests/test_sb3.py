@@ -140,7 +140,8 @@ def sb3_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def test_sb3_zip_evaluates_as_its_policy_pt(sb3_run: Path, tmp_path: Path) -> None:
     model = PPO.load(sb3_run / SB3_MODEL_FILE, device="cpu")
     actor = load_policy(sb3_run / "policy.pt")
-    obs = np.random.default_rng(0).normal(size=(512, 7, 6)).astype(np.float32)
+    shape = model.observation_space.shape
+    obs = np.random.default_rng(0).normal(size=(512, *shape)).astype(np.float32)
     sb3_actions, _ = model.predict(obs, deterministic=True)
     assert np.array_equal(actor.greedy(obs), sb3_actions)
     assert len(set(sb3_actions.tolist())) > 1  # a policy that has learnt something to compare

@@ -15,6 +15,7 @@ from episode_runner import run_episode
 from gymnasium.utils.env_checker import check_env
 
 import sumo_acl
+from sumo_acl.envs.observation import N_ROWS
 from sumo_acl.envs.reward import TERMS
 from sumo_acl.scenario import load_scenario
 
@@ -101,7 +102,7 @@ def test_exactly_k_svs_after_reset(env: gym.Env) -> None:
         for seed in range(25):
             obs, info = env.reset(seed=seed, options={"n_sv": k})
             assert info["n_sv"] == k
-            present = np.abs(obs).sum(axis=1) > 0
+            present = np.abs(obs[:N_ROWS]).sum(axis=1) > 0  # the vehicle rows, not the clock
             assert present[0] and present[1:].sum() == k
             assert not present[1 + k :].any()
             assert libsumo.vehicle.getIDCount() == k + 1
@@ -112,7 +113,7 @@ def test_exactly_k_svs_after_reset(env: gym.Env) -> None:
 
 def test_nearest_sv_first(env: gym.Env) -> None:
     obs, _ = env.reset(seed=3, options={"n_sv": 6})
-    d = np.hypot(obs[1:, 0] - obs[0, 0], obs[1:, 1] - obs[0, 1])
+    d = np.hypot(obs[1:N_ROWS, 0] - obs[0, 0], obs[1:N_ROWS, 1] - obs[0, 1])
     assert np.all(np.diff(d) >= 0)
 
 
@@ -326,9 +327,10 @@ def test_ego_frame_observations_stay_in_the_space_and_match_the_world_frame() ->
             env.close()
     assert len(seen["world"]) == len(seen["ego"]) > 5
     for world, rel in zip(seen["world"], seen["ego"], strict=True):
-        present = world[1:].any(axis=1)
+        present = world[1:N_ROWS].any(axis=1)
         np.testing.assert_array_equal(rel[0], world[0])
         np.testing.assert_allclose(
-            rel[1:][present, :4], world[1:][present, :4] - world[0, :4], atol=1e-6
+            rel[1:N_ROWS][present, :4], world[1:N_ROWS][present, :4] - world[0, :4], atol=1e-6
         )
-        np.testing.assert_array_equal(rel[1:][~present], 0.0)
+        np.testing.assert_array_equal(rel[1:N_ROWS][~present], 0.0)
+        np.testing.assert_array_equal(rel[N_ROWS:], world[N_ROWS:])  # the clock, in any frame
