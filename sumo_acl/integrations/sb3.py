@@ -38,7 +38,7 @@ from torch import nn
 from sumo_acl.curriculum import N_ARMS, Curriculum
 from sumo_acl.envs import ENV_IDS, SUMO_ENV_ID
 from sumo_acl.envs.intersection import ACTIONS
-from sumo_acl.envs.observation import N_COLS, N_ROWS
+from sumo_acl.envs.observation import observation_shape
 from sumo_acl.ppo.policy import Actor, PolicyShape, first_line
 from sumo_acl.scenario import Scenario, load_scenario
 from sumo_acl.scenario.schema import PpoSettings
@@ -389,15 +389,17 @@ def actor_from_sb3(policy: BasePolicy) -> Actor:
     return actor
 
 
-def load_sb3_policy(path: str | Path, obs_shape: tuple[int, ...] = (N_ROWS, N_COLS)) -> BasePolicy:
+def load_sb3_policy(path: str | Path, obs_shape: tuple[int, ...] | None = None) -> BasePolicy:
     """The policy of a model saved by SB3's ``model.save`` (PPO, A2C, DQN, ...), on the CPU.
 
     ``sumo_acl.evaluation.evaluate`` runs it greedily (its ``predict(deterministic=True)``).
 
-    Checked against the env's observation (``obs_shape``: 7 x 6, 8 x 6 with the clock row) and
-    actions (5); a clear ``ValueError`` otherwise. As with SB3's own ``load``, the file is
-    unpickled: load only files you trust.
+    Checked against the env's observation (``obs_shape``: 7 x 6, 8 x 6 with the clock row;
+    None: the committed paper scenario's) and actions (5); a clear ``ValueError`` otherwise. As
+    with SB3's own ``load``, the file is unpickled: load only files you trust.
     """
+    if obs_shape is None:
+        obs_shape = observation_shape(load_scenario().observation)
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"policy file {path}: not found")
