@@ -54,9 +54,10 @@ class HighwayIntersectionEnv(IntersectionEnv):
       collide.
 
     ## Observation Space
-    ``Box(-inf, inf, (7, 6), float32)``. Row 0 the EV, rows 1-6 the SVs nearest the EV first,
-    zero rows for absent vehicles (with ``observation.clock`` an eighth row, the share of the
-    episode left). World frame (with ``observation.frame = "ego"`` the SV rows'
+    ``Box(-inf, inf, (8, 6), float32)`` on the committed scenario, ``(7, 6)`` with
+    ``observation.clock = false``. Row 0 the EV, rows 1-6 the SVs nearest the EV first, zero
+    rows for absent vehicles; row 7, with the clock, the share of the episode left. World
+    frame (with ``observation.frame = "ego"`` the SV rows'
     x, y, vx, vy are relative to the EV's): origin at the junction centre, x east, y north,
     psi counter-clockwise from east (highway-env's y-down plane is converted); positions of
     vehicle centres.
@@ -113,6 +114,7 @@ class HighwayIntersectionEnv(IntersectionEnv):
     ## Version History
     * v0: initial version; issue 13 (same id): contacts by the rectangle each step, curve
       speeds and lane-change durations as on SUMO.
+    * v0, 2026-12-18 (same id): the committed scenario turns the clock row on (8 x 6).
     """
 
     def __init__(

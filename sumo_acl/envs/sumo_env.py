@@ -52,9 +52,10 @@ class SumoIntersectionEnv(IntersectionEnv):
       off): the policy alone decides, and it can collide.
 
     ## Observation Space
-    ``Box(-inf, inf, (7, 6), float32)``. Row 0 the EV, rows 1-6 the SVs nearest the EV first,
-    zero rows for absent vehicles (with ``observation.clock`` an eighth row, the share of the
-    episode left). World frame (with ``observation.frame = "ego"`` the SV rows'
+    ``Box(-inf, inf, (8, 6), float32)`` on the committed scenario, ``(7, 6)`` with
+    ``observation.clock = false``. Row 0 the EV, rows 1-6 the SVs nearest the EV first, zero
+    rows for absent vehicles; row 7, with the clock, the share of the episode left. World
+    frame (with ``observation.frame = "ego"`` the SV rows'
     x, y, vx, vy are relative to the EV's): origin at the junction centre, x east, y north,
     psi counter-clockwise from east; positions of vehicle centres (SUMO's front-bumper positions
     and clockwise-from-north angles are converted).
@@ -127,6 +128,7 @@ class SumoIntersectionEnv(IntersectionEnv):
     ## Version History
     * v0: initial version; issue 13 (same id): contacts by the rectangle each step, SVs that
       brake for the EV in the junction, curve speeds and lane-change durations.
+    * v0, 2026-12-18 (same id): the committed scenario turns the clock row on (8 x 6).
     """
 
     def __init__(
