@@ -111,7 +111,10 @@ def main() -> None:
         f"N_sv = 0..6, {args.test_episodes} test episodes per N_sv (evaluation seed 0)"
     )
     for (stack, s), f in folder.items():
-        diff = first_difference(metrics_path(committed[s]) or committed[s], f / "metrics.csv")
+        kept = metrics_path(committed[s])
+        if kept is None:
+            raise SystemExit(f"{committed[s]}: no metrics.csv(.gz) of the committed run")
+        diff = first_difference(kept, f / "metrics.csv")
         weights = same_weights(committed[s] / "policy.pt", f / "policy.pt")
         rows = "identical rows" if diff is None else f"first differing row: episode {diff}"
         print(f"  {stack} stack, seed {s}: {rows}; final policy bit-equal: {weights}")

@@ -42,10 +42,8 @@ def metrics_row(
 
 def read_metrics(path: str | Path) -> list[dict[str, str]]:
     """The rows of a run's ``metrics.csv`` (or gzipped ``metrics.csv.gz``) as dicts of strings."""
-    if str(path).endswith(".gz"):
-        with gzip.open(path, "rt", newline="") as f:
-            return list(csv.DictReader(f))
-    with open(path, newline="") as f:
+    opener: Any = gzip.open if str(path).endswith(".gz") else open
+    with opener(path, "rt", newline="") as f:
         return list(csv.DictReader(f))
 
 
