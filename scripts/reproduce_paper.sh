@@ -1,19 +1,20 @@
 #!/usr/bin/env bash
 # From nothing to the results report (reports/report.md, its tables and figures):
-#   1. train the paper's five methods and ours (rd-acppo-lp) on SUMO, seeds 0-4, 20000
+#   1. train the paper's five methods and ours (rd-acppo-lp) on SUMO, seeds SEEDS (0-2), 20000
 #      episodes each (scripts/train_results.sh; 2 runs at a time on the 2-core development
 #      machine, see results/README.md for the times);
 #   2. train the same six methods on highway-env, seeds HIGHWAY_TRAIN_SEEDS (0-2), the paper's
 #      8000 episodes each (scripts/train_results.sh with BACKEND=highway);
-#   2b. train SB3_METHODS (rd-acppo-exp) with stable-baselines3's PPO on SUMO, seeds
-#      SB3_SEEDS (0-2), 20000 episodes (LEARNER=sb3 scripts/train_results.sh), into
-#      results/sumo-sb3/: the report's rows "... with SB3 PPO";
+#   2b. only if SB3_METHODS is set (e.g. rd-acppo-exp, with TRAIN_DIRS="sumo highway sumo-sb3"):
+#      train them with stable-baselines3's PPO on SUMO, seeds SB3_SEEDS (0-2), 20000 episodes
+#      (LEARNER=sb3 scripts/train_results.sh), into results/sumo-sb3/: rows "... with SB3 PPO";
 #   3. test every policy on SUMO (200 episodes per N_sv, with SUMO's safety measures) and on
 #      highway-env (HIGHWAY_EPISODES, 200 by default, per N_sv): every cell of the
 #      cross-backend matrix from every training seed;
 #   4. test the reference drivers (keep, faster, gap) on both backends, the same scenes;
-#   5. test every run's policy snapshots on its own backend, SNAPSHOT_EPISODES (50) per N_sv
-#      (learning curves: results/BACKEND/METHOD/seedS/evals.csv; the snapshots are in runs/);
+#   5. test every run's policy snapshots on its own backend, SNAPSHOT_EPISODES (50) per N_sv on
+#      SUMO and HIGHWAY_SNAPSHOT_EPISODES (20) on highway-env (learning curves:
+#      results/BACKEND/METHOD/seedS/evals.csv; the snapshots are in runs/ or results/);
 #   6. build the report (sumo-acl compare).
 #
 #   bash scripts/reproduce_paper.sh                       # everything
@@ -26,7 +27,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=${BIN:-.venv/bin/sumo-acl}
-SEEDS=${SEEDS:-"0 1 2 3 4"}
+SEEDS=${SEEDS:-"0 1 2"}
 JOBS=${JOBS:-2}
 SKIP_TRAIN=${SKIP_TRAIN:-0}
 EPISODES=${EPISODES:-200}                      # SUMO test episodes per N_sv
@@ -34,18 +35,21 @@ HIGHWAY_EPISODES=${HIGHWAY_EPISODES:-200}      # highway-env test episodes per N
 HIGHWAY_TRAIN_SEEDS=${HIGHWAY_TRAIN_SEEDS:-"0 1 2"}
 HIGHWAY_TRAIN_METHODS=${HIGHWAY_TRAIN_METHODS-"rd-acppo-exp rd-acppo-equal random-cppo manual-cppo fixed-ppo rd-acppo-lp"}
 HIGHWAY_TRAIN_EPISODES=${HIGHWAY_TRAIN_EPISODES:-8000}
-SB3_METHODS=${SB3_METHODS-"rd-acppo-exp"}         # trained with SB3's PPO too ("": none)
+SB3_METHODS=${SB3_METHODS-""}                    # trained with SB3's PPO too ("": none)
 SB3_SEEDS=${SB3_SEEDS:-"0 1 2"}
 DRIVERS=${DRIVERS-"keep faster gap"}             # reference drivers tested on both backends
 TEST_BACKENDS=${TEST_BACKENDS:-"sumo highway"}   # backends the policies and drivers are tested on
 SNAPSHOT_EPISODES=${SNAPSHOT_EPISODES:-50}       # >0: test every run's snapshots (learning curves); 0: none
+# A highway-env test episode costs about four times a SUMO one on the development machine (13
+# against 58 a second per core): 20 per N_sv keeps the 18 highway-env runs' curves to half an hour
+HIGHWAY_SNAPSHOT_EPISODES=${HIGHWAY_SNAPSHOT_EPISODES:-20}
 RESULTS=${RESULTS:-results}
 RUNS=${RUNS:-runs}                               # the run folders, where the snapshots are
 # The run folders under RESULTS that are trained on the scenario's own network (cross4): their
 # policies fill the main tables. results/sumo-family/ (trained on a junction family) is tested on
 # held-out junctions by scripts/generalization.sh, whose results/generalization/ feeds the
 # report's generalization table; results/sb3-comparison/ repeats evaluations made here.
-TRAIN_DIRS=${TRAIN_DIRS:-"sumo highway sumo-sb3"}
+TRAIN_DIRS=${TRAIN_DIRS:-"sumo highway"}
 GENERALIZATION=${GENERALIZATION:-results/generalization}
 EVALS=${EVALS:-runs/eval}
 OUT=${OUT:-reports}
@@ -121,10 +125,12 @@ timed "evaluation ($n policy x backend pairs, $done_before of them done by an ea
   xargs -P "$JOBS" -L 1 bash -c 'one_eval "$@"' _ < "$EVALS/list.txt"
 if [[ "$SNAPSHOT_EPISODES" -gt 0 ]]; then  # RUN/evals.csv of each run, resumable
   snapshots() {
-    local run backend dir
+    local run backend dir episodes
     for dir in $TRAIN_DIRS; do  # each run's snapshots on the backend it trained on
       backend=${dir%%-*}  # sumo-sb3: sumo
       tests "$backend" || continue
+      episodes=$SNAPSHOT_EPISODES
+      [[ "$backend" == highway ]] && episodes=$HIGHWAY_SNAPSHOT_EPISODES
       for run in "$RESULTS/$dir"/*/seed*; do
         [[ -f "$run/snapshots.csv" ]] || continue
         local from=$run
@@ -133,7 +139,7 @@ if [[ "$SNAPSHOT_EPISODES" -gt 0 ]]; then  # RUN/evals.csv of each run, resumabl
           [[ -d "$from/snapshots" ]] \
             || { echo "FAILED: the snapshots of $run are in neither $run nor $from"; return 1; }
         fi
-        "$BIN" evaluate --snapshots "$from" --backend "$backend" --episodes "$SNAPSHOT_EPISODES" \
+        "$BIN" evaluate --snapshots "$from" --backend "$backend" --episodes "$episodes" \
           --jobs "$JOBS" --no-progress >> "$EVALS/snapshots.log" 2>&1 \
           || { echo "FAILED: snapshots of $from"; return 1; }
         if [[ "$from" != "$run" ]]; then
@@ -142,7 +148,7 @@ if [[ "$SNAPSHOT_EPISODES" -gt 0 ]]; then  # RUN/evals.csv of each run, resumabl
       done
     done
   }
-  timed "snapshot evaluations ($SNAPSHOT_EPISODES episodes per N_sv and snapshot)" snapshots
+  timed "snapshot evaluations (SUMO $SNAPSHOT_EPISODES, highway-env $HIGHWAY_SNAPSHOT_EPISODES episodes per N_sv and snapshot)" snapshots
 fi
 timed "report (sumo-acl compare)" \
   "$BIN" compare $(for d in $TRAIN_DIRS; do [[ -d "$RESULTS/$d" ]] && echo "$RESULTS/$d"; done) \

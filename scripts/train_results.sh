@@ -3,7 +3,7 @@
 # the default scenario and keep each run's metrics.csv (gzipped), policy.pt and the index of its
 # policy snapshots (every 500 episodes: snapshots.csv; the snapshots themselves, for learning
 # curves, stay in runs/ unless KEEP_SNAPSHOTS=1) under results/BACKEND/<method>/seed<S>/.
-#   bash scripts/train_results.sh                 # SUMO, seeds 0-4, 20000 episodes, 2 at a time
+#   bash scripts/train_results.sh                 # SUMO, seeds 0-2, 20000 episodes, 2 at a time
 #   BACKEND=highway SEEDS="0 1 2" EPISODES=8000 bash scripts/train_results.sh
 #   SEEDS="0 1 2" JOBS=1 EPISODES=8000 METHODS=fixed-ppo bash scripts/train_results.sh
 #   LEARNER=sb3 SEEDS="0 1 2" METHODS=rd-acppo-exp bash scripts/train_results.sh   # SB3's PPO
@@ -14,7 +14,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BACKEND=${BACKEND:-sumo}
-SEEDS=${SEEDS:-"0 1 2 3 4"}
+SEEDS=${SEEDS:-"0 1 2"}  # the committed set; SEEDS="3 4" adds two
 JOBS=${JOBS:-2}
 EPISODES=${EPISODES:-20000}
 METHODS=${METHODS:-"rd-acppo-exp rd-acppo-equal random-cppo manual-cppo fixed-ppo rd-acppo-lp"}

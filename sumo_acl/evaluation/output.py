@@ -34,9 +34,8 @@ EPISODES_FILE = "episodes.csv"
 SUMMARY_FILE = "summary.csv"
 SETTINGS_FILE = "eval.toml"
 EPISODE_COLUMNS = ("n_sv", "task", "seed", "outcome", "time", "return", "min_ttc", "min_pet")
-#: The training run's settings file and metrics (see ``sumo_acl.train``).
+#: The training run's settings file (see ``sumo_acl.train``).
 RUN_CONFIG_FILE = "run.toml"
-RUN_METRICS_FILE = "metrics.csv"
 
 
 @dataclass(frozen=True)

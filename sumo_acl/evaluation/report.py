@@ -41,7 +41,6 @@ from sumo_acl.evaluation.efficiency import THRESHOLDS, Curve, curve, efficiency_
 from sumo_acl.evaluation.episodes import PET_CONFLICT_S, TTC_CONFLICT_S
 from sumo_acl.evaluation.output import (
     EPISODES_FILE,
-    RUN_METRICS_FILE,
     SETTINGS_FILE,
     atomic_write_text,
     read_episodes,
@@ -52,7 +51,7 @@ from sumo_acl.evaluation.paper import PAPER_NAMES, method_name, paper_rates
 from sumo_acl.evaluation.stats import SeedInterval, t_interval
 from sumo_acl.evaluation.targets import check_targets, format_targets
 from sumo_acl.sim.events import OUTCOMES
-from sumo_acl.train.records import metrics_path, read_metrics
+from sumo_acl.train.records import METRICS_FILE, metrics_path, read_metrics
 
 REPORT_FILE = "report.md"
 TABLES_FILE = "tables.csv"
@@ -125,7 +124,7 @@ def discover(paths: Iterable[Path]) -> tuple[list[EvalResult], list[RunResult]]:
                         "report takes test evaluations only"
                     )
                 evals[folder] = EvalResult(folder, read, read_episodes(folder / EPISODES_FILE))
-        for found in sorted({m.parent.resolve() for m in path.rglob(RUN_METRICS_FILE + "*")}):
+        for found in sorted({m.parent.resolve() for m in path.rglob(METRICS_FILE + "*")}):
             metrics = metrics_path(found)  # a plain metrics.csv first, else the gzipped one
             if metrics is not None and found not in runs:
                 runs[found] = _read_run(metrics)
