@@ -13,7 +13,7 @@
 #      cross-backend matrix from every training seed;
 #   4. test the reference drivers (keep, faster, gap) on both backends, the same scenes;
 #   5. test every run's policy snapshots on its own backend, SNAPSHOT_EPISODES (50) per N_sv on
-#      SUMO and HIGHWAY_SNAPSHOT_EPISODES (20) on highway-env (learning curves:
+#      SUMO and HIGHWAY_SNAPSHOT_EPISODES (10) on highway-env (learning curves:
 #      results/BACKEND/METHOD/seedS/evals.csv; the snapshots are in runs/ or results/);
 #   6. build the report (sumo-acl compare).
 #
@@ -41,8 +41,9 @@ DRIVERS=${DRIVERS-"keep faster gap"}             # reference drivers tested on b
 TEST_BACKENDS=${TEST_BACKENDS:-"sumo highway"}   # backends the policies and drivers are tested on
 SNAPSHOT_EPISODES=${SNAPSHOT_EPISODES:-50}       # >0: test every run's snapshots (learning curves); 0: none
 # A highway-env test episode costs about four times a SUMO one on the development machine (13
-# against 58 a second per core): 20 per N_sv keeps the 18 highway-env runs' curves to half an hour
-HIGHWAY_SNAPSHOT_EPISODES=${HIGHWAY_SNAPSHOT_EPISODES:-20}
+# against 58 a second per core): 10 per N_sv (70 per snapshot, 210 over three seeds) keeps the
+# 18 highway-env runs' curves to about a quarter of an hour two at a time
+HIGHWAY_SNAPSHOT_EPISODES=${HIGHWAY_SNAPSHOT_EPISODES:-10}
 RESULTS=${RESULTS:-results}
 RUNS=${RUNS:-runs}                               # the run folders, where the snapshots are
 # The run folders under RESULTS that are trained on the scenario's own network (cross4): their
