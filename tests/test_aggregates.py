@@ -109,3 +109,30 @@ def test_the_report_states_an_ordering_only_where_the_interval_says_so(tmp_path:
     # 100% against 90-100%: seeds tie half the time; the interval reaches 0.5.
     assert "no ordering" in rows["Random CPPO (2 seeds)"]
     assert rows["RD-ACPPO (Exp) (2 seeds)"].endswith("| – |")
+
+
+def test_every_backend_pair_gets_its_own_aggregates(tmp_path: Path) -> None:
+    from test_cells import put_eval
+
+    from sumo_acl.evaluation.report import CompareOptions, build_report
+
+    # On SUMO RD-ACPPO (Exp) beats Fixed PPO in every cell; on highway-env it loses in every one.
+    wins = {("sumo", "rd-acppo-exp"): 10, ("sumo", "fixed-ppo"): 2,
+            ("highway", "rd-acppo-exp"): 1, ("highway", "fixed-ppo"): 9}  # fmt: skip
+    for (backend, method), k in wins.items():
+        for seed in (0, 1):
+            outcomes = [(n, "success" if i < k else "collision") for n in (0, 6) for i in range(10)]
+            put_eval(tmp_path / backend / method / f"seed{seed}", outcomes, episodes=10,
+                     method=method, train_seed=seed, train_backend=backend,
+                     backend=backend)  # fmt: skip
+    build_report([tmp_path], tmp_path / "rep", CompareOptions(trace=False))
+    text = (tmp_path / "rep" / "report.md").read_text()
+
+    def fixed_row(pair: str) -> str:
+        section = text.split(f"## Aggregates over seeds and N_sv (rliable), {pair}")[1]
+        section = section.split("\n## ")[0]
+        return next(ln for ln in section.splitlines() if ln.startswith("| Fixed PPO"))
+
+    assert "1.00 [1.00, 1.00]: better" in fixed_row("trained on SUMO, tested on SUMO")
+    assert "0.00 [0.00, 0.00]: worse" in fixed_row("trained on highway-env, tested on highway-env")
+    assert "| 90.0 [90.0, 90.0] |" in fixed_row("trained on highway-env, tested on highway-env")

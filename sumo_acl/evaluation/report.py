@@ -541,6 +541,9 @@ def build_report(paths: Sequence[Path], out: Path, options: CompareOptions) -> P
                 collision_timeout_table(groups[combo], with_paper=sb == "highway"),
                 "",
             ]
+            # Each (trained on, tested on) pair gets its own aggregates: the paper's claim is
+            # asked of every backend, and highway-env is the paper's own.
+            md += _aggregates(groups[combo], other)
         md += [
             "## Cross-backend matrix",
             "",
