@@ -49,7 +49,7 @@ RUNS=${RUNS:-runs}                               # the run folders, where the sn
 # The run folders under RESULTS that are trained on the scenario's own network (cross4): their
 # policies fill the main tables. results/sumo-family/ (trained on a junction family) is tested on
 # held-out junctions by scripts/generalization.sh, whose results/generalization/ feeds the
-# report's generalization table; results/sb3-comparison/ repeats evaluations made here.
+# report's generalization table.
 TRAIN_DIRS=${TRAIN_DIRS:-"sumo highway"}
 GENERALIZATION=${GENERALIZATION:-results/generalization}
 EVALS=${EVALS:-runs/eval}
