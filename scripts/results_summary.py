@@ -10,6 +10,7 @@ and the curriculum's final arm probabilities.
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 from sumo_acl.curriculum import METHODS
@@ -31,7 +32,11 @@ def main() -> None:
             (args.folder / method).glob("seed*"), key=lambda p: int(p.name.removeprefix("seed"))
         )
         for run in runs:
-            rows = read_metrics(metrics_path(run) or run / "metrics.csv")
+            metrics = metrics_path(run)
+            if metrics is None:
+                print(f"{run}: no metrics.csv(.gz) (not a sumo-acl train folder)", file=sys.stderr)
+                sys.exit(2)
+            rows = read_metrics(metrics)
             last = rows[-1]
             tail = rows[-TAIL:]
             success = sum(r["outcome"] == "success" for r in tail) / len(tail)

@@ -162,11 +162,14 @@ def _markdown(header: Sequence[str], rows: Sequence[Sequence[str]], right_from: 
     return "\n".join(lines)
 
 
+def _seeds(n: int) -> str:
+    return f"{n} seed{'s' if n != 1 else ''}"
+
+
 def _seeds_label(g: Group) -> str:
     if g.method.startswith(DRIVER_PREFIX):
         return "no training"
-    n = len(g.evals)
-    return f"{n} seed{'s' if n != 1 else ''}"
+    return _seeds(len(g.evals))
 
 
 def success_table(groups: Sequence[Group], with_paper: bool) -> str:
@@ -272,11 +275,7 @@ def backend_shift(first: Sequence[EvalResult], second: Sequence[EvalResult]) -> 
     if not paired:
         return "–"
     s = t_interval([100.0 * (b[k] - a[k]) for k in paired])
-    n = (
-        f"{len(paired)} seed{'s' if len(paired) != 1 else ''}"
-        if paired != [None]
-        else "same scenes"
-    )
+    n = "same scenes" if paired == [None] else _seeds(len(paired))
     if s.low is None or s.high is None:
         return f"{s.mean:+.1f} ({n})"
     return f"{s.mean:+.1f} [{s.low:+.1f}, {s.high:+.1f}] ({n})"
@@ -312,8 +311,7 @@ def cross_backend_table(evals: Sequence[EvalResult]) -> str:
                 n_sv = sorted({r.n_sv for e in chosen for r in e.records})
                 span = f"N_sv {n_sv[0]}-{n_sv[-1]}" if len(n_sv) > 1 else f"N_sv {n_sv[0]}"
                 episodes = min(len(e.records) // len(n_sv) for e in chosen)
-                seeds = f"{len(chosen)} seed{'s' if len(chosen) != 1 else ''}"
-                row.append(f"{_interval(s)} ({seeds}, {span}, {episodes} ep. each)")
+                row.append(f"{_interval(s)} ({_seeds(len(chosen))}, {span}, {episodes} ep. each)")
             if len(tests) == 2:
                 row.append(backend_shift(by_test[tests[0]], by_test[tests[1]]))
             if found:
