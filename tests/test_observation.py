@@ -13,6 +13,7 @@ from sumo_acl.envs.observation import (
     N_ROWS,
     build_observation,
     observation_shape,
+    right_of_way_row,
 )
 from sumo_acl.scenario.schema import ObservationSettings
 
@@ -158,3 +159,29 @@ def test_clock_row_is_the_share_of_the_episode_left_clipped() -> None:
         build_observation(ego, svs, clock)
     # Without the clock a time_left is ignored.
     np.testing.assert_array_equal(build_observation(ego, svs, SCALES, time_left=0.5), plain)
+
+
+def test_the_flags_follow_their_svs_rows_and_absent_ones_are_zero() -> None:
+    both = ObservationSettings(100.0, 20.0, clock=True, right_of_way=True)
+    row_only = ObservationSettings(100.0, 20.0, right_of_way=True)
+    assert observation_shape(both) == (9, 6) and right_of_way_row(both) == 8
+    assert observation_shape(row_only) == (8, 6) and right_of_way_row(row_only) == 7
+    assert right_of_way_row(ObservationSettings(clock=True)) is None
+    ego = np.array([0.0, -30.0, 9.0, math.pi / 2])
+    svs = np.array(
+        [
+            [40.0, 1.75, 10.0, math.pi],  # 51 m away: the third row
+            [0.0, -20.0, 4.0, -math.pi / 2],  # 10 m: the first
+            [-20.0, -30.0, 0.0, 0.0],  # 20 m: the second
+        ]
+    )
+    obs = build_observation(ego, svs, both, time_left=0.5, yields=[1.0, 0.0, 1.0])
+    np.testing.assert_array_equal(obs[8], [0.0, 1.0, 1.0, 0.0, 0.0, 0.0])
+    np.testing.assert_array_equal(obs[7], [0.5, 0, 0, 0, 0, 0])  # the clock stays row 7
+    plain = build_observation(ego, svs, ObservationSettings(100.0, 20.0))
+    np.testing.assert_array_equal(obs[:7], plain)  # the vehicle rows do not change
+    alone = build_observation(ego, svs, row_only, yields=[0.0, 1.0, 0.0])
+    np.testing.assert_array_equal(alone[7], [1.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    for bad in (None, [1.0, 0.0]):
+        with pytest.raises(ValueError, match=r"needs one yield flag per SV \(yields\)$"):
+            build_observation(ego, svs, row_only, yields=bad)

@@ -898,6 +898,13 @@ class HighwayBackend:
         present = [v for v in self._svs if v in self.road.vehicles]
         return self._states(present)
 
+    def movements(self) -> tuple[Movement, list[Movement]]:
+        """The EV's movement and the SVs' still on the road, in :meth:`sv_states` order."""
+        vehicles = self.road.vehicles
+        sv_moves = [p.movement for v, p in zip(self._svs, self._placements[1:], strict=True)
+                    if v in vehicles]  # fmt: skip
+        return self._placements[0].movement, sv_moves
+
     @property
     def placements(self) -> list[Placement]:
         """Where this episode's vehicles started."""

@@ -331,6 +331,7 @@ class SumoBackend:
         self._braking: set[str] = set()
         """SVs stopping for the EV in the junction (their speed is commanded)."""
         self._sv_exit: dict[str, str] = {}
+        self._sv_move: dict[str, Movement] = {}
         self._ego_now: Subscribed = {}
         """The EV's subscribed values after the last simulation step it was in."""
         self._commanded = 0.0
@@ -500,6 +501,7 @@ class SumoBackend:
         self._entering = []
         self._steady_svs = list(self._svs)
         self._sv_exit = {p.vehicle: p.movement.edges[1] for p in placed}
+        self._sv_move = {p.vehicle: p.movement for p in placed}
         self._braking = set()
         self._reaction_due = 0
         self._ego_move = ego.movement
@@ -717,6 +719,7 @@ class SumoBackend:
             self._steady_svs.append(name)
             self._entering.append(name)
             self._sv_exit[name] = p.movement.edges[1]
+            self._sv_move[name] = p.movement
             self._placements.append(p)
             positions.append((p.movement.edges[0], p.lane, p.pos, p.speed))
 
@@ -886,6 +889,11 @@ class SumoBackend:
             present = set(libsumo.vehicle.getIDList())
             self._svs = [v for v in self._svs if v in present]
             return self._centre_states(self._svs, self.scenario.traffic.length)
+
+    def movements(self) -> tuple[Movement, list[Movement]]:
+        """The EV's movement and those of the SVs of the last :meth:`sv_states`, in its order."""
+        assert self._ego_move is not None, "reset() first"
+        return self._ego_move, [self._sv_move[v] for v in self._svs]
 
     @property
     def placements(self) -> list[Placement]:

@@ -22,7 +22,8 @@ from sumo_acl.envs.observation import (
 from sumo_acl.envs.reward import reward_terms
 from sumo_acl.netgen import JunctionSpec, check_network_files, load_spec, network_files
 from sumo_acl.netgen.family import FAMILY_FILE, members
-from sumo_acl.netgen.spec import KINDS, arm_tasks
+from sumo_acl.netgen.layout import read_layout
+from sumo_acl.netgen.spec import KINDS, Movement, arm_tasks
 from sumo_acl.scenario import MAX_SV, Scenario, load_scenario
 from sumo_acl.sim.events import SimulatorFault, StepEvents
 
@@ -72,6 +73,8 @@ class _Network:
     tasks: tuple[str, ...]
     approach: ApproachFrame
     space: gym.spaces.Box
+    yields_to: dict[tuple[str, str], frozenset[tuple[str, str]]]
+    """Per movement's (approach, exit) edges: the movements it must yield to."""
 
 
 def is_family(scenario: Scenario) -> bool:
@@ -99,9 +102,10 @@ def _network(scenario: Scenario) -> _Network:
     _check_start_speeds(scenario, junction)
     tasks = arm_tasks(junction, scenario.network.ego_arm)
     arm = next(a for a in junction.arms if a.name == scenario.network.ego_arm)
+    yields_to = read_layout(files.net).yields_to() if scenario.observation.right_of_way else {}
     return _Network(
         scenario, junction, tasks, approach_frame(arm.angle, junction.arm_length),
-        observation_space(scenario, junction),
+        observation_space(scenario, junction), yields_to,
     )  # fmt: skip
 
 
@@ -133,6 +137,9 @@ class Backend(Protocol):
     def sv_states(self) -> np.ndarray:
         """(n, 4) SV centre x, y, speed, psi."""
 
+    def movements(self) -> tuple[Movement, list[Movement]]:
+        """The EV's movement and the SVs' of the last ``sv_states()``, in its row order."""
+
     def restart(self) -> None:
         """Start the simulator afresh after a fault."""
 
@@ -157,6 +164,9 @@ def observation_space(scenario: Scenario, junction: JunctionSpec) -> gym.spaces.
         high[1:, :4] *= 2.0
     low = -high
     if obs.clock:  # the share of the episode left, then zeros: all within [0, 1]
+        low = np.vstack([low, np.zeros((1, N_COLS), dtype=np.float32)])
+        high = np.vstack([high, np.ones((1, N_COLS), dtype=np.float32)])
+    if obs.right_of_way:  # yield flags: 0 or 1
         low = np.vstack([low, np.zeros((1, N_COLS), dtype=np.float32)])
         high = np.vstack([high, np.ones((1, N_COLS), dtype=np.float32)])
     return gym.spaces.Box(low=low, high=high, dtype=np.float32)
@@ -201,6 +211,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         self.tasks: tuple[str, ...]
         """The EV's tasks on this network: the movements its arm has, in TASKS order."""
         self._approach: ApproachFrame
+        self._yields_to: dict[tuple[str, str], frozenset[tuple[str, str]]]
         self._current = 0
         self._use(self._networks[0])
         self._backends: dict[int, Backend] = {}
@@ -240,6 +251,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         self.junction = network.junction
         self.tasks = network.tasks
         self._approach = network.approach
+        self._yields_to = network.yields_to
 
     def _draw_network(self) -> None:
         """A family's member for the next episode, from the env's seeded generator."""
@@ -294,10 +306,15 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         """The observation now, ``elapsed`` seconds into the episode (for the clock row)."""
         backend = self.backend
         left = 1.0 - elapsed / self.scenario.episode.t_max
+        svs = backend.sv_states()
+        yields = None
+        if self.scenario.observation.right_of_way:
+            ego, others = backend.movements()
+            first = self._yields_to.get(ego.edges, frozenset())
+            yields = [1.0 if m.edges in first else 0.0 for m in others]
         return build_observation(
-            backend.ego_state(), backend.sv_states(), self.scenario.observation, self._approach,
-            left,
-        )  # fmt: skip
+            backend.ego_state(), svs, self.scenario.observation, self._approach, left, yields
+        )
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None

@@ -1,7 +1,9 @@
 """The 7 x 6 observation, shared by both backends.
 
 Row 0 is the EV, rows 1..6 the SVs nearest the EV first, zero rows for absent vehicles; with
-the [ours] option ``clock = true`` row 7 holds the share of the episode left in its first column.
+the [ours] option ``clock = true`` row 7 holds the share of the episode left in its first column,
+and with the [ours] option ``right_of_way = true`` a last row holds, for each SV row, 1 when the
+EV's movement must yield to that SV's (0 otherwise, and for absent SVs).
 Columns: x, y, vx, vy, sin(psi), cos(psi) in the world frame (origin at the junction centre,
 x east, y north, psi counter-clockwise from east), positions divided by the position scale and
 velocities by the velocity scale. With the [ours] option ``frame = "ego"``, the SV rows' x, y,
@@ -31,8 +33,13 @@ N_COLS = len(COLUMNS)
 
 
 def observation_shape(settings: ObservationSettings) -> tuple[int, int]:
-    """(rows, columns) of the observation: 7 x 6, or 8 x 6 with the clock row."""
-    return (N_ROWS + 1 if settings.clock else N_ROWS, N_COLS)
+    """(rows, columns): 7 x 6, plus a row for the clock and a row for the right of way."""
+    return (N_ROWS + int(settings.clock) + int(settings.right_of_way), N_COLS)
+
+
+def right_of_way_row(settings: ObservationSettings) -> int | None:
+    """Index of the right-of-way row, or None without it (the last row: after the clock)."""
+    return N_ROWS + int(settings.clock) if settings.right_of_way else None
 
 
 @dataclass(frozen=True)
@@ -63,12 +70,15 @@ def build_observation(
     settings: ObservationSettings,
     approach: ApproachFrame | None = None,
     time_left: float | None = None,
+    yields: list[float] | None = None,
 ) -> np.ndarray:
     """The float32 (7, 6) observation from the EV's and the SVs' (x, y, speed, psi) states.
 
     ``ego`` has shape (4,), ``svs`` shape (n, 4) with n <= 6, in any order; ``approach`` is
     required with ``settings.frame == "approach"``, ``time_left`` (the share of the episode
-    left, clipped to [0, 1]) with ``settings.clock``, which adds it as an eighth row. Built row
+    left, clipped to [0, 1]) with ``settings.clock``, which adds it as an eighth row; ``yields``
+    (per SV, in ``svs`` order: 1.0 when the EV must yield to it) with ``settings.right_of_way``,
+    the values of the right-of-way row, each moved to the column of its SV's row. Built row
     by row in plain Python: at 7 x 6, numpy's per-call cost outweighs its arithmetic
     (measured: about 30 us a call with array operations, a third of that this way).
     """
@@ -86,7 +96,9 @@ def build_observation(
         ps = approach.scale
     ex, ey, ev, epsi = state
     # Stable sort: ties keep the backend's order, so the observation is deterministic.
-    others.sort(key=lambda r: math.hypot(r[0] - ex, r[1] - ey))
+    distance = [math.hypot(x - ex, y - ey) for x, y, _, _ in others]
+    order = sorted(range(len(others)), key=distance.__getitem__)
+    others = [others[i] for i in order]
     cos, sin = math.cos(epsi), math.sin(epsi)
     evx, evy = ev * cos, ev * sin
     rows = [(ex / ps, ey / ps, evx / vs, evy / vs, sin, cos)]
@@ -104,4 +116,8 @@ def build_observation(
         if time_left is None:
             raise ValueError("clock = true needs the share of the episode left (time_left)")
         obs[N_ROWS, 0] = min(max(time_left, 0.0), 1.0)
+    if settings.right_of_way:
+        if yields is None or len(yields) != len(order):
+            raise ValueError("right_of_way = true needs one yield flag per SV (yields)")
+        obs[-1, : len(order)] = [yields[i] for i in order]
     return obs

@@ -28,6 +28,11 @@ class Connection:
     """Length of SUMO's junction-internal lane, m."""
     major: bool = False
     """A priority link (netconvert's state "M"): a vehicle on it never has to yield."""
+    index: int = -1
+    """The link's index in the junction's right-of-way table (-1: not read)."""
+    yields_to: frozenset[int] = frozenset()
+    """Indices of the links a vehicle on this one must let go first (the junction's
+    ``<request response=...>`` bits: priority road, right before left, all-way stop)."""
 
 
 @dataclass(frozen=True)
@@ -38,6 +43,19 @@ class NetLayout:
     """Length of every normal (not junction-internal) edge, m."""
     connections: tuple[Connection, ...]
     """Every lane link from an approach edge to an exit edge."""
+
+    def yields_to(self) -> dict[tuple[str, str], frozenset[tuple[str, str]]]:
+        """Per movement (approach edge, exit edge): the movements it must yield to.
+
+        A movement yields to another when any of its lane links must let any of the other's
+        go first; a movement absent from the junction's table yields to none.
+        """
+        edges = {c.index: (c.from_edge, c.to_edge) for c in self.connections}
+        result: dict[tuple[str, str], set[tuple[str, str]]] = {}
+        for c in self.connections:
+            mine = result.setdefault((c.from_edge, c.to_edge), set())
+            mine.update(edges[i] for i in c.yields_to if i in edges)
+        return {k: frozenset(v) for k, v in result.items()}
 
     def lanes_to(self) -> dict[tuple[str, str], tuple[int, ...]]:
         """Lanes of each approach edge that connect to each exit edge, ascending."""
@@ -59,11 +77,15 @@ def read_layout(net_file: str | Path) -> NetLayout:
                 internal[lane.get("id")] = (float(lane.get("speed")), float(lane.get("length")))
         elif lanes:
             lengths[edge.get("id")] = float(lanes[0].get("length"))
+    links = [c for c in root.iterfind("connection")
+             if not c.get("from", "").startswith(":") and c.get("via") is not None]  # fmt: skip
+    # (internal-to-normal links repeat the normal ones)
+    index, response = _link_table(root, links)
     connections = []
-    for c in root.iterfind("connection"):
-        if c.get("from", "").startswith(":") or c.get("via") is None:
-            continue  # internal-to-normal links repeat the normal ones
+    for c in links:
         speed, length = internal[c.get("via")]
+        k = index.get((c.get("from"), c.get("fromLane"), c.get("via")), -1)
+        bits = response.get(k, "")
         connections.append(
             Connection(
                 c.get("from"),
@@ -73,6 +95,33 @@ def read_layout(net_file: str | Path) -> NetLayout:
                 speed,
                 length,
                 c.get("state") == "M",
+                k,
+                # The bits run from the highest index (first) down to index 0 (last).
+                frozenset(i for i, bit in enumerate(reversed(bits)) if bit == "1"),
             )
         )
     return NetLayout(lengths, tuple(connections))
+
+
+def _link_table(
+    root: etree._Element, links: list[etree._Element]
+) -> tuple[dict[tuple[str, str, str], int], dict[int, str]]:
+    """The junction's link indices and their ``response`` bits.
+
+    SUMO numbers a junction's links over its incoming lanes in ``incLanes`` order and, within
+    a lane, in the order its connections are written (as sumolib's ``Node.getLinkIndex``).
+    """
+    for junction in root.iterfind("junction"):
+        if junction.get("type") in ("internal", "dead_end"):
+            continue
+        by_lane: dict[str, list[etree._Element]] = {}
+        for c in links:
+            by_lane.setdefault(f"{c.get('from')}_{c.get('fromLane')}", []).append(c)
+        index: dict[tuple[str, str, str], int] = {}
+        for lane in junction.get("incLanes", "").split():
+            for c in by_lane.get(lane, []):
+                index[(c.get("from"), c.get("fromLane"), c.get("via"))] = len(index)
+        requests = junction.iterfind("request")
+        response = {int(r.get("index")): r.get("response", "") for r in requests}
+        return index, response
+    return {}, {}

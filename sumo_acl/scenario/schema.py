@@ -168,7 +168,7 @@ class EpisodeSettings:
 
 @dataclass(frozen=True)
 class ObservationSettings:
-    """Scales and frame of the 7 x 6 observation (8 x 6 with the clock row)."""
+    """Scales, frame and extra rows of the 7 x 6 observation (a clock row, a right-of-way row)."""
 
     position_scale: float = setting(100.0, gt=0.0)
     """x and y are divided by this, m."""
@@ -183,6 +183,11 @@ class ObservationSettings:
     """[ours] An eighth row ``[1 - t / t_max, 0, 0, 0, 0, 0]``, the share of the episode left.
     Without it an EV standing before an empty junction sees the same state early, when going
     still pays, and late, when the time-out can no longer be escaped (the paper has no clock)."""
+    right_of_way: bool = False
+    """[ours] A last row: column j is 1 when the EV's movement must yield to that of the SV in
+    row j + 1 under the junction's rules (netconvert's right-of-way table: a major road, right
+    before left, all-way stop), else 0. Arm angles alone do not say which road is the major
+    one (netconvert picks it among equal priorities), nor who comes from the right."""
 
 
 @dataclass(frozen=True)
