@@ -45,7 +45,8 @@ one() {
   [[ "$policy" == driver:* ]] && who=(--driver "${policy#driver:}")
   log="$LOGS/${out//\//_}.log"
   mkdir -p "$(dirname "$out")" "$LOGS"
-  # Each policy is tested with the observation it trained on (the family's has no clock row).
+  # Each policy is tested with the observation it trained on (the family's has the approach
+  # frame and the right-of-way row, cross4's neither).
   "$BIN" evaluate "${who[@]}" --scenario "$scenario" --network "$net" --traffic "$traffic" \
     --episodes "$EPISODES" \
     --no-ssm --no-progress --out "$out" > "$log" 2>&1 \

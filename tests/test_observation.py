@@ -161,7 +161,7 @@ def test_clock_row_is_the_share_of_the_episode_left_clipped() -> None:
     np.testing.assert_array_equal(build_observation(ego, svs, SCALES, time_left=0.5), plain)
 
 
-def test_the_flags_follow_their_svs_rows_and_absent_ones_are_zero() -> None:
+def test_the_flags_follow_their_svs_which_come_first_and_absent_ones_are_zero() -> None:
     both = ObservationSettings(100.0, 20.0, clock=True, right_of_way=True)
     row_only = ObservationSettings(100.0, 20.0, right_of_way=True)
     assert observation_shape(both) == (9, 6) and right_of_way_row(both) == 8
@@ -175,13 +175,18 @@ def test_the_flags_follow_their_svs_rows_and_absent_ones_are_zero() -> None:
             [-20.0, -30.0, 0.0, 0.0],  # 20 m: the second
         ]
     )
+    plain = build_observation(ego, svs, ObservationSettings(100.0, 20.0))  # rows by distance
     obs = build_observation(ego, svs, both, time_left=0.5, yields=[1.0, 0.0, 1.0])
-    np.testing.assert_array_equal(obs[8], [0.0, 1.0, 1.0, 0.0, 0.0, 0.0])
+    # The two the EV must yield to first (20 m, then 51 m), then the 10 m one.
+    np.testing.assert_array_equal(obs[8], [1.0, 1.0, 0.0, 0.0, 0.0, 0.0])
+    np.testing.assert_array_equal(obs[:7], plain[[0, 2, 3, 1, 4, 5, 6]])
     np.testing.assert_array_equal(obs[7], [0.5, 0, 0, 0, 0, 0])  # the clock stays row 7
-    plain = build_observation(ego, svs, ObservationSettings(100.0, 20.0))
-    np.testing.assert_array_equal(obs[:7], plain)  # the vehicle rows do not change
     alone = build_observation(ego, svs, row_only, yields=[0.0, 1.0, 0.0])
     np.testing.assert_array_equal(alone[7], [1.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    np.testing.assert_array_equal(alone[:7], plain)  # the nearest is the one: rows by distance
+    none = build_observation(ego, svs, row_only, yields=[0.0, 0.0, 0.0])
+    np.testing.assert_array_equal(none[:7], plain)
+    assert not none[7].any()
     for bad in (None, [1.0, 0.0]):
         with pytest.raises(ValueError, match=r"needs one yield flag per SV \(yields\)$"):
             build_observation(ego, svs, row_only, yields=bad)

@@ -83,7 +83,7 @@ def _scenario(traffic: str = "fixed") -> object:
 @pytest.mark.parametrize("backend", ["sumo", "highway"])
 def test_the_row_flags_exactly_the_svs_the_ev_must_yield_to(backend: str, traffic: str) -> None:
     """On the T, from the minor arm: every step's row against the table above, each flag in
-    the column of its SV's row (rows nearest first), and zeros past the SVs present."""
+    the column of its SV's row (those flagged first), and zeros past the SVs present."""
     scenario = _scenario(traffic)
     env = gym.make(sumo_acl.envs.ENV_IDS[backend], scenario=scenario)
     try:
@@ -98,11 +98,20 @@ def test_the_row_flags_exactly_the_svs_the_ev_must_yield_to(backend: str, traffi
                 assert len(moves) == len(states)
                 rule = T_YIELDS[(ego_move.origin, ego_move.destination)]
                 want = [float((m.origin, m.destination) in rule) for m in moves]
+                # Those the EV must yield to first, each group nearest first.
                 order = sorted(
                     range(len(states)),
-                    key=lambda i: math.hypot(states[i][0] - ego[0], states[i][1] - ego[1]),
+                    key=lambda i: (
+                        -want[i],
+                        math.hypot(states[i][0] - ego[0], states[i][1] - ego[1]),
+                    ),
                 )
                 row = obs[-1]
+                # heldout-000's EV arm is S, so the approach frame is the world frame scaled
+                # by the arm length: each SV row is the SV the order names.
+                scale = env.unwrapped.junction.arm_length
+                for k, i in enumerate(order):
+                    np.testing.assert_allclose(obs[1 + k, :2] * scale, states[i][:2], atol=1e-3)
                 np.testing.assert_array_equal(row[: len(order)], [want[i] for i in order])
                 assert not row[len(order) :].any()
                 assert env.observation_space.contains(obs)

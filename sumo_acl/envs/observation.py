@@ -3,7 +3,8 @@
 Row 0 is the EV, rows 1..6 the SVs nearest the EV first, zero rows for absent vehicles; with
 the [ours] option ``clock = true`` row 7 holds the share of the episode left in its first column,
 and with the [ours] option ``right_of_way = true`` a last row holds, for each SV row, 1 when the
-EV's movement must yield to that SV's (0 otherwise, and for absent SVs).
+EV's movement must yield to that SV's (0 otherwise, and for absent SVs); the SV rows then come
+in two groups, those the EV must yield to first, each nearest first.
 Columns: x, y, vx, vy, sin(psi), cos(psi) in the world frame (origin at the junction centre,
 x east, y north, psi counter-clockwise from east), positions divided by the position scale and
 velocities by the velocity scale. With the [ours] option ``frame = "ego"``, the SV rows' x, y,
@@ -78,7 +79,8 @@ def build_observation(
     required with ``settings.frame == "approach"``, ``time_left`` (the share of the episode
     left, clipped to [0, 1]) with ``settings.clock``, which adds it as an eighth row; ``yields``
     (per SV, in ``svs`` order: 1.0 when the EV must yield to it) with ``settings.right_of_way``,
-    the values of the right-of-way row, each moved to the column of its SV's row. Built row
+    the values of the right-of-way row, each in the column of its SV's row; the SV rows then
+    hold those the EV must yield to first, each group nearest first. Built row
     by row in plain Python: at 7 x 6, numpy's per-call cost outweighs its arithmetic
     (measured: about 30 us a call with array operations, a third of that this way).
     """
@@ -98,6 +100,12 @@ def build_observation(
     # Stable sort: ties keep the backend's order, so the observation is deterministic.
     distance = [math.hypot(x - ex, y - ey) for x, y, _, _ in others]
     order = sorted(range(len(others)), key=distance.__getitem__)
+    if settings.right_of_way:
+        if yields is None or len(yields) != len(order):
+            raise ValueError("right_of_way = true needs one yield flag per SV (yields)")
+        # The SVs the EV must yield to first: row 1 is then always the nearest of them, and a
+        # policy learns what to do about it in one place, not in each of six rows.
+        order.sort(key=lambda i: -yields[i])
     others = [others[i] for i in order]
     cos, sin = math.cos(epsi), math.sin(epsi)
     evx, evy = ev * cos, ev * sin
@@ -117,7 +125,5 @@ def build_observation(
             raise ValueError("clock = true needs the share of the episode left (time_left)")
         obs[N_ROWS, 0] = min(max(time_left, 0.0), 1.0)
     if settings.right_of_way:
-        if yields is None or len(yields) != len(order):
-            raise ValueError("right_of_way = true needs one yield flag per SV (yields)")
         obs[-1, : len(order)] = [yields[i] for i in order]
     return obs
