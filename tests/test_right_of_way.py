@@ -79,48 +79,77 @@ def _scenario(traffic: str = "fixed") -> object:
     )
 
 
+def _on_arm(spec: object, state: np.ndarray) -> tuple[str, str] | None:
+    """(arm, "in" or "out") of a vehicle plainly on an arm, 20 m or more from the centre,
+    heading along it; None within 20 m of the centre (perhaps in the junction)."""
+    x, y, _, psi = state
+    for arm in spec.arms:  # type: ignore[attr-defined]
+        dx, dy = math.cos(math.radians(arm.angle)), math.sin(math.radians(arm.angle))
+        along, across = x * dx + y * dy, abs(x * dy - y * dx)
+        if along > 20.0 and across < 10.0:
+            heading = math.cos(psi) * dx + math.sin(psi) * dy
+            if abs(heading) > 0.9:
+                return arm.name, "out" if heading > 0 else "in"
+    return None
+
+
 @pytest.mark.parametrize("traffic", ["fixed", "steady"])
 @pytest.mark.parametrize("backend", ["sumo", "highway"])
 def test_the_row_flags_exactly_the_svs_the_ev_must_yield_to(backend: str, traffic: str) -> None:
-    """On the T, from the minor arm: every step's row against the table above, each flag in
-    the column of its SV's row (those flagged first), and zeros past the SVs present."""
+    """On the T, from the minor arm, every step: an SV on its approach is flagged as the table
+    above says, one out on its exit arm never (it has crossed), nor any once the EV is out on
+    its own; the flagged SVs' rows come first, each group nearest first; zeros past them."""
     scenario = _scenario(traffic)
     env = gym.make(sumo_acl.envs.ENV_IDS[backend], scenario=scenario)
+    seen = {"flagged": 0, "approach, not flagged": 0, "crossed, once owed": 0, "ev out": 0}
     try:
-        flagged = unflagged = 0
+        spec = env.unwrapped.junction
+        scale = spec.arm_length  # EV arm S: the approach frame is the world frame, scaled
         for seed, task in ((0, "left"), (1, "right"), (2, "left")):
             obs, _ = env.reset(seed=seed, options={"n_sv": 6, "task": task})
+            ego_move = env.unwrapped.backend.movements()[0]
+            assert ego_move is not None and (ego_move.origin, ego_move.kind) == ("S", task)
+            rule = T_YIELDS[(ego_move.origin, ego_move.destination)]
             for _ in range(30):
                 inner = env.unwrapped.backend
-                ego_move, moves = inner.movements()
-                assert (ego_move.origin, ego_move.kind) == ("S", task)
                 states, ego = inner.sv_states(), inner.ego_state()
+                ego_now, moves = inner.movements()
                 assert len(moves) == len(states)
-                rule = T_YIELDS[(ego_move.origin, ego_move.destination)]
-                want = [float((m.origin, m.destination) in rule) for m in moves]
-                # Those the EV must yield to first, each group nearest first.
-                order = sorted(
-                    range(len(states)),
-                    key=lambda i: (
-                        -want[i],
-                        math.hypot(states[i][0] - ego[0], states[i][1] - ego[1]),
-                    ),
-                )
-                row = obs[-1]
-                # heldout-000's EV arm is S, so the approach frame is the world frame scaled
-                # by the arm length: each SV row is the SV the order names.
-                scale = env.unwrapped.junction.arm_length
-                for k, i in enumerate(order):
-                    np.testing.assert_allclose(obs[1 + k, :2] * scale, states[i][:2], atol=1e-3)
-                np.testing.assert_array_equal(row[: len(order)], [want[i] for i in order])
-                assert not row[len(order) :].any()
+                row, n = obs[-1], len(states)
+                assert not row[n:].any()
                 assert env.observation_space.contains(obs)
-                flagged += int(sum(want))
-                unflagged += len(want) - int(sum(want))
-                obs, _, terminated, truncated, _ = env.step(1)
+                # Each SV row is one of the SVs: match them by position.
+                rows = [
+                    int(np.argmin(np.hypot(*(states[:, :2] - obs[1 + k, :2] * scale).T)))
+                    for k in range(n)
+                ]
+                assert sorted(rows) == list(range(n))
+                ego_out = _on_arm(spec, ego) == (ego_move.destination, "out")
+                if ego_out:
+                    assert ego_now is None and not row.any()
+                    seen["ev out"] += 1
+                for k, i in enumerate(rows):
+                    where = _on_arm(spec, states[i])
+                    flag = row[k]
+                    if where is not None and where[1] == "out":
+                        assert moves[i] is None and flag == 0.0
+                        if where[0] != "S" and any(o[1] == where[0] for o in rule):
+                            seen["crossed, once owed"] += 1
+                    elif where is not None and not ego_out:  # on its approach
+                        m = moves[i]
+                        assert m is not None and m.origin == where[0]
+                        assert flag == float((m.origin, m.destination) in rule)
+                        seen["flagged" if flag else "approach, not flagged"] += 1
+                    else:
+                        assert flag in (0.0, 1.0)
+                flags = [
+                    (-row[k], math.hypot(*(states[i][:2] - ego[:2]))) for k, i in enumerate(rows)
+                ]
+                assert flags == sorted(flags)  # flagged first, each group nearest first
+                obs, _, terminated, truncated, _ = env.step(4 if seed == 1 else 1)
                 if terminated or truncated:
                     break
-        assert flagged > 0 and unflagged > 0  # both kinds of SV were seen
+        assert all(seen.values()), seen  # every case was met
     finally:
         env.close()
 

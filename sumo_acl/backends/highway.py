@@ -898,12 +898,20 @@ class HighwayBackend:
         present = [v for v in self._svs if v in self.road.vehicles]
         return self._states(present)
 
-    def movements(self) -> tuple[Movement, list[Movement]]:
-        """The EV's movement and the SVs' still on the road, in :meth:`sv_states` order."""
+    def movements(self) -> tuple[Movement | None, list[Movement | None]]:
+        """The EV's and the on-road SVs' movements (:meth:`sv_states` order), None if crossed.
+
+        A vehicle on its exit arm has crossed the junction: it has right of way over no one.
+        """
+
+        def crossing(v: Any, move: Movement) -> Movement | None:
+            return None if v.lane_index[0] == _node_exit(move.destination) else move
+
         vehicles = self.road.vehicles
-        sv_moves = [p.movement for v, p in zip(self._svs, self._placements[1:], strict=True)
+        sv_moves = [crossing(v, p.movement)
+                    for v, p in zip(self._svs, self._placements[1:], strict=True)
                     if v in vehicles]  # fmt: skip
-        return self._placements[0].movement, sv_moves
+        return crossing(self.ego, self._placements[0].movement), sv_moves
 
     @property
     def placements(self) -> list[Placement]:

@@ -890,10 +890,18 @@ class SumoBackend:
             self._svs = [v for v in self._svs if v in present]
             return self._centre_states(self._svs, self.scenario.traffic.length)
 
-    def movements(self) -> tuple[Movement, list[Movement]]:
-        """The EV's movement and those of the SVs of the last :meth:`sv_states`, in its order."""
+    def movements(self) -> tuple[Movement | None, list[Movement | None]]:
+        """The EV's and the SVs' movements (last :meth:`sv_states` order), None if crossed.
+
+        A vehicle on its exit arm has crossed the junction: it has right of way over no one.
+        """
         assert self._ego_move is not None, "reset() first"
-        return self._ego_move, [self._sv_move[v] for v in self._svs]
+        with _faults("reading the SVs' roads"):
+            svs = [m if libsumo.vehicle.getRoadID(v) != m.edges[1] else None
+                   for v in self._svs for m in (self._sv_move[v],)]  # fmt: skip
+        ego_lane = str(self._ego_now.get(libsumo.VAR_LANE_ID, ""))
+        past = self._ego_gone or ego_lane.rsplit("_", 1)[0] == self._ego_exit
+        return (None if past else self._ego_move), svs
 
     @property
     def placements(self) -> list[Placement]:

@@ -137,8 +137,11 @@ class Backend(Protocol):
     def sv_states(self) -> np.ndarray:
         """(n, 4) SV centre x, y, speed, psi."""
 
-    def movements(self) -> tuple[Movement, list[Movement]]:
-        """The EV's movement and the SVs' of the last ``sv_states()``, in its row order."""
+    def movements(self) -> tuple[Movement | None, list[Movement | None]]:
+        """The EV's and the SVs' movements (last ``sv_states()`` order), None if crossed.
+
+        A vehicle on its exit arm has crossed the junction.
+        """
 
     def restart(self) -> None:
         """Start the simulator afresh after a fault."""
@@ -309,9 +312,10 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         svs = backend.sv_states()
         yields = None
         if self.scenario.observation.right_of_way:
+            # Only a vehicle still to cross the junction has right of way over another.
             ego, others = backend.movements()
-            first = self._yields_to.get(ego.edges, frozenset())
-            yields = [1.0 if m.edges in first else 0.0 for m in others]
+            first = self._yields_to.get(ego.edges, frozenset()) if ego else frozenset()
+            yields = [1.0 if m is not None and m.edges in first else 0.0 for m in others]
         return build_observation(
             backend.ego_state(), svs, self.scenario.observation, self._approach, left, yields
         )

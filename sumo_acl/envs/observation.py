@@ -3,7 +3,8 @@
 Row 0 is the EV, rows 1..6 the SVs nearest the EV first, zero rows for absent vehicles; with
 the [ours] option ``clock = true`` row 7 holds the share of the episode left in its first column,
 and with the [ours] option ``right_of_way = true`` a last row holds, for each SV row, 1 when the
-EV's movement must yield to that SV's (0 otherwise, and for absent SVs); the SV rows then come
+EV's movement must yield to that SV's (0 otherwise, for absent SVs, and once either vehicle has
+crossed the junction); the SV rows then come
 in two groups, those the EV must yield to first, each nearest first.
 Columns: x, y, vx, vy, sin(psi), cos(psi) in the world frame (origin at the junction centre,
 x east, y north, psi counter-clockwise from east), positions divided by the position scale and

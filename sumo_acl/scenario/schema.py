@@ -186,7 +186,8 @@ class ObservationSettings:
     right_of_way: bool = False
     """[ours] A last row: column j is 1 when the EV's movement must yield to that of the SV in
     row j + 1 under the junction's rules (netconvert's right-of-way table: a major road, right
-    before left, all-way stop), else 0; the SV rows then hold the SVs the EV must yield to
+    before left, all-way stop), else 0; only a vehicle still to cross the junction (not yet
+    on its exit arm) has right of way. The SV rows then hold the SVs the EV must yield to
     first, each group nearest first. Arm angles alone do not say which road is the major one
     (netconvert picks it among equal priorities), nor who comes from the right."""
 
