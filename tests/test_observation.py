@@ -184,6 +184,9 @@ def test_the_flags_follow_their_svs_which_come_first_and_absent_ones_are_zero() 
     alone = build_observation(ego, svs, row_only, yields=[0.0, 1.0, 0.0])
     np.testing.assert_array_equal(alone[7], [1.0, 0.0, 0.0, 0.0, 0.0, 0.0])
     np.testing.assert_array_equal(alone[:7], plain)  # the nearest is the one: rows by distance
+    graded = build_observation(ego, svs, row_only, yields=[0.5, 0.0, 1.0])
+    np.testing.assert_array_equal(graded[7], [1.0, 0.5, 0.0, 0.0, 0.0, 0.0])  # 1 before 0.5
+    np.testing.assert_array_equal(graded[:7], plain[[0, 2, 3, 1, 4, 5, 6]])
     none = build_observation(ego, svs, row_only, yields=[0.0, 0.0, 0.0])
     np.testing.assert_array_equal(none[:7], plain)
     assert not none[7].any()

@@ -13,7 +13,7 @@ import sumolib
 
 import sumo_acl
 from sumo_acl.envs.observation import observation_shape
-from sumo_acl.netgen import network_files
+from sumo_acl.netgen import load_spec, network_files
 from sumo_acl.netgen.layout import read_layout
 from sumo_acl.scenario import load_scenario
 
@@ -36,10 +36,29 @@ def _edges(move: tuple[str, str]) -> tuple[str, str]:
     return f"{move[0]}_in", f"{move[1]}_out"
 
 
+#: The T's priority links: the major road's through and right-turn traffic.
+T_MAJOR = {("E", "W"), ("W", "E"), ("W", "S")}
+
+
 def test_the_t_junctions_yield_table_is_the_rules_of_the_road() -> None:
-    table = read_layout(network_files(HELDOUT / "heldout-000").net).yields_to()
+    layout = read_layout(network_files(HELDOUT / "heldout-000").net)
     want = {_edges(m): {_edges(o) for o in others} for m, others in T_YIELDS.items()}
-    assert {k: set(v) for k, v in table.items()} == want
+    assert {k: set(v) for k, v in layout.yields_to().items()} == want
+    assert layout.major_movements() == {_edges(m) for m in T_MAJOR}
+
+
+def test_through_traffic_yields_to_the_arm_on_its_right_at_right_before_left() -> None:
+    """heldout-001 is a four-arm right-before-left junction (arms S, E, N, W counter-clockwise):
+    each arm's straight movement lets every movement from the arm on its right go first."""
+    folder = HELDOUT / "heldout-001"
+    assert load_spec(network_files(folder).spec).junction_type == "right_before_left"
+    table = read_layout(network_files(folder).net).yields_to()
+    on_right = {"S": "E", "E": "N", "N": "W", "W": "S"}
+    across = {"S": "N", "N": "S", "E": "W", "W": "E"}
+    for arm, right in on_right.items():
+        from_right = {m for m in table if m[0] == f"{right}_in"}
+        assert len(from_right) == 3
+        assert table[(f"{arm}_in", f"{across[arm]}_out")] == from_right
 
 
 @pytest.mark.parametrize("net", ["cross4", *(f"heldout-{k:03d}" for k in range(6))])
@@ -79,6 +98,13 @@ def _scenario(traffic: str = "fixed") -> object:
     )
 
 
+def _value(move: tuple[str, str], rule: set[tuple[str, str]]) -> float:
+    """The row's value for an SV on ``move`` still to cross, by the T's tables above."""
+    if move not in rule:
+        return 0.0
+    return 1.0 if move in T_MAJOR else 0.5
+
+
 def _on_arm(spec: object, state: np.ndarray) -> tuple[str, str] | None:
     """(arm, "in" or "out") of a vehicle plainly on an arm, 20 m or more from the centre,
     heading along it; None within 20 m of the centre (perhaps in the junction)."""
@@ -97,8 +123,9 @@ def _on_arm(spec: object, state: np.ndarray) -> tuple[str, str] | None:
 @pytest.mark.parametrize("backend", ["sumo", "highway"])
 def test_the_row_flags_exactly_the_svs_the_ev_must_yield_to(backend: str, traffic: str) -> None:
     """On the T, from the minor arm, every step: an SV on its approach is flagged as the table
-    above says, one out on its exit arm never (it has crossed), nor any once the EV is out on
-    its own; the flagged SVs' rows come first, each group nearest first; zeros past them."""
+    above says (1 on a priority link, 0.5 on one that yields too), one out on its exit arm
+    never (it has crossed), nor any once the EV is out on its own; the flagged SVs' rows come
+    first (1, then 0.5), each group nearest first; zeros past them."""
     scenario = _scenario(traffic)
     env = gym.make(sumo_acl.envs.ENV_IDS[backend], scenario=scenario)
     seen = {"flagged": 0, "approach, not flagged": 0, "crossed, once owed": 0, "ev out": 0}
@@ -138,10 +165,11 @@ def test_the_row_flags_exactly_the_svs_the_ev_must_yield_to(backend: str, traffi
                     elif where is not None and not ego_out:  # on its approach
                         m = moves[i]
                         assert m is not None and m.origin == where[0]
-                        assert flag == float((m.origin, m.destination) in rule)
+                        move = (m.origin, m.destination)
+                        assert flag == _value(move, rule)
                         seen["flagged" if flag else "approach, not flagged"] += 1
                     else:
-                        assert flag in (0.0, 1.0)
+                        assert flag in (0.0, 0.5, 1.0)
                 flags = [
                     (-row[k], math.hypot(*(states[i][:2] - ego[:2]))) for k, i in enumerate(rows)
                 ]

@@ -30,6 +30,11 @@ from sumo_acl.sim.events import SimulatorFault, StepEvents
 TASKS: tuple[str, ...] = KINDS
 ACTIONS = ("lane_left", "keep", "lane_right", "slower", "faster")
 OPTION_KEYS = ("n_sv", "task")
+#: Right-of-way row values: the EV must yield to an SV on a priority link, which never slows
+#: down for the junction (netconvert's state "M"), or to one whose own link yields too and
+#: which slows to look (right before left, all-way stop, a major road's left turn).
+YIELD_MAJOR = 1.0
+YIELD_SLOWING = 0.5
 
 
 class BackendMissingError(RuntimeError):
@@ -75,6 +80,8 @@ class _Network:
     space: gym.spaces.Box
     yields_to: dict[tuple[str, str], frozenset[tuple[str, str]]]
     """Per movement's (approach, exit) edges: the movements it must yield to."""
+    major: frozenset[tuple[str, str]]
+    """The movements on priority links (they never slow down for the junction)."""
 
 
 def is_family(scenario: Scenario) -> bool:
@@ -102,10 +109,13 @@ def _network(scenario: Scenario) -> _Network:
     _check_start_speeds(scenario, junction)
     tasks = arm_tasks(junction, scenario.network.ego_arm)
     arm = next(a for a in junction.arms if a.name == scenario.network.ego_arm)
-    yields_to = read_layout(files.net).yields_to() if scenario.observation.right_of_way else {}
+    yields_to, major = {}, frozenset()
+    if scenario.observation.right_of_way:
+        layout = read_layout(files.net)
+        yields_to, major = layout.yields_to(), layout.major_movements()
     return _Network(
         scenario, junction, tasks, approach_frame(arm.angle, junction.arm_length),
-        observation_space(scenario, junction), yields_to,
+        observation_space(scenario, junction), yields_to, major,
     )  # fmt: skip
 
 
@@ -215,6 +225,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         """The EV's tasks on this network: the movements its arm has, in TASKS order."""
         self._approach: ApproachFrame
         self._yields_to: dict[tuple[str, str], frozenset[tuple[str, str]]]
+        self._major: frozenset[tuple[str, str]]
         self._current = 0
         self._use(self._networks[0])
         self._backends: dict[int, Backend] = {}
@@ -255,6 +266,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         self.tasks = network.tasks
         self._approach = network.approach
         self._yields_to = network.yields_to
+        self._major = network.major
 
     def _draw_network(self) -> None:
         """A family's member for the next episode, from the env's seeded generator."""
@@ -315,7 +327,11 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
             # Only a vehicle still to cross the junction has right of way over another.
             ego, others = backend.movements()
             first = self._yields_to.get(ego.edges, frozenset()) if ego else frozenset()
-            yields = [1.0 if m is not None and m.edges in first else 0.0 for m in others]
+            yields = [
+                0.0 if m is None or m.edges not in first else YIELD_MAJOR if m.edges in self._major
+                else YIELD_SLOWING
+                for m in others
+            ]  # fmt: skip
         return build_observation(
             backend.ego_state(), svs, self.scenario.observation, self._approach, left, yields
         )

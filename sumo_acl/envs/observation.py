@@ -2,9 +2,9 @@
 
 Row 0 is the EV, rows 1..6 the SVs nearest the EV first, zero rows for absent vehicles; with
 the [ours] option ``clock = true`` row 7 holds the share of the episode left in its first column,
-and with the [ours] option ``right_of_way = true`` a last row holds, for each SV row, 1 when the
-EV's movement must yield to that SV's (0 otherwise, for absent SVs, and once either vehicle has
-crossed the junction); the SV rows then come
+and with the [ours] option ``right_of_way = true`` a last row holds, for each SV row, 1 or 0.5
+when the EV's movement must yield to that SV's (1: the SV's link never yields; 0 otherwise, for
+absent SVs, and once either vehicle has crossed the junction); the SV rows then come
 in two groups, those the EV must yield to first, each nearest first.
 Columns: x, y, vx, vy, sin(psi), cos(psi) in the world frame (origin at the junction centre,
 x east, y north, psi counter-clockwise from east), positions divided by the position scale and
@@ -79,7 +79,7 @@ def build_observation(
     ``ego`` has shape (4,), ``svs`` shape (n, 4) with n <= 6, in any order; ``approach`` is
     required with ``settings.frame == "approach"``, ``time_left`` (the share of the episode
     left, clipped to [0, 1]) with ``settings.clock``, which adds it as an eighth row; ``yields``
-    (per SV, in ``svs`` order: 1.0 when the EV must yield to it) with ``settings.right_of_way``,
+    (per SV, in ``svs`` order: above 0 when the EV must yield to it) with ``right_of_way``,
     the values of the right-of-way row, each in the column of its SV's row; the SV rows then
     hold those the EV must yield to first, each group nearest first. Built row
     by row in plain Python: at 7 x 6, numpy's per-call cost outweighs its arithmetic

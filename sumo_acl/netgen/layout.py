@@ -57,6 +57,14 @@ class NetLayout:
             mine.update(edges[i] for i in c.yields_to if i in edges)
         return {k: frozenset(v) for k, v in result.items()}
 
+    def major_movements(self) -> frozenset[tuple[str, str]]:
+        """Movements (approach edge, exit edge) whose every lane link is a priority link."""
+        links: dict[tuple[str, str], bool] = {}
+        for c in self.connections:
+            key = (c.from_edge, c.to_edge)
+            links[key] = links.get(key, True) and c.major
+        return frozenset(k for k, major in links.items() if major)
+
     def lanes_to(self) -> dict[tuple[str, str], tuple[int, ...]]:
         """Lanes of each approach edge that connect to each exit edge, ascending."""
         result: dict[tuple[str, str], set[int]] = {}

@@ -184,11 +184,13 @@ class ObservationSettings:
     Without it an EV standing before an empty junction sees the same state early, when going
     still pays, and late, when the time-out can no longer be escaped (the paper has no clock)."""
     right_of_way: bool = False
-    """[ours] A last row: column j is 1 when the EV's movement must yield to that of the SV in
-    row j + 1 under the junction's rules (netconvert's right-of-way table: a major road, right
-    before left, all-way stop), else 0; only a vehicle still to cross the junction (not yet
-    on its exit arm) has right of way. The SV rows then hold the SVs the EV must yield to
-    first, each group nearest first. Arm angles alone do not say which road is the major one
+    """[ours] A last row: column j is nonzero when the EV's movement must yield to that of the
+    SV in row j + 1 under the junction's rules (netconvert's right-of-way table: a major road,
+    right before left, all-way stop): 1 when the SV's link is a priority one (it never slows
+    for the junction), 0.5 when it yields to others too (it slows to look); else 0. Only a
+    vehicle still to cross the junction (not yet on its exit arm) has right of way. The SV
+    rows then hold the 1s first, then the 0.5s, then the rest, each group nearest first. Arm
+    angles alone do not say which road is the major one
     (netconvert picks it among equal priorities), nor who comes from the right."""
 
 
