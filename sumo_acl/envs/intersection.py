@@ -179,7 +179,7 @@ def observation_space(scenario: Scenario, junction: JunctionSpec) -> gym.spaces.
     if obs.clock:  # the share of the episode left, then zeros: all within [0, 1]
         low = np.vstack([low, np.zeros((1, N_COLS), dtype=np.float32)])
         high = np.vstack([high, np.ones((1, N_COLS), dtype=np.float32)])
-    if obs.right_of_way:  # yield flags: 0 or 1
+    if obs.right_of_way:  # yield values: 0, 0.5 or 1
         low = np.vstack([low, np.zeros((1, N_COLS), dtype=np.float32)])
         high = np.vstack([high, np.ones((1, N_COLS), dtype=np.float32)])
     return gym.spaces.Box(low=low, high=high, dtype=np.float32)
@@ -327,14 +327,16 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
             # Only a vehicle still to cross the junction has right of way over another.
             ego, others = backend.movements()
             first = self._yields_to.get(ego.edges, frozenset()) if ego else frozenset()
-            yields = [
-                0.0 if m is None or m.edges not in first else YIELD_MAJOR if m.edges in self._major
-                else YIELD_SLOWING
-                for m in others
-            ]  # fmt: skip
+            yields = [self._yield_value(m, first) for m in others]
         return build_observation(
             backend.ego_state(), svs, self.scenario.observation, self._approach, left, yields
         )
+
+    def _yield_value(self, move: Movement | None, first: frozenset[tuple[str, str]]) -> float:
+        """The right-of-way row's value for an SV on ``move`` (None: it has crossed)."""
+        if move is None or move.edges not in first:
+            return 0.0
+        return YIELD_MAJOR if move.edges in self._major else YIELD_SLOWING
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None

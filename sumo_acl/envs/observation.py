@@ -4,8 +4,8 @@ Row 0 is the EV, rows 1..6 the SVs nearest the EV first, zero rows for absent ve
 the [ours] option ``clock = true`` row 7 holds the share of the episode left in its first column,
 and with the [ours] option ``right_of_way = true`` a last row holds, for each SV row, 1 or 0.5
 when the EV's movement must yield to that SV's (1: the SV's link never yields; 0 otherwise, for
-absent SVs, and once either vehicle has crossed the junction); the SV rows then come
-in two groups, those the EV must yield to first, each nearest first.
+absent SVs, and once either vehicle has crossed the junction); the SV rows then come in groups
+by that value, highest first, each group nearest first.
 Columns: x, y, vx, vy, sin(psi), cos(psi) in the world frame (origin at the junction centre,
 x east, y north, psi counter-clockwise from east), positions divided by the position scale and
 velocities by the velocity scale. With the [ours] option ``frame = "ego"``, the SV rows' x, y,
