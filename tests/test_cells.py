@@ -215,6 +215,15 @@ def test_generalization_table_by_hand_and_other_networks_stay_out_of_the_main_ta
         put_eval(tmp_path / "evals" / "tee" / f"seed{seed}", outcomes, episodes=4,
                  method="fixed-ppo", train_seed=seed, train_backend="sumo",
                  network="/nets/tee")  # fmt: skip
+    # On "vee": seed 0 4/4 and 4/4 (100%), seed 1 4/4 and 0/4 (50%). The mean of the two
+    # other networks: seed 0 (62.5 + 100) / 2 = 81.25, seed 1 50: 65.625, half-width 12.706 *
+    # 15.625.
+    for seed, (k0, k6) in ((0, (4, 4)), (1, (4, 0))):
+        outcomes = [(0, "success")] * k0 + [(0, "timeout")] * (4 - k0)
+        outcomes += [(6, "success")] * k6 + [(6, "collision")] * (4 - k6)
+        put_eval(tmp_path / "evals" / "vee" / f"seed{seed}", outcomes, episodes=4,
+                 method="fixed-ppo", train_seed=seed, train_backend="sumo",
+                 network="/nets/vee")  # fmt: skip
     # And seed 0 in steady traffic on the scenario's network: 3 of 4 at N_sv = 6 (75%).
     steady = [(6, "success")] * 3 + [(6, "collision")]
     put_eval(tmp_path / "evals" / "steady" / "seed0", steady, episodes=4, method="fixed-ppo",
@@ -228,12 +237,15 @@ def test_generalization_table_by_hand_and_other_networks_stay_out_of_the_main_ta
     text = (out / "report.md").read_text()
     table = text.split("## Generalization: other networks")[1]
     fam = next(ln for ln in table.splitlines() if "trained on sumo (fam)" in ln)
-    assert [c.strip() for c in fam.split("|")[2:-1]] == ["–", "–", "50.0 (1)"]
+    # Tested on "tee" only: no mean over the two other networks.
+    assert [c.strip() for c in fam.split("|")[2:-1]] == ["–", "–", "50.0 (1)", "–", "–"]
     header = next(ln for ln in table.splitlines() if ln.startswith("| policy"))
     assert [c.strip() for c in header.split("|")[2:-1]] == [
         "scenario's network",
         "scenario's network, steady traffic",
         "tee",
+        "vee",
+        "mean of the 2 other networks",
     ]
     row = next(ln for ln in table.splitlines() if ln.startswith("| Fixed PPO, trained on sumo"))
     cells = [c.strip() for c in row.split("|")[2:-1]]
@@ -245,6 +257,9 @@ def test_generalization_table_by_hand_and_other_networks_stay_out_of_the_main_ta
         cells[2]
         == f"56.2 [{max(0.0, 56.25 - half_tee):.1f}, {min(100.0, 56.25 + half_tee):.1f}] (2)"
     )
+    half_mean = T95_1DF * 15.625
+    assert cells[3] == f"75.0 [{max(0.0, 75.0 - T95_1DF * 25.0):.1f}, 100.0] (2)"
+    assert cells[4] == f"65.6 [{max(0.0, 65.625 - half_mean):.1f}, 100.0] (2)"
     # The main tables still count only the scenario's network: 15 episodes at N_sv = 3.
     with open(out / "tables.csv", newline="") as f:
         rows = {(r["n_sv"], r["outcome"]): r for r in csv.DictReader(f)}

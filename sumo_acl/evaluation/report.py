@@ -340,7 +340,8 @@ def generalization_table(on_networks: Sequence[EvalResult], home: Sequence[EvalR
 
     Cells: each evaluation's success rate averaged over N_sv, then the mean over training seeds
     [95% t-interval] (seeds). Columns: the scenario's own network, then every other network by
-    folder name, each in fixed traffic and, where tested, in steady traffic.
+    folder name, each in fixed traffic and, where tested, in steady traffic; then, for each
+    traffic mode with two or more other networks, each seed's mean over all of them.
     """
     wheres = sorted({_where(e) for e in [*on_networks, *home]}, key=lambda w: (w[0], w[1]))
 
@@ -361,6 +362,21 @@ def generalization_table(on_networks: Sequence[EvalResult], home: Sequence[EvalR
         s = t_interval([_mean_success_over_n_sv(e) for e in chosen])
         return f"{_interval(s)} ({len(chosen)})"
 
+    # The mean over the other networks, per traffic mode: each seed's mean over all of them
+    # (a seed not tested on every one is left out), then the mean over seeds.
+    others = {t: [w for w in wheres if w[0] and w[1] == t] for _, t in wheres}
+    others = {t: ws for t, ws in others.items() if len(ws) > 1}
+
+    def mean_of(mine: list[EvalResult], ws: list[tuple[str, str]]) -> str:
+        by_seed: dict[int | None, dict[tuple[str, str], float]] = {}
+        for e in mine:
+            if _where(e) in ws:
+                by_seed.setdefault(e.settings.train_seed, {})[_where(e)] = _mean_success_over_n_sv(
+                    e
+                )
+        means = [float(np.mean(list(v.values()))) for v in by_seed.values() if len(v) == len(ws)]
+        return f"{_interval(t_interval(means))} ({len(means)})" if means else "–"
+
     rows = []
     for key in sorted(keys, key=rank):
         method, train, test, net = key
@@ -369,10 +385,15 @@ def generalization_table(on_networks: Sequence[EvalResult], home: Sequence[EvalR
         trained = "" if method.startswith(DRIVER_PREFIX) else f", trained on {train}{where}"
         row = [f"{_name(method)}{trained}, tested on {BACKEND_NAMES.get(test, test)}"]
         row += [cell_of([e for e in mine if _where(e) == w]) for w in wheres]
+        row += [mean_of(mine, ws) for ws in others.values()]
         rows.append(row)
     header = [
         (net or "scenario's network") + (", steady traffic" if traffic != "fixed" else "")
         for net, traffic in wheres
+    ]
+    header += [
+        f"mean of the {len(ws)} other networks" + (", steady traffic" if t != "fixed" else "")
+        for t, ws in others.items()
     ]
     return _markdown(["policy", *header], rows)
 
