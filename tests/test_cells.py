@@ -208,22 +208,17 @@ def test_generalization_table_by_hand_and_other_networks_stay_out_of_the_main_ta
     """Evaluations with ``--network`` fill the generalization table only; a cell is the mean
     over N_sv of each seed's success rate, then the mean over seeds."""
     # On "tee": seed 0 succeeds 4/4 at N_sv 0 and 1/4 at 6 (mean 62.5%); seed 1 2/4 and 2/4
-    # (50%): the cell is 56.25 with a t-interval of half-width 12.706 * 6.25.
-    for seed, (k0, k6) in ((0, (4, 1)), (1, (2, 2))):
-        outcomes = [(0, "success")] * k0 + [(0, "timeout")] * (4 - k0)
-        outcomes += [(6, "success")] * k6 + [(6, "collision")] * (4 - k6)
-        put_eval(tmp_path / "evals" / "tee" / f"seed{seed}", outcomes, episodes=4,
-                 method="fixed-ppo", train_seed=seed, train_backend="sumo",
-                 network="/nets/tee")  # fmt: skip
-    # On "vee": seed 0 4/4 and 4/4 (100%), seed 1 4/4 and 0/4 (50%). The mean of the two
-    # other networks: seed 0 (62.5 + 100) / 2 = 81.25, seed 1 50: 65.625, half-width 12.706 *
-    # 15.625.
-    for seed, (k0, k6) in ((0, (4, 4)), (1, (4, 0))):
-        outcomes = [(0, "success")] * k0 + [(0, "timeout")] * (4 - k0)
-        outcomes += [(6, "success")] * k6 + [(6, "collision")] * (4 - k6)
-        put_eval(tmp_path / "evals" / "vee" / f"seed{seed}", outcomes, episodes=4,
-                 method="fixed-ppo", train_seed=seed, train_backend="sumo",
-                 network="/nets/vee")  # fmt: skip
+    # (50%): the cell is 56.25 with a t-interval of half-width 12.706 * 6.25. On "vee": seed 0
+    # 4/4 and 4/4 (100%), seed 1 4/4 and 0/4 (50%). The mean of the two other networks: seed 0
+    # (62.5 + 100) / 2 = 81.25, seed 1 50: 65.625, half-width 12.706 * 15.625.
+    successes = {"tee": ((4, 1), (2, 2)), "vee": ((4, 4), (4, 0))}
+    for net, by_seed in successes.items():
+        for seed, (k0, k6) in enumerate(by_seed):
+            outcomes = [(0, "success")] * k0 + [(0, "timeout")] * (4 - k0)
+            outcomes += [(6, "success")] * k6 + [(6, "collision")] * (4 - k6)
+            put_eval(tmp_path / "evals" / net / f"seed{seed}", outcomes, episodes=4,
+                     method="fixed-ppo", train_seed=seed, train_backend="sumo",
+                     network=f"/nets/{net}")  # fmt: skip
     # And seed 0 in steady traffic on the scenario's network: 3 of 4 at N_sv = 6 (75%).
     steady = [(6, "success")] * 3 + [(6, "collision")]
     put_eval(tmp_path / "evals" / "steady" / "seed0", steady, episodes=4, method="fixed-ppo",
