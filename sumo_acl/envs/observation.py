@@ -81,7 +81,7 @@ def build_observation(
     left, clipped to [0, 1]) with ``settings.clock``, which adds it as an eighth row; ``yields``
     (per SV, in ``svs`` order: above 0 when the EV must yield to it) with ``right_of_way``,
     the values of the right-of-way row, each in the column of its SV's row; the SV rows then
-    hold those the EV must yield to first, each group nearest first. Built row
+    come in groups by that value, highest first, each group nearest first. Built row
     by row in plain Python: at 7 x 6, numpy's per-call cost outweighs its arithmetic
     (measured: about 30 us a call with array operations, a third of that this way).
     """

@@ -370,10 +370,9 @@ def generalization_table(on_networks: Sequence[EvalResult], home: Sequence[EvalR
     def mean_of(mine: list[EvalResult], ws: list[tuple[str, str]]) -> str:
         by_seed: dict[int | None, dict[tuple[str, str], float]] = {}
         for e in mine:
-            if _where(e) in ws:
-                by_seed.setdefault(e.settings.train_seed, {})[_where(e)] = _mean_success_over_n_sv(
-                    e
-                )
+            w = _where(e)
+            if w in ws:
+                by_seed.setdefault(e.settings.train_seed, {})[w] = _mean_success_over_n_sv(e)
         means = [float(np.mean(list(v.values()))) for v in by_seed.values() if len(v) == len(ws)]
         return f"{_interval(t_interval(means))} ({len(means)})" if means else "–"
 
