@@ -330,8 +330,8 @@ class SumoBackend:
         self._reaction_due = 0
         self._braking: set[str] = set()
         """SVs stopping for the EV in the junction (their speed is commanded)."""
-        self._sv_exit: dict[str, str] = {}
         self._sv_move: dict[str, Movement] = {}
+        """Every vehicle's movement this episode (its exit edge: ``.edges[1]``)."""
         self._ego_now: Subscribed = {}
         """The EV's subscribed values after the last simulation step it was in."""
         self._commanded = 0.0
@@ -500,7 +500,6 @@ class SumoBackend:
         self._entered = 0
         self._entering = []
         self._steady_svs = list(self._svs)
-        self._sv_exit = {p.vehicle: p.movement.edges[1] for p in placed}
         self._sv_move = {p.vehicle: p.movement for p in placed}
         self._braking = set()
         self._reaction_due = 0
@@ -690,7 +689,7 @@ class SumoBackend:
         here = [v for v in self._steady_svs if v in present]
         for sv in list(here):
             road = libsumo.vehicle.getRoadID(sv)
-            if road != self._sv_exit[sv]:
+            if road != self._sv_move[sv].edges[1]:
                 continue
             travel = 2.0 * (libsumo.vehicle.getSpeed(sv) * dt + accel * dt * dt)
             if libsumo.vehicle.getLanePosition(sv) + travel >= self._edge_length[road]:
@@ -718,7 +717,6 @@ class SumoBackend:
             self._svs.append(name)
             self._steady_svs.append(name)
             self._entering.append(name)
-            self._sv_exit[name] = p.movement.edges[1]
             self._sv_move[name] = p.movement
             self._placements.append(p)
             positions.append((p.movement.edges[0], p.lane, p.pos, p.speed))
@@ -782,7 +780,7 @@ class SumoBackend:
             if sv not in present:
                 continue
             lane = vehicle.getLaneID(sv)
-            exit_edge = self._sv_exit[sv]
+            exit_edge = self._sv_move[sv].edges[1]
             if (lane, exit_edge) not in self._next_lane:
                 continue  # on its exit lane: past the junction
             pos = vehicle.getLanePosition(sv)

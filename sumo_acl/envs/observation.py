@@ -125,6 +125,7 @@ def build_observation(
         if time_left is None:
             raise ValueError("clock = true needs the share of the episode left (time_left)")
         obs[N_ROWS, 0] = min(max(time_left, 0.0), 1.0)
-    if settings.right_of_way:
-        obs[-1, : len(order)] = [yields[i] for i in order]
+    row = right_of_way_row(settings)
+    if row is not None:
+        obs[row, : len(order)] = [yields[i] for i in order]
     return obs

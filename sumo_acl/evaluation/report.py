@@ -356,10 +356,13 @@ def generalization_table(on_networks: Sequence[EvalResult], home: Sequence[EvalR
     def rank(k: tuple[str, str, str, str]) -> tuple[int, int, int, str]:
         return methods.index(k[0]), trains.index(k[1]), tests.index(k[2]), k[3]
 
+    # Each evaluation's success averaged over N_sv, once: a cell and a mean column both use it.
+    success = {id(e): _mean_success_over_n_sv(e) for e in [*on_networks, *home]}
+
     def cell_of(chosen: list[EvalResult]) -> str:
         if not chosen:
             return "–"
-        s = t_interval([_mean_success_over_n_sv(e) for e in chosen])
+        s = t_interval([success[id(e)] for e in chosen])
         return f"{_interval(s)} ({len(chosen)})"
 
     # The mean over the other networks, per traffic mode: each seed's mean over all of them
@@ -372,7 +375,7 @@ def generalization_table(on_networks: Sequence[EvalResult], home: Sequence[EvalR
         for e in mine:
             w = _where(e)
             if w in ws:
-                by_seed.setdefault(e.settings.train_seed, {})[w] = _mean_success_over_n_sv(e)
+                by_seed.setdefault(e.settings.train_seed, {})[w] = success[id(e)]
         means = [float(np.mean(list(v.values()))) for v in by_seed.values() if len(v) == len(ws)]
         return f"{_interval(t_interval(means))} ({len(means)})" if means else "–"
 
@@ -386,14 +389,12 @@ def generalization_table(on_networks: Sequence[EvalResult], home: Sequence[EvalR
         row += [cell_of([e for e in mine if _where(e) == w]) for w in wheres]
         row += [mean_of(mine, ws) for ws in others.values()]
         rows.append(row)
-    header = [
-        (net or "scenario's network") + (", steady traffic" if traffic != "fixed" else "")
-        for net, traffic in wheres
-    ]
-    header += [
-        f"mean of the {len(ws)} other networks" + (", steady traffic" if t != "fixed" else "")
-        for t, ws in others.items()
-    ]
+
+    def steady(traffic: str) -> str:
+        return ", steady traffic" if traffic != "fixed" else ""
+
+    header = [(net or "scenario's network") + steady(traffic) for net, traffic in wheres]
+    header += [f"mean of the {len(ws)} other networks" + steady(t) for t, ws in others.items()]
     return _markdown(["policy", *header], rows)
 
 
