@@ -261,3 +261,64 @@ def test_approach_frame_is_the_world_frame_on_the_default_junction() -> None:
     env.close()
     x, y, _, _, sin, _ = obs[0]
     assert y < -0.25 and abs(x) < 0.1 and sin == pytest.approx(1.0, abs=1e-3)
+
+
+@pytest.mark.parametrize("backend", ["sumo", "highway"])
+def test_the_network_option_picks_the_member(backend: str) -> None:
+    """The trainer's member draw reaches the env as ``options["network"]``."""
+    from sumo_acl.envs.intersection import network_members
+
+    scenario = family_scenario("heldout")
+    env = gym.make(sumo_acl.envs.ENV_IDS[backend], scenario=scenario)
+    try:
+        names = env.unwrapped.members
+        assert names == network_members(scenario)  # type: ignore[arg-type]
+        assert names == tuple(f"heldout-{k:03d}" for k in range(6))
+        for name in (names[3], names[0], names[0], names[5]):
+            _, info = env.reset(seed=1, options={"n_sv": 2, "network": name})
+            assert info["network"] == env.unwrapped.junction.name == name
+            assert info["task"] in arm_tasks(env.unwrapped.junction, "S")
+            assert len(env.unwrapped.backend.sv_states()) == 2
+        with pytest.raises(ValueError, match="reset option network = 'nope': allowed: heldout-000"):
+            env.reset(seed=1, options={"network": "nope"})
+    finally:
+        env.close()
+
+
+def test_training_draws_members_by_failures_and_resumes_the_draw(tmp_path: Path) -> None:
+    """With ``members = "failures"`` the trainer draws each episode's member from its own seeded
+    sampler and reports each outcome to it: replaying the outcomes through a sampler of the
+    same seed ends in the checkpoint's state. One network is a clear error."""
+    import torch
+    from small import small_ppo
+
+    from sumo_acl.curriculum.members import MemberSampler
+    from sumo_acl.envs.intersection import network_members
+    from sumo_acl.train import TrainConfig, Trainer
+    from sumo_acl.train.records import read_metrics
+
+    base = small_ppo(family_scenario("heldout"))  # type: ignore[arg-type]
+    curriculum = dataclasses.replace(base.curriculum, members="failures", member_rate=0.3)
+    scenario = dataclasses.replace(base, curriculum=curriculum)
+    config = TrainConfig(method="random-cppo", episodes=30, seed=4, checkpoint_every=10)
+    Trainer(config, scenario, tmp_path / "run", progress=False).run()
+    rows = read_metrics(tmp_path / "run" / "metrics.csv")
+    state = torch.load(tmp_path / "run" / "checkpoint.pt", weights_only=False)
+    # The member draw's seed: the third word of the run seed's SeedSequence.
+    replica = MemberSampler(
+        network_members(scenario), int(np.random.SeedSequence(4).generate_state(3)[2]), 0.5, 0.3
+    )
+    for row in rows:
+        replica.update(replica.sample(), row["outcome"] == "success")
+    np.testing.assert_allclose(state["members"]["scores"], replica.scores, rtol=0, atol=0)
+    assert state["members"]["rng"] == replica.rng.bit_generator.state
+    assert any(s != 1.0 for s in replica.scores)
+    # Same seed, same run; the uniform draw (the env's own) is another run.
+    Trainer(config, scenario, tmp_path / "again", progress=False).run()
+    assert [r["outcome"] for r in read_metrics(tmp_path / "again" / "metrics.csv")] == [
+        r["outcome"] for r in rows
+    ]
+    one = dataclasses.replace(scenario, network=load_scenario().network)
+    with pytest.raises(ValueError, match=r"curriculum\.members = 'failures': needs a junction"):
+        Trainer(config, one, tmp_path / "one", progress=False).run()
+    assert not (tmp_path / "one" / "metrics.csv").exists()

@@ -29,7 +29,7 @@ from sumo_acl.sim.events import SimulatorFault, StepEvents
 
 TASKS: tuple[str, ...] = KINDS
 ACTIONS = ("lane_left", "keep", "lane_right", "slower", "faster")
-OPTION_KEYS = ("n_sv", "task")
+OPTION_KEYS = ("n_sv", "task", "network")
 #: Right-of-way row values: the EV must yield to an SV on a priority link, which never slows
 #: down for the junction (netconvert's state "M"), or to one whose own link yields too and
 #: which slows to look (right before left, all-way stop, a major road's left turn).
@@ -67,6 +67,18 @@ def network_tasks(scenario: Scenario) -> tuple[str, ...]:
         return ()
     spec = load_spec(network_files(scenario.network.dir).spec)
     return arm_tasks(spec, scenario.network.ego_arm)
+
+
+def network_members(scenario: Scenario) -> tuple[str, ...]:
+    """A junction family's member names, in the env's order (its ``network`` reset option).
+
+    () for one network.
+    """
+    if not is_family(scenario):
+        return ()
+    return tuple(
+        load_spec(network_files(sc.network.dir).spec).name for sc in member_scenarios(scenario)
+    )
 
 
 @dataclasses.dataclass(frozen=True)
@@ -268,9 +280,17 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         self._yields_to = network.yields_to
         self._major = network.major
 
-    def _draw_network(self) -> None:
-        """A family's member for the next episode, from the env's seeded generator."""
-        k = int(self.np_random.integers(len(self._networks)))
+    @property
+    def members(self) -> tuple[str, ...]:
+        """The family's member names (the ``network`` reset option); one name on one network."""
+        return tuple(n.junction.name for n in self._networks)
+
+    def _draw_network(self, name: str | None) -> None:
+        """A family's member for the next episode: ``name``, or from the env's seeded generator."""
+        if name is None:
+            k = int(self.np_random.integers(len(self._networks)))
+        else:
+            k = self.members.index(name)
         if k == self._current:
             return
         self._use(self._networks[k])
@@ -341,10 +361,16 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
-        """Start an episode; ``options`` may set ``n_sv`` (0..6) and ``task``."""
+        """Start an episode; ``options`` may set ``n_sv`` (0..6), ``task`` and ``network``.
+
+        ``network`` is a junction family's member name: the env then draws no member itself.
+        """
         super().reset(seed=seed)
+        name = (options or {}).get("network")
+        if name is not None and name not in self.members:
+            raise ValueError(f"reset option network = {name!r}: allowed: {', '.join(self.members)}")
         if self.family is not None:
-            self._draw_network()
+            self._draw_network(name)
         self._n_sv, self._task = self._parse_options(options)
         draws = self.np_random.bit_generator.state
         if self._needs_restart:

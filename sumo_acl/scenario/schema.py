@@ -20,6 +20,7 @@ Efficiency = Literal["remaining", "elapsed"]
 Activation = Literal["tanh", "relu"]
 Frame = Literal["world", "ego", "approach"]
 TrafficMode = Literal["fixed", "steady"]
+MemberDraw = Literal["uniform", "failures"]
 
 
 def _ordered(name: str, pair: tuple[float, float]) -> None:
@@ -284,6 +285,14 @@ class CurriculumSettings:
     """Manual CPPO: (first episode, N_sv) stages, episodes increasing from 0."""
     fixed_n_sv: int = setting(MAX_SV, ge=0, le=MAX_SV)
     """Fixed PPO: the N_sv of every episode."""
+    members: MemberDraw = "uniform"
+    """On a junction family, each episode's member: ``uniform`` (the env's draw) or
+    ``failures`` (more often the members whose recent episodes failed;
+    :class:`sumo_acl.curriculum.members.MemberSampler`)."""
+    member_mix: float = setting(0.5, ge=0.0, le=1.0)
+    """``failures``: the share of the draw that stays uniform over the members."""
+    member_rate: float = setting(0.02, gt=0.0, le=1.0)
+    """``failures``: step of each member's moving average of failures (about 1/rate episodes)."""
 
     def __post_init__(self) -> None:
         starts = [s for s, _ in self.manual_schedule]

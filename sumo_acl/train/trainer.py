@@ -25,8 +25,9 @@ import torch
 
 from sumo_acl.atomic import atomic_write_text, remove_leftovers, remove_leftovers_in
 from sumo_acl.curriculum import METHODS, make_curriculum
+from sumo_acl.curriculum.members import make_member_sampler
 from sumo_acl.envs import ENV_IDS
-from sumo_acl.envs.intersection import ACTIONS, network_tasks
+from sumo_acl.envs.intersection import ACTIONS, network_members, network_tasks
 from sumo_acl.envs.observation import observation_shape
 from sumo_acl.ppo import PPO, Actor, Rollout, save_policy
 from sumo_acl.ppo.policy import atomic_torch_save, first_line
@@ -101,11 +102,16 @@ class _Episode:
     """None on a junction family: the env draws the task with the member (from the seed)."""
     actions: list[int] = field(default_factory=list)
     ret: float = 0.0
+    network: str | None = None
+    """The family member the trainer chose; None: the env draws it (or one network)."""
 
     def options(self) -> dict[str, Any]:
-        if self.task is None:
-            return {"n_sv": self.n_sv}
-        return {"n_sv": self.n_sv, "task": self.task}
+        options: dict[str, Any] = {"n_sv": self.n_sv}
+        if self.task is not None:
+            options["task"] = self.task
+        if self.network is not None:
+            options["network"] = self.network
+        return options
 
 
 @dataclass(frozen=True)
@@ -250,8 +256,16 @@ class Trainer:
         cfg, scenario = self.config, self.scenario
         s = scenario.ppo
         ss = np.random.SeedSequence(cfg.seed)
-        ppo_seed, loop_seed = (int(x) for x in ss.generate_state(2))
+        # A third word for the member draw; the first two are unchanged by asking for it.
+        ppo_seed, loop_seed, member_seed = (int(x) for x in ss.generate_state(3))
         curriculum = make_curriculum(cfg.method, scenario.curriculum, cfg.seed)
+        names = network_members(scenario)
+        if scenario.curriculum.members != "uniform" and not names:
+            raise ValueError(
+                f"curriculum.members = {scenario.curriculum.members!r}: needs a junction family; "
+                f"network.dir = {scenario.network.dir} is one network (use 'uniform')"
+            )
+        sampler = make_member_sampler(scenario.curriculum, names, member_seed) if names else None
         rng = np.random.default_rng(loop_seed)
         state = self._resume_state
         obs_shape = observation_shape(scenario.observation)
@@ -263,6 +277,8 @@ class Trainer:
         if state is not None:
             ppo.load_state_dict(state["ppo"])
             curriculum.load_state_dict(state["curriculum"])
+            if sampler is not None:
+                sampler.load_state_dict(state["members"])
             rng.bit_generator.state = state["rng"]
             done, steps, wall_before = state["episodes"], state["steps"], state["wall_s"]
             faults = state["faults"]
@@ -293,7 +309,8 @@ class Trainer:
         def new_episode() -> _Episode:
             n_sv = curriculum.sample()
             task = tasks[int(rng.integers(len(tasks)))] if tasks else None
-            return _Episode(int(rng.integers(TRAIN_SEED_LIMIT)), n_sv, task)
+            network = sampler.sample() if sampler is not None else None
+            return _Episode(int(rng.integers(TRAIN_SEED_LIMIT)), n_sv, task, network=network)
 
         try:
             if not episodes:
@@ -351,6 +368,8 @@ class Trainer:
                     if not (r.terminated or r.truncated):
                         continue
                     curriculum.update(ep.n_sv, ep.ret)
+                    if sampler is not None and ep.network is not None:
+                        sampler.update(ep.network, r.outcome == "success")
                     probs = curriculum.probabilities()
                     wall = wall_before + time.perf_counter() - start
                     row = metrics_row(
@@ -390,6 +409,7 @@ class Trainer:
                         self._save_checkpoint(
                             ppo, curriculum.state_dict(), rng, done, steps, wall, episodes, obs,
                             finished, faults, last_snapshot,
+                            sampler.state_dict() if sampler is not None else None,
                         )  # fmt: skip
                         last_checkpoint = done
         finally:
@@ -416,9 +436,11 @@ class Trainer:
         complete: bool,
         faults: int,
         last_snapshot: int,
+        members: dict[str, Any] | None,
     ) -> None:
         atomic_torch_save(
             {
+                **({"members": members} if members is not None else {}),
                 "version": CHECKPOINT_VERSION,
                 "ppo": ppo.state_dict(),
                 "curriculum": curriculum,
