@@ -1,7 +1,7 @@
 """Benchmark the SUMO env against the bare libsumo loop it drives, and the highway-env envs.
 
     .venv/bin/python scripts/bench_env.py [--episodes 200] [--n-sv 6] [--highway-episodes 30]
-        [--repeat 3]
+        [--family-resets 100] [--row-episodes 100] [--repeat 3]
 
 Prints env steps/s and reset ms, and as the floor a bare libsumo loop that replays the same
 episodes' vehicle placements, gives the env's libsumo commands at the same steps (so the same
@@ -12,7 +12,8 @@ road (the default) and with highway-env's own road and IDM methods (``fast=False
 alternating, best of ``--repeat`` each; and highway-env's stock ``intersection-v0`` (its own
 scene and 3 actions, 15 Hz) as a reference. Last, SUMO resets on cross4 against resets on the
 committed default junction family, where each episode draws its member and a change of
-network restarts the simulation on it (``--family-resets``).
+network restarts the simulation on it (``--family-resets``); and SUMO steps with the
+right-of-way row against steps without it (``--row-episodes``).
 Compare ratios: machines are noisy.
 """
 
@@ -256,6 +257,38 @@ def run_resets(resets: int, n_sv: int, family: bool) -> tuple[list[float], int]:
     return times, changes
 
 
+def run_row(episodes: int, n_sv: int, right_of_way: bool) -> tuple[float, int]:
+    """Seconds in ``step`` and steps of the SUMO env on cross4, with or without the
+    right-of-way row: the same seeds and action draws, so the same episodes (the row changes
+    what the EV sees, not what it does)."""
+    import dataclasses
+
+    from sumo_acl.envs.intersection import ACTIONS
+    from sumo_acl.scenario import load_scenario
+
+    base = load_scenario()
+    scenario = dataclasses.replace(
+        base, observation=dataclasses.replace(base.observation, right_of_way=right_of_way)
+    )
+    env = gym.make(sumo_acl.SUMO_ENV_ID, scenario=scenario)
+    rng = np.random.default_rng(0)
+    step_s, steps = 0.0, 0
+    try:
+        for ep in range(episodes):
+            env.reset(seed=ep, options={"n_sv": n_sv})
+            while True:
+                action = int(rng.integers(len(ACTIONS)))
+                start = time.perf_counter()
+                _, _, terminated, truncated, _ = env.step(action)
+                step_s += time.perf_counter() - start
+                steps += 1
+                if terminated or truncated:
+                    break
+    finally:
+        env.close()
+    return step_s, steps
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=200)
@@ -267,6 +300,10 @@ def main() -> None:
     parser.add_argument(
         "--repeat", type=int, default=3, help="env and floor runs, alternating; best of each"
     )
+    parser.add_argument(
+        "--row-episodes", type=int, default=100,
+        help="SUMO episodes with and without the right-of-way row",
+    )  # fmt: skip
     args = parser.parse_args()
     # A shared machine slows either run at times: the best of several alternating runs of
     # each is the figure least disturbed (as timeit takes the minimum).
@@ -324,6 +361,17 @@ def main() -> None:
           f"{1e3 * statistics.median(one):.2f} ms; the default family (a member drawn per "
           f"episode, {changes} network changes) median {1e3 * statistics.median(fam):.2f} ms, "
           f"mean {1e3 * statistics.mean(fam):.2f} ms: {ratio:.1f}x")  # fmt: skip
+    # The right-of-way row reads each SV's road every step; without it the env reads none.
+    row_s = plain_s = math.inf
+    for _ in range(args.repeat):
+        run_s, row_steps = run_row(args.row_episodes, args.n_sv, right_of_way=True)
+        row_s = min(row_s, run_s)
+        run_s, plain_row_steps = run_row(args.row_episodes, args.n_sv, right_of_way=False)
+        plain_s = min(plain_s, run_s)
+    assert row_steps == plain_row_steps, "the row changed the episodes"
+    print(f"SUMO step with the right-of-way row: {row_steps} steps at N_sv = {args.n_sv} "
+          f"(best of {args.repeat}), {row_steps / row_s:.0f} steps/s with it, "
+          f"{row_steps / plain_s:.0f} without: {row_s / plain_s:.2f}x the time")  # fmt: skip
 
 
 if __name__ == "__main__":

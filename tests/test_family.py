@@ -309,7 +309,7 @@ def test_training_draws_members_by_failures_and_resumes_the_draw(tmp_path: Path)
         network_members(scenario), int(np.random.SeedSequence(4).generate_state(3)[2]), 0.5, 0.3
     )
     for row in rows:
-        replica.update(replica.sample(), row["outcome"] == "success")
+        replica.update(replica.sample(), row["outcome"])
     np.testing.assert_allclose(state["members"]["scores"], replica.scores, rtol=0, atol=0)
     assert state["members"]["rng"] == replica.rng.bit_generator.state
     assert any(s != 1.0 for s in replica.scores)

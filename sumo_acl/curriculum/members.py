@@ -2,9 +2,10 @@
 
 The paper's bandit chooses N_sv; on a family the member is a second choice. ``uniform`` leaves
 it to the env (a member per episode from the env's seeded generator, as before). ``failures``
-draws members in proportion to how often their recent episodes failed, mixed with a uniform
-share, in the spirit of prioritized level replay (Jiang et al., 2021): a family's few hard
-members (the EV on a minor road) would otherwise get as few episodes as each easy one.
+draws members in proportion to how often their recent episodes failed (``collisions``: ended
+in a collision or off the road), mixed with a uniform share, in the spirit of prioritized
+level replay (Jiang et al., 2021): a family's few hard members (the EV on a minor road) would
+otherwise get as few episodes as each easy one.
 """
 
 from __future__ import annotations
@@ -18,17 +19,29 @@ from sumo_acl.scenario.schema import CurriculumSettings
 
 #: A member's failure score before its first episode: unvisited members are drawn early.
 UNSEEN_SCORE = 1.0
+#: The outcomes each ``members`` draw counts as a failure.
+FAILURES = {
+    "failures": frozenset({"collision", "offroad", "timeout"}),
+    "collisions": frozenset({"collision", "offroad"}),
+}
 
 
 class MemberSampler:
     """Draws family members by their recent failure rate, mixed with a uniform share.
 
     p_i = (1 - mix) s_i / sum_j s_j + mix / M, where s_i is an exponential moving average
-    (step ``rate``) of member i's failures (1 for a collision, an off-road or a time-out, 0 for
-    a success), starting at :data:`UNSEEN_SCORE`. When every score is 0 the draw is uniform.
+    (step ``rate``) of member i's failures (1 for an episode whose outcome is in ``failures``,
+    0 otherwise), starting at :data:`UNSEEN_SCORE`. When every score is 0 the draw is uniform.
     """
 
-    def __init__(self, names: Sequence[str], seed: int, mix: float = 0.5, rate: float = 0.02):
+    def __init__(
+        self,
+        names: Sequence[str],
+        seed: int,
+        mix: float = 0.5,
+        rate: float = 0.02,
+        failures: frozenset[str] = FAILURES["failures"],
+    ) -> None:
         if not names:
             raise ValueError("names: a member sampler needs at least one member")
         if len(set(names)) != len(names):
@@ -38,7 +51,7 @@ class MemberSampler:
         if not 0.0 < rate <= 1.0:
             raise ValueError(f"rate = {rate}: must be in (0, 1]")
         self.names = tuple(names)
-        self.mix, self.rate = mix, rate
+        self.mix, self.rate, self.failures = mix, rate, failures
         self.scores = np.full(len(names), UNSEEN_SCORE)
         self.rng = np.random.default_rng(seed)
         self._index = {name: i for i, name in enumerate(self.names)}
@@ -57,12 +70,13 @@ class MemberSampler:
         k = int(np.searchsorted(cdf, self.rng.random(), side="right"))
         return self.names[min(k, len(self.names) - 1)]
 
-    def update(self, name: str, success: bool) -> None:
-        """Report a finished episode on member ``name``."""
+    def update(self, name: str, outcome: str) -> None:
+        """Report a finished episode on member ``name`` and how it ended."""
         if name not in self._index:
             raise ValueError(f"member {name!r}: not one of {', '.join(self.names)}")
         i = self._index[name]
-        self.scores[i] += self.rate * ((0.0 if success else 1.0) - self.scores[i])
+        failed = 1.0 if outcome in self.failures else 0.0
+        self.scores[i] += self.rate * (failed - self.scores[i])
 
     def state_dict(self) -> dict[str, Any]:
         """Everything needed to continue exactly where this sampler is."""
@@ -85,6 +99,9 @@ def make_member_sampler(
     """The sampler ``settings.members`` names; None when the env draws members (``uniform``)."""
     if settings.members == "uniform":
         return None
-    if settings.members == "failures":
-        return MemberSampler(names, seed, settings.member_mix, settings.member_rate)
-    raise ValueError(f"members = {settings.members!r}: allowed: 'uniform', 'failures'")
+    if settings.members in FAILURES:
+        return MemberSampler(
+            names, seed, settings.member_mix, settings.member_rate, FAILURES[settings.members]
+        )
+    allowed = ", ".join(repr(k) for k in ("uniform", *FAILURES))
+    raise ValueError(f"members = {settings.members!r}: allowed: {allowed}")

@@ -20,7 +20,7 @@ Efficiency = Literal["remaining", "elapsed"]
 Activation = Literal["tanh", "relu"]
 Frame = Literal["world", "ego", "approach"]
 TrafficMode = Literal["fixed", "steady"]
-MemberDraw = Literal["uniform", "failures"]
+MemberDraw = Literal["uniform", "failures", "collisions"]
 
 
 def _ordered(name: str, pair: tuple[float, float]) -> None:
@@ -286,9 +286,9 @@ class CurriculumSettings:
     fixed_n_sv: int = setting(MAX_SV, ge=0, le=MAX_SV)
     """Fixed PPO: the N_sv of every episode."""
     members: MemberDraw = "uniform"
-    """On a junction family, each episode's member: ``uniform`` (the env's draw) or
-    ``failures`` (more often the members whose recent episodes failed;
-    :class:`sumo_acl.curriculum.members.MemberSampler`)."""
+    """On a junction family, each episode's member: ``uniform`` (the env's draw), ``failures``
+    (more often the members whose recent episodes failed) or ``collisions`` (... ended in a
+    collision); :class:`sumo_acl.curriculum.members.MemberSampler`."""
     member_mix: float = setting(0.5, ge=0.0, le=1.0)
     """``failures``: the share of the draw that stays uniform over the members."""
     member_rate: float = setting(0.02, gt=0.0, le=1.0)

@@ -369,7 +369,7 @@ class Trainer:
                         continue
                     curriculum.update(ep.n_sv, ep.ret)
                     if sampler is not None and ep.network is not None:
-                        sampler.update(ep.network, r.outcome == "success")
+                        sampler.update(ep.network, str(r.outcome))
                     probs = curriculum.probabilities()
                     wall = wall_before + time.perf_counter() - start
                     row = metrics_row(
