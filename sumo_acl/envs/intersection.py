@@ -17,6 +17,7 @@ from sumo_acl.envs.observation import (
     N_ROWS,
     ApproachFrame,
     approach_frame,
+    arrival_value,
     build_observation,
 )
 from sumo_acl.envs.reward import reward_terms
@@ -94,6 +95,9 @@ class _Network:
     """Per movement's (approach, exit) edges: the movements it must yield to."""
     major: frozenset[tuple[str, str]]
     """The movements on priority links (they never slow down for the junction)."""
+    stop_radius: dict[str, float]
+    """Per approach edge: the distance from the junction centre to its stop line, m (the arm
+    length less the edge's length: netconvert cuts each edge at the junction's border)."""
 
 
 def is_family(scenario: Scenario) -> bool:
@@ -121,13 +125,14 @@ def _network(scenario: Scenario) -> _Network:
     _check_start_speeds(scenario, junction)
     tasks = arm_tasks(junction, scenario.network.ego_arm)
     arm = next(a for a in junction.arms if a.name == scenario.network.ego_arm)
-    yields_to, major = {}, frozenset()
-    if scenario.observation.right_of_way:
+    yields_to, major, stop_radius = {}, frozenset(), {}
+    if scenario.observation.right_of_way or scenario.observation.arrival:
         layout = read_layout(files.net)
         yields_to, major = layout.yields_to(), layout.major_movements()
+        stop_radius = {e: junction.arm_length - n for e, n in layout.edge_length.items()}
     return _Network(
         scenario, junction, tasks, approach_frame(arm.angle, junction.arm_length),
-        observation_space(scenario, junction), yields_to, major,
+        observation_space(scenario, junction), yields_to, major, stop_radius,
     )  # fmt: skip
 
 
@@ -191,9 +196,10 @@ def observation_space(scenario: Scenario, junction: JunctionSpec) -> gym.spaces.
     if obs.clock:  # the share of the episode left, then zeros: all within [0, 1]
         low = np.vstack([low, np.zeros((1, N_COLS), dtype=np.float32)])
         high = np.vstack([high, np.ones((1, N_COLS), dtype=np.float32)])
-    if obs.right_of_way:  # yield values: 0, 0.5 or 1
-        low = np.vstack([low, np.zeros((1, N_COLS), dtype=np.float32)])
-        high = np.vstack([high, np.ones((1, N_COLS), dtype=np.float32)])
+    for extra in (obs.right_of_way, obs.arrival):  # yield values 0, 0.5 or 1; arrivals in [0, 1]
+        if extra:
+            low = np.vstack([low, np.zeros((1, N_COLS), dtype=np.float32)])
+            high = np.vstack([high, np.ones((1, N_COLS), dtype=np.float32)])
     return gym.spaces.Box(low=low, high=high, dtype=np.float32)
 
 
@@ -238,6 +244,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         self._approach: ApproachFrame
         self._yields_to: dict[tuple[str, str], frozenset[tuple[str, str]]]
         self._major: frozenset[tuple[str, str]]
+        self._stop_radius: dict[str, float]
         self._current = 0
         self._use(self._networks[0])
         self._backends: dict[int, Backend] = {}
@@ -279,6 +286,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         self._approach = network.approach
         self._yields_to = network.yields_to
         self._major = network.major
+        self._stop_radius = network.stop_radius
 
     @property
     def members(self) -> tuple[str, ...]:
@@ -342,15 +350,29 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         backend = self.backend
         left = 1.0 - elapsed / self.scenario.episode.t_max
         svs = backend.sv_states()
-        yields = None
-        if self.scenario.observation.right_of_way:
-            # Only a vehicle still to cross the junction has right of way over another.
+        settings = self.scenario.observation
+        yields = arrivals = None
+        if settings.right_of_way or settings.arrival:
             ego, others = backend.movements()
+        if settings.right_of_way:
+            # Only a vehicle still to cross the junction has right of way over another.
             first = self._yields_to.get(ego.edges, frozenset()) if ego else frozenset()
             yields = [self._yield_value(m, first) for m in others]
+        if settings.arrival:
+            arrivals = [
+                arrival_value(self._to_stop_line(sv, m), float(sv[2]))
+                for sv, m in zip(svs, others, strict=True)
+            ]
         return build_observation(
-            backend.ego_state(), svs, self.scenario.observation, self._approach, left, yields
+            backend.ego_state(), svs, settings, self._approach, left, yields, arrivals
         )
+
+    def _to_stop_line(self, sv: np.ndarray, move: Movement | None) -> float | None:
+        """Metres from an SV's front to its stop line (negative inside; None: it has crossed)."""
+        if move is None:
+            return None
+        half = self.scenario.traffic.length / 2
+        return float(np.hypot(sv[0], sv[1])) - self._stop_radius[move.edges[0]] - half
 
     def _yield_value(self, move: Movement | None, first: frozenset[tuple[str, str]]) -> float:
         """The right-of-way row's value for an SV on ``move`` (None: it has crossed)."""

@@ -2,10 +2,12 @@
 
 Row 0 is the EV, rows 1..6 the SVs nearest the EV first, zero rows for absent vehicles; with
 the [ours] option ``clock = true`` row 7 holds the share of the episode left in its first column,
-and with the [ours] option ``right_of_way = true`` a last row holds, for each SV row, 1 or 0.5
+and with the [ours] option ``right_of_way = true`` the next row holds, for each SV row, 1 or 0.5
 when the EV's movement must yield to that SV's (1: the SV's link never yields; 0 otherwise, for
 absent SVs, and once either vehicle has crossed the junction); the SV rows then come in groups
-by that value, highest first, each group nearest first.
+by that value, highest first, each group nearest first. With the [ours] option
+``arrival = true`` a last row holds, for each SV row, the time it needs to reach its stop line
+over :data:`ARRIVAL_HORIZON` (1 for absent SVs and SVs that have crossed).
 Columns: x, y, vx, vy, sin(psi), cos(psi) in the world frame (origin at the junction centre,
 x east, y north, psi counter-clockwise from east), positions divided by the position scale and
 velocities by the velocity scale. With the [ours] option ``frame = "ego"``, the SV rows' x, y,
@@ -34,14 +36,36 @@ COLUMNS = ("x", "y", "vx", "vy", "sin_psi", "cos_psi")
 N_COLS = len(COLUMNS)
 
 
+#: The arrival row's time scale, s: an SV this far away in time or more reads 1.
+ARRIVAL_HORIZON = 10.0
+#: The slowest speed the arrival time assumes, m/s: a standing SV reads a finite time.
+ARRIVAL_MIN_SPEED = 1.0
+
+
 def observation_shape(settings: ObservationSettings) -> tuple[int, int]:
-    """(rows, columns): 7 x 6, plus a row for the clock and a row for the right of way."""
-    return (N_ROWS + int(settings.clock) + int(settings.right_of_way), N_COLS)
+    """(rows, columns): 7 x 6, plus a row each for the clock, the right of way, the arrival."""
+    extra = int(settings.clock) + int(settings.right_of_way) + int(settings.arrival)
+    return (N_ROWS + extra, N_COLS)
 
 
 def right_of_way_row(settings: ObservationSettings) -> int | None:
-    """Index of the right-of-way row, or None without it (the last row: after the clock)."""
+    """Index of the right-of-way row, or None without it (after the clock)."""
     return N_ROWS + int(settings.clock) if settings.right_of_way else None
+
+
+def arrival_row(settings: ObservationSettings) -> int | None:
+    """Index of the arrival row, or None without it (the last row)."""
+    if not settings.arrival:
+        return None
+    return N_ROWS + int(settings.clock) + int(settings.right_of_way)
+
+
+def arrival_value(distance: float | None, speed: float) -> float:
+    """The arrival row's value for an SV ``distance`` m before its stop line (None: crossed)."""
+    if distance is None:
+        return 1.0
+    seconds = max(distance, 0.0) / max(speed, ARRIVAL_MIN_SPEED)
+    return min(seconds / ARRIVAL_HORIZON, 1.0)
 
 
 @dataclass(frozen=True)
@@ -73,6 +97,7 @@ def build_observation(
     approach: ApproachFrame | None = None,
     time_left: float | None = None,
     yields: list[float] | None = None,
+    arrivals: list[float] | None = None,
 ) -> np.ndarray:
     """The float32 (7, 6) observation from the EV's and the SVs' (x, y, speed, psi) states.
 
@@ -81,7 +106,8 @@ def build_observation(
     left, clipped to [0, 1]) with ``settings.clock``, which adds it as an eighth row; ``yields``
     (per SV, in ``svs`` order: above 0 when the EV must yield to it) with ``right_of_way``,
     the values of the right-of-way row, each in the column of its SV's row; the SV rows then
-    come in groups by that value, highest first, each group nearest first. Built row
+    come in groups by that value, highest first, each group nearest first; ``arrivals`` (per
+    SV, in ``svs`` order, :func:`arrival_value`) with ``arrival``, likewise. Built row
     by row in plain Python: at 7 x 6, numpy's per-call cost outweighs its arithmetic
     (measured: about 30 us a call with array operations, a third of that this way).
     """
@@ -128,4 +154,10 @@ def build_observation(
     row = right_of_way_row(settings)
     if row is not None:
         obs[row, : len(order)] = [yields[i] for i in order]
+    row = arrival_row(settings)
+    if row is not None:
+        if arrivals is None or len(arrivals) != len(order):
+            raise ValueError("arrival = true needs one arrival value per SV (arrivals)")
+        obs[row] = 1.0  # absent SVs never arrive
+        obs[row, : len(order)] = [arrivals[i] for i in order]
     return obs

@@ -169,7 +169,7 @@ class EpisodeSettings:
 
 @dataclass(frozen=True)
 class ObservationSettings:
-    """Scales, frame and extra rows of the 7 x 6 observation (a clock row, a right-of-way row)."""
+    """Scales, frame and extra rows of the 7 x 6 observation (clock, right of way, arrival)."""
 
     position_scale: float = setting(100.0, gt=0.0)
     """x and y are divided by this, m."""
@@ -193,6 +193,11 @@ class ObservationSettings:
     rows then hold the 1s first, then the 0.5s, then the rest, each group nearest first. Arm
     angles alone do not say which road is the major one
     (netconvert picks it among equal priorities), nor who comes from the right."""
+    arrival: bool = False
+    """[ours] A last row: column j is the time the SV in row j + 1 needs, at its present speed
+    (at least 1 m/s), to bring its front to its stop line (0 inside the junction), over 10 s
+    and clipped to [0, 1]; 1 for absent SVs and for SVs on their exit arm. Positions and
+    speeds hold it, but as a quotient, which a small network learns poorly."""
 
 
 @dataclass(frozen=True)
