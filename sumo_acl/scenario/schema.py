@@ -197,7 +197,8 @@ class ObservationSettings:
     """[ours] A last row: column j is the time the SV in row j + 1 needs, at its present speed
     (at least 1 m/s), to bring its front to its stop line (0 inside the junction), over 10 s
     and clipped to [0, 1]; 1 for absent SVs and for SVs on their exit arm. Positions and
-    speeds hold it, but as a quotient, which a small network learns poorly."""
+    speeds hold it only as a quotient, of a distance to a stop line the observation does not
+    show by a speed."""
 
 
 @dataclass(frozen=True)
