@@ -285,10 +285,13 @@ def test_the_network_option_picks_the_member(backend: str) -> None:
         env.close()
 
 
-def test_training_draws_members_by_failures_and_resumes_the_draw(tmp_path: Path) -> None:
+def test_training_draws_members_by_failures_and_resumes_the_draw(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     """With ``members = "failures"`` the trainer draws each episode's member from its own seeded
     sampler and reports each outcome to it: replaying the outcomes through a sampler of the
-    same seed ends in the checkpoint's state. One network is a clear error."""
+    same seed ends in the checkpoint's state, and a killed run resumes to it. One network is a
+    clear error."""
     import torch
     from small import small_ppo
 
@@ -313,10 +316,32 @@ def test_training_draws_members_by_failures_and_resumes_the_draw(tmp_path: Path)
     np.testing.assert_allclose(state["members"]["scores"], replica.scores, rtol=0, atol=0)
     assert state["members"]["rng"] == replica.rng.bit_generator.state
     assert any(s != 1.0 for s in replica.scores)
-    # Same seed, same run; the uniform draw (the env's own) is another run.
-    Trainer(config, scenario, tmp_path / "again", progress=False).run()
-    assert [r["outcome"] for r in read_metrics(tmp_path / "again" / "metrics.csv")] == [
-        r["outcome"] for r in rows
+    # Killed after its second checkpoint and resumed, the run ends as the whole one: the
+    # sampler's scores and generator come back from the checkpoint.
+    from sumo_acl.train import envpool
+
+    class Killed(envpool.EnvPool):
+        steps = 0
+
+        def step(self, actions: object) -> list:  # type: ignore[override]
+            Killed.steps += 1
+            if Killed.steps > 320:
+                raise KeyboardInterrupt
+            return super().step(actions)  # type: ignore[arg-type]
+
+    cut = tmp_path / "cut"
+    with monkeypatch.context() as patch:
+        patch.setattr("sumo_acl.train.trainer.EnvPool", Killed)
+        with pytest.raises(KeyboardInterrupt):
+            Trainer(config, scenario, cut, progress=False).run()
+    kept = torch.load(cut / "checkpoint.pt", weights_only=False)["episodes"]
+    assert 10 <= kept < 30
+    Trainer(config, scenario, cut, resume=True, progress=False).run()
+    resumed = torch.load(cut / "checkpoint.pt", weights_only=False)["members"]
+    assert resumed == state["members"]
+    keep = [c for c in rows[0] if c != "wall_s"]
+    assert [[r[c] for c in keep] for r in read_metrics(cut / "metrics.csv")] == [
+        [r[c] for c in keep] for r in rows
     ]
     one = dataclasses.replace(scenario, network=load_scenario().network)
     with pytest.raises(ValueError, match=r"curriculum\.members = 'failures': needs a junction"):
