@@ -33,7 +33,9 @@ def test_arrival_value_is_the_time_to_the_stop_line_over_the_horizon() -> None:
 
 
 def test_the_arrival_row_follows_the_sv_rows_and_reads_1_for_absent_svs() -> None:
-    base = load_scenario(REPO / "scenarios" / "family.toml").observation
+    family = load_scenario(REPO / "scenarios" / "family.toml").observation
+    assert family.arrival and family.right_of_way and family.clock  # the family's 10 x 6
+    base = dataclasses.replace(family, arrival=False)
     settings = dataclasses.replace(base, frame="world", arrival=True)
     assert observation_shape(settings) == (10, 6) and arrival_row(settings) == 9
     ego = np.array([0.0, -30.0, 5.0, np.pi / 2])

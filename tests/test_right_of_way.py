@@ -12,7 +12,7 @@ import pytest
 import sumolib
 
 import sumo_acl
-from sumo_acl.envs.observation import observation_shape
+from sumo_acl.envs.observation import observation_shape, right_of_way_row
 from sumo_acl.netgen import load_spec, network_files
 from sumo_acl.netgen.layout import read_layout
 from sumo_acl.scenario import load_scenario
@@ -142,7 +142,7 @@ def test_the_row_flags_exactly_the_svs_the_ev_must_yield_to(backend: str, traffi
                 states, ego = inner.sv_states(), inner.ego_state()
                 ego_now, moves = inner.movements()
                 assert len(moves) == len(states)
-                row, n = obs[-1], len(states)
+                row, n = obs[right_of_way_row(scenario.observation)], len(states)
                 assert not row[n:].any()
                 assert env.observation_space.contains(obs)
                 # Each SV row is one of the SVs: match them by position.
