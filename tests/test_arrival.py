@@ -1,4 +1,8 @@
-"""The arrival row: each SV's time to its stop line, checked against the simulators' own lanes."""
+"""The arrival row in the envs: each SV's time to its stop line, against the simulators' lanes.
+
+The row's own arithmetic and order are in tests/test_observation.py (simulator-free, so that
+mutation testing runs them).
+"""
 
 from __future__ import annotations
 
@@ -10,46 +14,12 @@ import numpy as np
 import pytest
 
 import sumo_acl
-from sumo_acl.envs.observation import (
-    ARRIVAL_HORIZON,
-    arrival_row,
-    arrival_value,
-    build_observation,
-    observation_shape,
-)
+from sumo_acl.envs.observation import arrival_row, arrival_value
 from sumo_acl.scenario import load_scenario
 
 REPO = Path(__file__).resolve().parents[1]
 #: Four arms at uneven angles (357, 81, 173, 270 degrees), one lane: every stop line differs.
 SKEWED = REPO / "networks" / "families" / "heldout" / "heldout-002"
-
-
-def test_arrival_value_is_the_time_to_the_stop_line_over_the_horizon() -> None:
-    assert arrival_value(None, 5.0) == 1.0  # crossed: arrives nowhere
-    assert arrival_value(-3.0, 5.0) == 0.0  # inside the junction
-    assert arrival_value(20.0, 5.0) == pytest.approx(4.0 / ARRIVAL_HORIZON)
-    assert arrival_value(3.0, 0.0) == pytest.approx(3.0 / ARRIVAL_HORIZON)  # at least 1 m/s
-    assert arrival_value(200.0, 5.0) == 1.0  # clipped
-
-
-def test_the_arrival_row_follows_the_sv_rows_and_reads_1_for_absent_svs() -> None:
-    family = load_scenario(REPO / "scenarios" / "family.toml").observation
-    assert family.arrival and family.right_of_way and family.clock  # the family's 10 x 6
-    base = dataclasses.replace(family, arrival=False)
-    settings = dataclasses.replace(base, frame="world", arrival=True)
-    assert observation_shape(settings) == (10, 6) and arrival_row(settings) == 9
-    ego = np.array([0.0, -30.0, 5.0, np.pi / 2])
-    svs = np.array([[40.0, 2.0, 5.0, np.pi], [0.0, -45.0, 3.0, np.pi / 2], [-20.0, -2.0, 4.0, 0.0]])
-    arrivals = [0.7, 0.2, 0.4]
-    obs = build_observation(ego, svs, settings, None, 0.5, [0.0, 0.0, 1.0], arrivals)
-    # Rows: the flagged SV first (index 2), then by distance to the EV: index 1, then 0.
-    np.testing.assert_allclose(obs[1:4, 0] * settings.position_scale, [-20.0, 0.0, 40.0])
-    np.testing.assert_allclose(obs[9], [0.4, 0.2, 0.7, 1.0, 1.0, 1.0], rtol=1e-6)
-    np.testing.assert_allclose(obs[8, :3], [1.0, 0.0, 0.0])
-    with pytest.raises(ValueError, match="arrival = true needs one arrival value per SV"):
-        build_observation(ego, svs, settings, None, 0.5, [0.0, 0.0, 1.0], [0.1])
-    alone = dataclasses.replace(settings, right_of_way=False)
-    assert arrival_row(alone) == 8 and arrival_row(base) is None
 
 
 def _simulator_distance(backend: object, k: int) -> float | None:

@@ -2,15 +2,19 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 import pytest
 
 from sumo_acl.envs.observation import (
+    ARRIVAL_HORIZON,
     COLUMNS,
     N_COLS,
     N_ROWS,
+    arrival_row,
+    arrival_value,
     build_observation,
     observation_shape,
     right_of_way_row,
@@ -193,3 +197,29 @@ def test_the_flags_follow_their_svs_which_come_first_and_absent_ones_are_zero() 
     for bad in (None, [1.0, 0.0]):
         with pytest.raises(ValueError, match=r"needs one yield flag per SV \(yields\)$"):
             build_observation(ego, svs, row_only, yields=bad)
+
+
+def test_arrival_value_is_the_time_to_the_stop_line_over_the_horizon() -> None:
+    assert arrival_value(None, 5.0) == 1.0  # crossed: arrives nowhere
+    assert arrival_value(-3.0, 5.0) == 0.0  # inside the junction
+    assert arrival_value(20.0, 5.0) == pytest.approx(4.0 / ARRIVAL_HORIZON)
+    assert arrival_value(3.0, 0.0) == pytest.approx(3.0 / ARRIVAL_HORIZON)  # at least 1 m/s
+    assert arrival_value(200.0, 5.0) == 1.0  # clipped
+
+
+def test_the_arrival_row_follows_the_sv_rows_and_reads_1_for_absent_svs() -> None:
+    base = ObservationSettings(clock=True, right_of_way=True)
+    settings = dataclasses.replace(base, arrival=True)
+    assert observation_shape(settings) == (10, 6) and arrival_row(settings) == 9
+    ego = np.array([0.0, -30.0, 5.0, np.pi / 2])
+    svs = np.array([[40.0, 2.0, 5.0, np.pi], [0.0, -45.0, 3.0, np.pi / 2], [-20.0, -2.0, 4.0, 0.0]])
+    arrivals = [0.7, 0.2, 0.4]
+    obs = build_observation(ego, svs, settings, None, 0.5, [0.0, 0.0, 1.0], arrivals)
+    # Rows: the flagged SV first (index 2), then by distance to the EV: index 1, then 0.
+    np.testing.assert_allclose(obs[1:4, 0] * settings.position_scale, [-20.0, 0.0, 40.0])
+    np.testing.assert_allclose(obs[9], [0.4, 0.2, 0.7, 1.0, 1.0, 1.0], rtol=1e-6)
+    np.testing.assert_allclose(obs[8, :3], [1.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match="arrival = true needs one arrival value per SV"):
+        build_observation(ego, svs, settings, None, 0.5, [0.0, 0.0, 1.0], [0.1])
+    alone = dataclasses.replace(settings, right_of_way=False)
+    assert arrival_row(alone) == 8 and arrival_row(base) is None
