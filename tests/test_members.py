@@ -72,16 +72,30 @@ def test_draws_are_seeded_and_a_restored_state_continues_exactly() -> None:
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
-        ({"names": []}, "at least one member"),
+        ({"names": []}, "^names: a member sampler needs at least one member$"),
         ({"names": ["a", "a"]}, "must be distinct"),
         ({"mix": 1.5}, r"mix = 1.5: must be in \[0, 1\]"),
         ({"rate": 0.0}, r"rate = 0.0: must be in \(0, 1\]"),
+        ({"rate": 1.5}, r"rate = 1.5: must be in \(0, 1\]"),
     ],
 )
 def test_bad_sampler_settings_are_clear_errors(kwargs: dict, message: str) -> None:
     args = {"names": ["a", "b"], "seed": 0, **kwargs}
     with pytest.raises(ValueError, match=message):
         MemberSampler(**args)
+
+
+def test_the_ends_of_the_mix_and_rate_ranges_are_allowed() -> None:
+    uniform = MemberSampler(["a", "b"], seed=0, mix=1.0, rate=1.0)
+    uniform.update("a", "success")
+    np.testing.assert_allclose(uniform.probabilities(), [0.5, 0.5])  # mix 1: always uniform
+
+
+def test_a_stored_state_of_integer_scores_is_read_as_floats() -> None:
+    sampler = MemberSampler(["a", "b"], seed=0, rate=0.5)
+    sampler.load_state_dict({"rng": sampler.rng.bit_generator.state, "scores": [1, 0]})
+    sampler.update("b", "collision")  # an integer array would refuse the float step
+    np.testing.assert_allclose(sampler.scores, [1.0, 0.5])
 
 
 def test_unknown_member_and_mismatched_state_are_errors() -> None:
@@ -100,6 +114,8 @@ def test_the_scenario_setting_names_the_sampler() -> None:
     failures = dataclasses.replace(curriculum, members="failures", member_mix=0.3, member_rate=0.1)
     sampler = make_member_sampler(failures, ["a", "b"], 0)
     assert isinstance(sampler, MemberSampler)
+    same = MemberSampler(["a", "b"], 0)
+    assert [sampler.sample() for _ in range(50)] == [same.sample() for _ in range(50)]  # seeded
     assert (sampler.mix, sampler.rate, sampler.names) == (0.3, 0.1, ("a", "b"))
     assert sampler.failures == {"collision", "offroad", "timeout"}
     collisions = dataclasses.replace(curriculum, members="collisions")

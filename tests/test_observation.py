@@ -219,7 +219,9 @@ def test_the_arrival_row_follows_the_sv_rows_and_reads_1_for_absent_svs() -> Non
     np.testing.assert_allclose(obs[1:4, 0] * settings.position_scale, [-20.0, 0.0, 40.0])
     np.testing.assert_allclose(obs[9], [0.4, 0.2, 0.7, 1.0, 1.0, 1.0], rtol=1e-6)
     np.testing.assert_allclose(obs[8, :3], [1.0, 0.0, 0.0])
-    with pytest.raises(ValueError, match="arrival = true needs one arrival value per SV"):
+    with pytest.raises(
+        ValueError, match=r"^arrival = true needs one arrival value per SV \(arrivals\)$"
+    ):
         build_observation(ego, svs, settings, None, 0.5, [0.0, 0.0, 1.0], [0.1])
     alone = dataclasses.replace(settings, right_of_way=False)
     assert arrival_row(alone) == 8 and arrival_row(base) is None

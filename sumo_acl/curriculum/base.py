@@ -13,6 +13,17 @@ from sumo_acl.scenario.schema import MAX_SV
 N_ARMS = MAX_SV + 1
 
 
+def inverse_cdf(probabilities: np.ndarray, u: float) -> int:
+    """The index a uniform draw ``u`` in [0, 1) picks from ``probabilities``.
+
+    Generator.choice(p=...) validates p on every call, which cost more than a whole env step.
+    An index of probability 0 is never picked (not even by u = 0), and the min() guards against
+    a cumulative sum a rounding error below 1.
+    """
+    cdf = np.cumsum(probabilities)
+    return min(int(np.searchsorted(cdf, u, side="right")), len(probabilities) - 1)
+
+
 class Curriculum(abc.ABC):
     """Chooses the number of SVs (an arm in 0..6) of each training episode.
 
@@ -34,10 +45,7 @@ class Curriculum(abc.ABC):
 
     def sample(self) -> int:
         """Draw the arm (N_sv) of the next episode."""
-        # Inverse-CDF sampling: Generator.choice(p=...) validates p on every call, which cost
-        # more than a whole env step. The min() guards against a cumulative sum just below 1.
-        cdf = np.cumsum(self.probabilities())
-        return min(int(np.searchsorted(cdf, self.rng.random(), side="right")), N_ARMS - 1)
+        return inverse_cdf(self.probabilities(), self.rng.random())
 
     def update(self, arm: int, episode_return: float) -> None:
         """Report a finished episode's arm and undiscounted return."""

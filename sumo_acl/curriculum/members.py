@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from sumo_acl.curriculum.base import inverse_cdf
 from sumo_acl.scenario.schema import CurriculumSettings
 
 #: A member's failure score before its first episode: unvisited members are drawn early.
@@ -65,10 +66,7 @@ class MemberSampler:
 
     def sample(self) -> str:
         """The member of the next episode."""
-        # Inverse-CDF sampling, as the N_sv curricula (Generator.choice re-validates p).
-        cdf = np.cumsum(self.probabilities())
-        k = int(np.searchsorted(cdf, self.rng.random(), side="right"))
-        return self.names[min(k, len(self.names) - 1)]
+        return self.names[inverse_cdf(self.probabilities(), self.rng.random())]
 
     def update(self, name: str, outcome: str) -> None:
         """Report a finished episode on member ``name`` and how it ended."""
