@@ -13,7 +13,8 @@ alternating, best of ``--repeat`` each; and highway-env's stock ``intersection-v
 scene and 3 actions, 15 Hz) as a reference. Last, SUMO resets on cross4 against resets on the
 committed default junction family, where each episode draws its member and a change of
 network restarts the simulation on it (``--family-resets``); and SUMO steps with the
-right-of-way row against steps without it (``--row-episodes``).
+right-of-way and arrival rows (``scenarios/family.toml``'s) against steps without them
+(``--row-episodes``).
 Compare ratios: machines are noisy.
 """
 
@@ -257,10 +258,10 @@ def run_resets(resets: int, n_sv: int, family: bool) -> tuple[list[float], int]:
     return times, changes
 
 
-def run_row(episodes: int, n_sv: int, right_of_way: bool) -> tuple[float, int]:
+def run_row(episodes: int, n_sv: int, rows: bool) -> tuple[float, int]:
     """Seconds in ``step`` and steps of the SUMO env on cross4, with or without the
-    right-of-way row: the same seeds and action draws, so the same episodes (the row changes
-    what the EV sees, not what it does)."""
+    right-of-way and arrival rows: the same seeds and action draws, so the same episodes (the
+    rows change what the EV sees, not what it does)."""
     import dataclasses
 
     from sumo_acl.envs.intersection import ACTIONS
@@ -268,7 +269,7 @@ def run_row(episodes: int, n_sv: int, right_of_way: bool) -> tuple[float, int]:
 
     base = load_scenario()
     scenario = dataclasses.replace(
-        base, observation=dataclasses.replace(base.observation, right_of_way=right_of_way)
+        base, observation=dataclasses.replace(base.observation, right_of_way=rows, arrival=rows)
     )
     env = gym.make(sumo_acl.SUMO_ENV_ID, scenario=scenario)
     rng = np.random.default_rng(0)
@@ -302,7 +303,7 @@ def main() -> None:
     )
     parser.add_argument(
         "--row-episodes", type=int, default=100,
-        help="SUMO episodes with and without the right-of-way row",
+        help="SUMO episodes with and without the right-of-way and arrival rows",
     )  # fmt: skip
     args = parser.parse_args()
     # A shared machine slows either run at times: the best of several alternating runs of
@@ -361,16 +362,17 @@ def main() -> None:
           f"{1e3 * statistics.median(one):.2f} ms; the default family (a member drawn per "
           f"episode, {changes} network changes) median {1e3 * statistics.median(fam):.2f} ms, "
           f"mean {1e3 * statistics.mean(fam):.2f} ms: {ratio:.1f}x")  # fmt: skip
-    # The right-of-way row reads each SV's road every step; without it the env reads none.
+    # The two rows read each SV's road every step; without them the env reads none.
     row_s = plain_s = math.inf
     for _ in range(args.repeat):
-        run_s, row_steps = run_row(args.row_episodes, args.n_sv, right_of_way=True)
+        run_s, row_steps = run_row(args.row_episodes, args.n_sv, rows=True)
         row_s = min(row_s, run_s)
-        run_s, plain_row_steps = run_row(args.row_episodes, args.n_sv, right_of_way=False)
+        run_s, plain_row_steps = run_row(args.row_episodes, args.n_sv, rows=False)
         plain_s = min(plain_s, run_s)
-    assert row_steps == plain_row_steps, "the row changed the episodes"
-    print(f"SUMO step with the right-of-way row: {row_steps} steps at N_sv = {args.n_sv} "
-          f"(best of {args.repeat}), {row_steps / row_s:.0f} steps/s with it, "
+    assert row_steps == plain_row_steps, "the rows changed the episodes"
+    print(f"SUMO step with the right-of-way and arrival rows: {row_steps} steps at N_sv = "
+          f"{args.n_sv} "
+          f"(best of {args.repeat}), {row_steps / row_s:.0f} steps/s with them, "
           f"{row_steps / plain_s:.0f} without: {row_s / plain_s:.2f}x the time")  # fmt: skip
 
 
