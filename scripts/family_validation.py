@@ -30,12 +30,13 @@ def ev_on_minor_arm(member: Path, ego_arm: str) -> bool:
     """A priority junction where none of the EV's movements is on a priority link."""
     from sumo_acl.netgen import load_spec, network_files
     from sumo_acl.netgen.layout import read_layout
+    from sumo_acl.netgen.spec import in_edge
 
     files = network_files(member)
     if load_spec(files.spec).junction_type != "priority":
         return False
     major = read_layout(files.net).major_movements()
-    return not any(start == f"{ego_arm}_in" for start, _ in major)
+    return not any(start == in_edge(ego_arm) for start, _ in major)
 
 
 def score(job: tuple[str, str, str, int]) -> tuple[str, str, dict[str, float]]:

@@ -232,6 +232,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         self.family: str | None = self.scenario.network.dir if is_family(self.scenario) else None
         """The junction family folder the networks are drawn from; None on one network."""
         self._networks = [_network(sc) for sc in member_scenarios(self.scenario)]
+        self._member_index = {n.junction.name: k for k, n in enumerate(self._networks)}
         spaces = [n.space for n in self._networks]
         self.observation_space = gym.spaces.Box(
             low=np.minimum.reduce([b.low for b in spaces]),
@@ -291,14 +292,14 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
     @property
     def members(self) -> tuple[str, ...]:
         """The family's member names (the ``network`` reset option); one name on one network."""
-        return tuple(n.junction.name for n in self._networks)
+        return tuple(self._member_index)
 
     def _draw_network(self, name: str | None) -> None:
         """A family's member for the next episode: ``name``, or from the env's seeded generator."""
         if name is None:
             k = int(self.np_random.integers(len(self._networks)))
         else:
-            k = self.members.index(name)
+            k = self._member_index[name]
         if k == self._current:
             return
         self._use(self._networks[k])
@@ -389,7 +390,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         """
         super().reset(seed=seed)
         name = (options or {}).get("network")
-        if name is not None and name not in self.members:
+        if name is not None and name not in self._member_index:
             raise ValueError(f"reset option network = {name!r}: allowed: {', '.join(self.members)}")
         if self.family is not None:
             self._draw_network(name)

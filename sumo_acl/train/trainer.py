@@ -265,7 +265,7 @@ class Trainer:
                 f"curriculum.members = {scenario.curriculum.members!r}: needs a junction family; "
                 f"network.dir = {scenario.network.dir} is one network (use 'uniform')"
             )
-        sampler = make_member_sampler(scenario.curriculum, names, member_seed) if names else None
+        sampler = make_member_sampler(scenario.curriculum, names, member_seed)
         rng = np.random.default_rng(loop_seed)
         state = self._resume_state
         obs_shape = observation_shape(scenario.observation)
