@@ -288,11 +288,12 @@ def test_the_network_option_picks_the_member(backend: str) -> None:
 def test_training_draws_members_by_failures_and_resumes_the_draw(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    """With ``members = "failures"`` the trainer draws each episode's member from its own seeded
-    sampler and reports each outcome to it: replaying the outcomes through a sampler of the
-    same seed ends in the checkpoint's state, and a killed run resumes to it. One network is a
-    clear error."""
+    """With ``members = "failures"`` the trainer chooses each episode's member by the sampler's
+    probabilities and reports each outcome to it: replaying the members and outcomes through a
+    fresh sampler ends in the checkpoint's state, and a killed run resumes to it. One network
+    is a clear error."""
     import torch
+    from recording_env import record_envs
     from small import small_ppo
 
     from sumo_acl.curriculum.members import MemberSampler
@@ -304,41 +305,46 @@ def test_training_draws_members_by_failures_and_resumes_the_draw(
     curriculum = dataclasses.replace(base.curriculum, members="failures", member_rate=0.3)
     scenario = dataclasses.replace(base, curriculum=curriculum)
     config = TrainConfig(method="random-cppo", episodes=30, seed=4, checkpoint_every=10)
-    Trainer(config, scenario, tmp_path / "run", progress=False).run()
+    with monkeypatch.context() as patch:
+        envs = record_envs(patch)
+        Trainer(config, scenario, tmp_path / "run", progress=False).run()
+    (env,) = envs
     rows = read_metrics(tmp_path / "run" / "metrics.csv")
     state = torch.load(tmp_path / "run" / "checkpoint.pt", weights_only=False)
-    # The member draw's seed: the third word of the run seed's SeedSequence.
-    replica = MemberSampler(
-        network_members(scenario), int(np.random.SeedSequence(4).generate_state(3)[2]), 0.5, 0.3
-    )
-    for row in rows:
-        replica.update(replica.sample(), row["outcome"])
+    # Every episode ran on the member the trainer chose, and the sampler heard its outcome:
+    # replaying the members and outcomes through a fresh sampler ends in the checkpoint's.
+    members = [options["network"] for _, options in env.resets[:30]]
+    assert env.outcomes[:30] == [r["outcome"] for r in rows]
+    replica = MemberSampler(network_members(scenario), 0, 0.5, 0.3)
+    for member, outcome in zip(members, env.outcomes[:30], strict=True):
+        replica.update(member, outcome)
     np.testing.assert_allclose(state["members"]["scores"], replica.scores, rtol=0, atol=0)
-    assert state["members"]["rng"] == replica.rng.bit_generator.state
     assert any(s != 1.0 for s in replica.scores)
+    assert len(set(members)) > 1
     # Killed after its second checkpoint and resumed, the run ends as the whole one: the
-    # sampler's scores and generator come back from the checkpoint.
-    from sumo_acl.train import envpool
+    # sampler's scores come back from the checkpoint, the workers' draws with their state.
+    from sumo_acl.train.workers import WorkerPool
 
-    class Killed(envpool.EnvPool):
-        steps = 0
+    collect = WorkerPool.collect
+    calls = 0
 
-        def step(self, actions: object) -> list:  # type: ignore[override]
-            Killed.steps += 1
-            if Killed.steps > 320:
-                raise KeyboardInterrupt
-            return super().step(actions)  # type: ignore[arg-type]
+    def killed(self: WorkerPool, *args: object) -> object:
+        nonlocal calls
+        calls += 1
+        if calls > 3:
+            raise KeyboardInterrupt
+        return collect(self, *args)  # type: ignore[arg-type]
 
     cut = tmp_path / "cut"
     with monkeypatch.context() as patch:
-        patch.setattr("sumo_acl.train.trainer.EnvPool", Killed)
+        patch.setattr(WorkerPool, "collect", killed)
         with pytest.raises(KeyboardInterrupt):
             Trainer(config, scenario, cut, progress=False).run()
     kept = torch.load(cut / "checkpoint.pt", weights_only=False)["episodes"]
     assert 10 <= kept < 30
     Trainer(config, scenario, cut, resume=True, progress=False).run()
     resumed = torch.load(cut / "checkpoint.pt", weights_only=False)["members"]
-    assert resumed == state["members"]
+    assert resumed["scores"] == state["members"]["scores"]
     keep = [c for c in rows[0] if c != "wall_s"]
     assert [[r[c] for c in keep] for r in read_metrics(cut / "metrics.csv")] == [
         [r[c] for c in keep] for r in rows

@@ -7,11 +7,14 @@ import multiprocessing as mp
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from sumo_acl.envs import SUMO_ENV_ID
+from sumo_acl.ppo.numpy_actor import NumpyActor
 from sumo_acl.scenario import load_scenario
-from sumo_acl.train.envpool import EnvPool
+from sumo_acl.train.collect import DrawPlan
+from sumo_acl.train.workers import WorkerPool
 
 # Runs in a fresh process, so that the counts are not disturbed by other tests.
 COUNTS = """
@@ -42,15 +45,28 @@ def test_close_leaves_no_file_handle_or_thread() -> None:
     assert counts["open"][0][0] > counts["before"][0]
 
 
-def test_env_pool_close_ends_its_subprocesses() -> None:
-    pool = EnvPool(SUMO_ENV_ID, load_scenario(), 2)
+def test_worker_pool_close_ends_its_subprocesses() -> None:
+    pool = WorkerPool(SUMO_ENV_ID, load_scenario(), [((1, w), (2, w)) for w in range(2)])
     procs = list(pool._procs)
     assert all(p.is_alive() for p in procs)
-    pool.reset(0, 1, {"n_sv": 2, "task": "left"})
+    shape = pool_obs_size()
+    rng = np.random.default_rng(0)
+    actor = NumpyActor(
+        rng.normal(size=(8, shape)), np.zeros(8), rng.normal(size=(5, 8)), np.zeros(5), "tanh"
+    )
+    plan = DrawPlan(np.full(7, 1 / 7), ("left", "straight", "right"))
+    parts = pool.collect(5, plan, actor)
+    assert [p.actions.shape for p in parts] == [(5,), (5,)]
     pool.close()
     assert not any(p.is_alive() for p in procs)
     assert mp.active_children() == []
     pool.close()  # twice is fine
+
+
+def pool_obs_size() -> int:
+    from sumo_acl.envs.observation import observation_shape
+
+    return int(np.prod(observation_shape(load_scenario().observation)))
 
 
 MEMORY = """

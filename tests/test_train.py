@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
+from recording_env import record_envs
 
 from sumo_acl.cli import main
 from sumo_acl.curriculum import make_curriculum
@@ -21,7 +22,7 @@ from sumo_acl.envs import ENV_IDS
 from sumo_acl.ppo import load_policy
 from sumo_acl.scenario import Scenario, load_scenario
 from sumo_acl.seeds import TRAIN_SEED_LIMIT
-from sumo_acl.train import TrainConfig, Trainer, envpool
+from sumo_acl.train import TrainConfig, Trainer
 from sumo_acl.train.records import COLUMNS, WALL_COLUMNS, read_metrics
 from sumo_acl.train.trainer import read_snapshot_index
 from sumo_acl.typedconfig import dumps
@@ -78,56 +79,30 @@ def test_same_seed_same_run_and_the_curriculum_in_the_loop(
     )
 
 
-class RecordingPool(envpool.EnvPool):
-    """The real env pool, recording every reset's seed and every step's reward per env."""
-
-    def __init__(self, *args: object, **kw: object) -> None:
-        super().__init__(*args, **kw)  # type: ignore[arg-type]
-        self.seeds: list[int] = []
-        self.episodes: list[list[float]] = []
-        self._running: dict[int, list[float]] = {}
-
-    def reset(self, i: int, seed: int, options: dict, replay: list[int] | None = None):  # type: ignore[no-untyped-def, override]
-        self.seeds.append(seed)
-        self._running[i] = []
-        return super().reset(i, seed, options, replay)
-
-    def step(self, actions: np.ndarray) -> list:  # type: ignore[type-arg]
-        results = super().step(actions)
-        for i, r in enumerate(results):
-            self._running[i].append(r.reward)
-            if r.terminated or r.truncated:
-                self.episodes.append(self._running[i])
-        return results
-
-
 def test_training_seeds_and_the_returns_the_curriculum_learns_from(
     scenario: Scenario, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """Env seeds stay in the training range; the curriculum sees each undiscounted return."""
-    pools: list[RecordingPool] = []
-
-    def recording(*args: object, **kw: object) -> RecordingPool:
-        pools.append(RecordingPool(*args, **kw))
-        return pools[-1]
-
-    monkeypatch.setattr("sumo_acl.train.trainer.EnvPool", recording)
+    envs = record_envs(monkeypatch)
     folder = tmp_path / "run"
     rows = train(scenario, folder, episodes=40)
-    (pool,) = pools
+    (env,) = envs
+    seeds = [seed for seed, _ in env.resets]
     # 40 episodes from [0, 2^32) would all fall below 2^31 with probability 2^-40.
-    assert len(pool.seeds) == 40 and all(0 <= s < TRAIN_SEED_LIMIT for s in pool.seeds)
-    assert len(set(pool.seeds)) == 40
+    # The worker fills its rollout past the run's 40th episode; the run learns from 40.
+    seeds = seeds[:40]
+    assert len(seeds) == 40 and all(0 <= s < TRAIN_SEED_LIMIT for s in seeds)
+    assert len(set(seeds)) == 40
     # The return column is the sum of the episode's step rewards (not discounted, not the last).
     returns = [float(r["return"]) for r in rows]
-    np.testing.assert_allclose(returns, [sum(e) for e in pool.episodes], atol=1e-6)
-    assert any(len(e) > 1 and sum(e) != e[-1] for e in pool.episodes)
+    np.testing.assert_allclose(returns, [sum(e) for e in env.episodes[:40]], atol=1e-6)
+    assert any(len(e) > 1 and sum(e) != e[-1] for e in env.episodes[:40])
     # The bandit in the checkpoint equals a fresh bandit fed each row's N_sv and its episode's
     # return (the exact sum: metrics.csv rounds to 6 decimals, which the bandit's 1/p and
     # rescaling by the return range turn into differences above rtol 1e-12).
     state = torch.load(folder / "checkpoint.pt", weights_only=True)["curriculum"]
     replay = make_curriculum("rd-acppo-exp", scenario.curriculum, seed=5)
-    for r, e in zip(rows, pool.episodes, strict=True):
+    for r, e in zip(rows, env.episodes[:40], strict=True):
         replay.update(int(r["n_sv"]), sum(e))
     expected = replay.state_dict()
     for key in ("weights", "target_weights", "r_min", "r_max", "episodes"):
@@ -155,8 +130,16 @@ def test_baseline_curricula_pick_their_arms(scenario: Scenario, tmp_path: Path) 
         scenario,
         curriculum=dataclasses.replace(scenario.curriculum, manual_schedule=((0, 0), (5, 3))),
     )
-    manual = train(manual_scenario, tmp_path / "manual", method="manual-cppo", episodes=12)
-    assert [int(r["n_sv"]) for r in manual] == [0] * 5 + [3] * 7
+    manual = train(manual_scenario, tmp_path / "manual", method="manual-cppo", episodes=30)
+    # An episode draws from the curriculum as it stood when the rollout holding its first step
+    # began: N_sv 3 once 5 episodes had ended before that rollout (128 steps, one env).
+    first_steps = [0] + [int(r["step"]) for r in manual[:-1]]
+    ended = [int(r["step"]) for r in manual]
+    expected = [
+        3 if sum(e <= first // 128 * 128 for e in ended) >= 5 else 0 for first in first_steps
+    ]
+    assert [int(r["n_sv"]) for r in manual] == expected
+    assert expected[:5] == [0] * 5 and expected[-1] == 3
 
 
 def test_subprocess_env_matches_the_in_process_env(scenario: Scenario, tmp_path: Path) -> None:

@@ -114,7 +114,7 @@ class CurriculumOptions(gym.Wrapper[np.ndarray, np.int64, np.ndarray, np.int64])
 
 def _make_one(env_id: str, scenario: Scenario) -> Callable[[], gym.Env[Any, Any]]:
     def make() -> gym.Env[Any, Any]:
-        from sumo_acl.train.envpool import make_env
+        from sumo_acl.train.collect import make_env
 
         return make_env(env_id, scenario)
 

@@ -12,6 +12,7 @@ import torch
 
 from sumo_acl.ppo.gae import gae
 from sumo_acl.ppo.loss import actor_loss, critic_loss
+from sumo_acl.ppo.numpy_actor import NumpyActor
 from sumo_acl.ppo.policy import Actor, Critic, PolicyShape
 from sumo_acl.ppo.rollout import Rollout
 from sumo_acl.scenario.schema import PpoSettings
@@ -59,28 +60,23 @@ class PPO:
     def act(self, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Sample an action for each observation of a batch; returns (actions, log-probs).
 
-        Runs the actor in numpy on a copy of its weights taken after each update: for a batch
-        of a few observations this is about 20x cheaper than torch's per-call overhead.
+        Runs :meth:`numpy_actor` (see :mod:`sumo_acl.ppo.numpy_actor`), drawing from this
+        learner's own sampling stream.
         """
-        w1, b1, w2, b2 = self._actor_np
-        hidden = obs.reshape(len(obs), w1.shape[1]) @ w1.T + b1
-        hidden = np.tanh(hidden) if self.settings.activation == "tanh" else np.maximum(hidden, 0)
-        logits = hidden @ w2.T + b2
-        shifted = logits - logits.max(axis=1, keepdims=True)
-        log_p = shifted - np.log(np.exp(shifted).sum(axis=1, keepdims=True))
-        # Inverse-CDF sampling: the action is the number of cumulative probabilities below u.
-        # The last one is left out: it is 1 up to rounding, and u < 1 always picks some action.
-        u = self.sample_rng.random(len(obs))
-        cdf = np.exp(log_p[:, :-1]).cumsum(axis=1)
-        actions = (cdf < u[:, None]).sum(axis=1)
-        return actions.astype(np.int64), log_p[np.arange(len(obs)), actions].astype(np.float32)
+        return self._actor_np.sample(obs, self.sample_rng.random(len(obs)))
+
+    def numpy_actor(self) -> NumpyActor:
+        """The actor as of the last update, in numpy: what rollout workers run."""
+        return self._actor_np
 
     def _sync_actor(self) -> None:
         first, last = self.actor.net[0], self.actor.net[2]
         assert isinstance(first, torch.nn.Linear) and isinstance(last, torch.nn.Linear)
-        self._actor_np = tuple(
-            t.detach().double().numpy() for t in (first.weight, first.bias, last.weight, last.bias)
+        w1, b1, w2, b2 = (
+            t.detach().double().numpy().copy()
+            for t in (first.weight, first.bias, last.weight, last.bias)
         )
+        self._actor_np = NumpyActor(w1, b1, w2, b2, self.settings.activation)
 
     @torch.no_grad()
     def values(self, obs: np.ndarray) -> np.ndarray:

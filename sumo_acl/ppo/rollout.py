@@ -57,6 +57,40 @@ class Rollout:
         self.valid[t] = True if valid is None else valid
         self.size += 1
 
+    def put(
+        self,
+        env: int,
+        obs: np.ndarray,
+        actions: np.ndarray,
+        log_probs: np.ndarray,
+        rewards: np.ndarray,
+        terminated: np.ndarray,
+        truncated: np.ndarray,
+        next_obs: np.ndarray,
+        valid: np.ndarray,
+    ) -> None:
+        """Store env ``env``'s steps of a whole rollout at once (a rollout worker's part).
+
+        The rollout counts as full once every env's column is put; :meth:`keep` shortens it.
+        """
+        if len(actions) != self.capacity:
+            raise ValueError(f"{len(actions)} steps for a rollout of {self.capacity}")
+        self.obs[:, env] = obs
+        self.actions[:, env] = actions
+        self.log_probs[:, env] = log_probs
+        self.rewards[:, env] = rewards
+        self.terminated[:, env] = terminated
+        self.truncated[:, env] = truncated
+        self.next_obs[:, env] = next_obs
+        self.valid[:, env] = valid
+        self.size = self.capacity
+
+    def keep(self, steps: int) -> None:
+        """Keep only the first ``steps`` steps of every env (the run ended inside the rollout)."""
+        if not 0 <= steps <= self.size:
+            raise ValueError(f"keep {steps} steps: the rollout holds {self.size}")
+        self.size = steps
+
     def cut(self, env: int) -> None:
         """End env ``env``'s episode at its latest stored step, as a truncation (it was lost)."""
         if self.size:

@@ -1,7 +1,7 @@
 """Training: the loop shared by the five methods, its env pool, records and checkpoints.
 
 The names are loaded on first use, so that the env pool's subprocesses, which import
-``sumo_acl.train.envpool``, do not load torch.
+``sumo_acl.train.workers`` and ``sumo_acl.train.collect``, do not load torch.
 """
 
 from __future__ import annotations

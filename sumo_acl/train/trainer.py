@@ -10,13 +10,12 @@ exactly where an uninterrupted run ends.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import shutil
 import sys
 import time
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -32,8 +31,7 @@ from sumo_acl.envs.observation import observation_shape
 from sumo_acl.ppo import PPO, Actor, Rollout, save_policy
 from sumo_acl.ppo.policy import atomic_torch_save, first_line
 from sumo_acl.scenario import Scenario
-from sumo_acl.seeds import TRAIN_SEED_LIMIT
-from sumo_acl.train.envpool import EnvPool, Fault, StepResult
+from sumo_acl.train.collect import DrawPlan, Finished, Lost
 from sumo_acl.train.lock import LOCK_FILE, RunLock, holds_run_files
 from sumo_acl.train.records import (
     METRICS_FILE,
@@ -44,6 +42,7 @@ from sumo_acl.train.records import (
     metrics_row,
     read_metrics,
 )
+from sumo_acl.train.workers import WorkerPool
 from sumo_acl.typedconfig import dumps
 
 CHECKPOINT_FILE = "checkpoint.pt"
@@ -57,7 +56,8 @@ RUN_FILES = frozenset(
     {CHECKPOINT_FILE, POLICY_FILE, SNAPSHOT_DIR, SNAPSHOT_INDEX, CONFIG_FILE, METRICS_FILE,
      TENSORBOARD_DIR}
 )  # fmt: skip
-CHECKPOINT_VERSION = 1
+#: 2: the running episodes are kept per rollout worker (version 1 runs: start them again).
+CHECKPOINT_VERSION = 2
 #: The summary's success rate is over this many last episodes.
 TAIL_EPISODES = 500
 
@@ -90,28 +90,6 @@ class TrainConfig:
             raise ValueError(f"snapshot_every = {self.snapshot_every}: must be 0 (none) or more")
         if not 0 <= self.seed < 2**32:
             raise ValueError(f"seed = {self.seed}: must be in 0..2**32-1")
-
-
-@dataclass
-class _Episode:
-    """A running episode, as much as is needed to rebuild it by replay."""
-
-    seed: int
-    n_sv: int
-    task: str | None
-    """None on a junction family: the env draws the task with the member (from the seed)."""
-    actions: list[int] = field(default_factory=list)
-    ret: float = 0.0
-    network: str | None = None
-    """The family member the trainer chose; None: the env draws it (or one network)."""
-
-    def options(self) -> dict[str, Any]:
-        options: dict[str, Any] = {"n_sv": self.n_sv}
-        if self.task is not None:
-            options["task"] = self.task
-        if self.network is not None:
-            options["network"] = self.network
-        return options
 
 
 @dataclass(frozen=True)
@@ -266,24 +244,25 @@ class Trainer:
                 f"network.dir = {scenario.network.dir} is one network (use 'uniform')"
             )
         sampler = make_member_sampler(scenario.curriculum, names, member_seed)
-        rng = np.random.default_rng(loop_seed)
         state = self._resume_state
         obs_shape = observation_shape(scenario.observation)
         ppo = PPO(s, obs_shape, len(ACTIONS), ppo_seed)
         done = steps = faults = 0
         wall_before = 0.0
         last_snapshot = -1  # episodes at the latest snapshot; -1: none yet
-        episodes: list[_Episode] = []
+        workers: list[dict[str, Any] | None] = [None] * cfg.envs
         if state is not None:
             ppo.load_state_dict(state["ppo"])
             curriculum.load_state_dict(state["curriculum"])
             if sampler is not None:
                 sampler.load_state_dict(state["members"])
-            rng.bit_generator.state = state["rng"]
             done, steps, wall_before = state["episodes"], state["steps"], state["wall_s"]
             faults = state["faults"]
-            episodes = [_Episode(**e) for e in state["running"]]
-            last_snapshot = state.get("last_snapshot", done)  # none kept before this version
+            workers = [
+                w if w is None or w["obs"] is None else {**w, "obs": w["obs"].numpy()}
+                for w in state["workers"]
+            ]
+            last_snapshot = state["last_snapshot"]
         outcomes: deque[bool] = deque(maxlen=TAIL_EPISODES)
         if state is not None:
             rows = read_metrics(self.folder / METRICS_FILE)[:done]
@@ -291,7 +270,11 @@ class Trainer:
             if state["complete"]:
                 return TrainSummary(done, steps, wall_before, _rate(outcomes), faults, self.folder)
 
-        pool = EnvPool(ENV_IDS[cfg.backend], scenario, cfg.envs, subprocess=self.subprocess)
+        # Worker w draws its episodes from [loop_seed, w] and its actions from [ppo_seed, 1, w].
+        seeds = [((loop_seed, w), (ppo_seed, 1, w)) for w in range(cfg.envs)]
+        pool = WorkerPool(
+            ENV_IDS[cfg.backend], scenario, seeds, workers, subprocess=self.subprocess
+        )
         try:
             if state is None:
                 self._start_folder()
@@ -303,26 +286,9 @@ class Trainer:
             pool.close()
             raise
         start = time.perf_counter()
-
-        tasks = network_tasks(scenario)
-
-        def new_episode() -> _Episode:
-            n_sv = curriculum.sample()
-            task = tasks[int(rng.integers(len(tasks)))] if tasks else None
-            network = sampler.sample() if sampler is not None else None
-            return _Episode(int(rng.integers(TRAIN_SEED_LIMIT)), n_sv, task, network=network)
+        tasks = tuple(network_tasks(scenario))
 
         try:
-            if not episodes:
-                episodes = [new_episode() for _ in range(cfg.envs)]
-            obs = np.stack(
-                [pool.reset(i, e.seed, e.options(), e.actions) for i, e in enumerate(episodes)]
-            )
-            if state is not None and not np.array_equal(obs, state["obs"].numpy()):
-                raise RuntimeError(
-                    "resume: replaying the running episodes did not rebuild the checkpointed "
-                    "observations (a different simulator version?)"
-                )
             rollout = Rollout(math.ceil(s.rollout_steps / cfg.envs), cfg.envs, obs_shape)
             last_checkpoint = done
             finished = done >= cfg.episodes
@@ -330,88 +296,86 @@ class Trainer:
                 self._snapshot(ppo, 0, 0, 0.0)  # the untrained policy: where the curves start
                 last_snapshot = 0
             while not finished:
-                actions, log_probs = ppo.act(obs)
-                results = pool.step(actions)
-                ok = np.array([isinstance(r, StepResult) for r in results])
-                steps_ok = [r if isinstance(r, StepResult) else None for r in results]
-                next_obs = np.stack(
-                    [r.obs if r is not None else obs[i] for i, r in enumerate(steps_ok)]
-                )
-                for lost in np.flatnonzero(~ok):
-                    if episodes[lost].actions:  # its last stored step ends the lost episode
-                        rollout.cut(int(lost))
-                rollout.add(
-                    obs, actions, log_probs,
-                    np.array([r.reward if r else 0.0 for r in steps_ok]),
-                    np.array([r.terminated if r else True for r in steps_ok], dtype=np.float64),
-                    np.array([r.truncated if r else False for r in steps_ok], dtype=np.float64),
-                    next_obs, ok,
+                # New episodes of this rollout draw from the curriculum as it stands now; it
+                # learns from the rollout's episodes below, in the order (step, env).
+                plan = DrawPlan(
+                    curriculum.probabilities(), tasks,
+                    sampler.names if sampler is not None else (),
+                    sampler.probabilities() if sampler is not None else None,
                 )  # fmt: skip
-                steps += int(ok.sum())
-                obs = next_obs.copy()
-                for i, (ep, r) in enumerate(zip(episodes, steps_ok, strict=True)):
-                    if r is None:
+                parts = pool.collect(rollout.capacity, plan, ppo.numpy_actor())
+                for w, part in enumerate(parts):
+                    rollout.put(
+                        w, part.obs, part.actions, part.log_probs, part.rewards,
+                        part.terminated, part.truncated, part.next_obs, part.valid,
+                    )  # fmt: skip
+                # Env steps run by the end of each step index, counted over all envs.
+                step_at = steps + np.cumsum(rollout.valid.sum(axis=1))
+                ends: list[Finished | Lost] = []
+                order: list[tuple[int, int]] = []
+                for w, part in enumerate(parts):
+                    part_ends: list[Finished | Lost] = [*part.finished, *part.lost]
+                    for e in part_ends:
+                        ends.append(e)
+                        order.append((e.t, w))
+                events = sorted(zip(order, ends, strict=True), key=lambda x: x[0])
+                kept = rollout.capacity
+                for (t, w), event in events:
+                    if isinstance(event, Lost):
                         faults += 1
-                        fault = results[i]
-                        assert isinstance(fault, Fault)
                         print(
-                            f"sumo-acl: env {i}: simulator fault, episode discarded "
-                            f"({faults} so far): {fault.message}",
+                            f"sumo-acl: env {w}: simulator fault, episode discarded "
+                            f"({faults} so far): {event.message}",
                             file=sys.stderr,
                         )
                         board.fault(done, faults)
-                        episodes[i] = new_episode()
-                        obs[i] = pool.reset(i, episodes[i].seed, episodes[i].options())
                         continue
-                    ep.actions.append(int(actions[i]))
-                    ep.ret += r.reward
-                    if not (r.terminated or r.truncated):
-                        continue
-                    curriculum.update(ep.n_sv, ep.ret)
-                    if sampler is not None and ep.network is not None:
-                        sampler.update(ep.network, str(r.outcome))
+                    curriculum.update(event.n_sv, event.ret)
+                    if sampler is not None and event.network is not None:
+                        sampler.update(event.network, event.outcome)
                     probs = curriculum.probabilities()
                     wall = wall_before + time.perf_counter() - start
                     row = metrics_row(
-                        done, i, ep.n_sv, r.task, r.outcome, ep.ret, len(ep.actions), r.time,
-                        steps, wall, probs,
+                        done, w, event.n_sv, event.task, event.outcome, event.ret, event.length,
+                        event.time, int(step_at[t]), wall, probs,
                     )  # fmt: skip
                     metrics.write(row)
                     board.episode(row)
-                    outcomes.append(r.outcome == "success")
+                    outcomes.append(event.outcome == "success")
                     done += 1
-                    bar.episode(outcomes[-1], probs, steps / max(wall, 1e-9))
+                    bar.episode(outcomes[-1], probs, step_at[t] / max(wall, 1e-9))
                     if done >= cfg.episodes:
                         finished = True
+                        kept = t + 1  # the run ends here: later steps are not learned from
                         break
-                    episodes[i] = new_episode()
-                    obs[i] = pool.reset(i, episodes[i].seed, episodes[i].options())
-                if rollout.full or finished:
-                    stats = ppo.update(rollout)
-                    rollout.clear()
-                    wall = wall_before + time.perf_counter() - start
-                    board.update(
-                        done,
-                        {
-                            "loss/actor": stats.actor_loss, "loss/critic": stats.critic_loss,
-                            "loss/entropy": stats.entropy, "loss/approx_kl": stats.approx_kl,
-                            "loss/clip_fraction": stats.clip_fraction,
-                            "perf/update_s": stats.seconds, "perf/steps_per_s": steps / wall,
-                        },
+                rollout.keep(kept)
+                steps = int(step_at[kept - 1])
+                workers = [p.state for p in parts]
+                stats = ppo.update(rollout)
+                rollout.clear()
+                wall = wall_before + time.perf_counter() - start
+                board.update(
+                    done,
+                    {
+                        "loss/actor": stats.actor_loss, "loss/critic": stats.critic_loss,
+                        "loss/entropy": stats.entropy, "loss/approx_kl": stats.approx_kl,
+                        "loss/clip_fraction": stats.clip_fraction,
+                        "perf/update_s": stats.seconds, "perf/steps_per_s": steps / wall,
+                    },
+                )  # fmt: skip
+                due = cfg.snapshot_every and done - last_snapshot >= cfg.snapshot_every
+                if due or (finished and cfg.snapshot_every):
+                    self._snapshot(ppo, done, steps, wall)
+                    last_snapshot = done
+                if finished or done - last_checkpoint >= cfg.checkpoint_every:
+                    metrics.sync()
+                    save_policy(ppo.actor, self.folder / POLICY_FILE)
+                    self._save_checkpoint(
+                        ppo, curriculum.state_dict(), done, steps, wall, workers, finished,
+                        faults, last_snapshot,
+                        sampler.state_dict() if sampler is not None else None,
                     )  # fmt: skip
-                    due = cfg.snapshot_every and done - last_snapshot >= cfg.snapshot_every
-                    if due or (finished and cfg.snapshot_every):
-                        self._snapshot(ppo, done, steps, wall)
-                        last_snapshot = done
-                    if finished or done - last_checkpoint >= cfg.checkpoint_every:
-                        metrics.sync()
-                        save_policy(ppo.actor, self.folder / POLICY_FILE)
-                        self._save_checkpoint(
-                            ppo, curriculum.state_dict(), rng, done, steps, wall, episodes, obs,
-                            finished, faults, last_snapshot,
-                            sampler.state_dict() if sampler is not None else None,
-                        )  # fmt: skip
-                        last_checkpoint = done
+                    last_checkpoint = done
         finally:
             pool.close()
             bar.close()
@@ -427,12 +391,10 @@ class Trainer:
         self,
         ppo: PPO,
         curriculum: dict[str, Any],
-        rng: np.random.Generator,
         done: int,
         steps: int,
         wall: float,
-        episodes: list[_Episode],
-        obs: np.ndarray,
+        workers: list[dict[str, Any] | None],
         complete: bool,
         faults: int,
         last_snapshot: int,
@@ -444,12 +406,14 @@ class Trainer:
                 "version": CHECKPOINT_VERSION,
                 "ppo": ppo.state_dict(),
                 "curriculum": curriculum,
-                "rng": rng.bit_generator.state,
                 "episodes": done,
                 "steps": steps,
                 "wall_s": wall,
-                "running": [dataclasses.asdict(e) for e in episodes],
-                "obs": torch.as_tensor(obs),
+                # Observations as tensors: a weights-only load takes no numpy arrays.
+                "workers": [
+                    w if w is None or w["obs"] is None else {**w, "obs": torch.as_tensor(w["obs"])}
+                    for w in workers
+                ],
                 "complete": complete,
                 "faults": faults,
                 "last_snapshot": last_snapshot,
