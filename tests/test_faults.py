@@ -17,6 +17,7 @@ import pytest
 from test_train import tiny
 
 import sumo_acl
+from sumo_acl.envs.observation import observation_shape
 from sumo_acl.envs.sumo_env import SumoIntersectionEnv
 from sumo_acl.scenario import load_scenario
 from sumo_acl.sim.events import SimulatorFault
@@ -114,21 +115,30 @@ def test_training_goes_on_through_faults(
     assert "SUMO failed during a step" in err
 
 
-def test_a_fault_leaves_the_rollout_consistent() -> None:
+def test_a_fault_leaves_the_worker_s_rollout_part_consistent() -> None:
     """The lost step is masked out; the episode's previous step ends it as a truncation."""
-    from sumo_acl.ppo import PPO, Rollout
+    from sumo_acl.ppo import PPO
+    from sumo_acl.train.collect import DrawPlan, RolloutWorker, make_env
 
-    settings = dataclasses.replace(load_scenario().ppo, minibatch_size=4, epochs=1)
-    ppo = PPO(settings, (7, 6), 5, seed=0)
-    rollout = Rollout(4, 2, (7, 6))
-    obs = np.zeros((2, 7, 6), dtype=np.float32)
-    for t in range(3):
-        a, logp = ppo.act(obs)
-        if t == 2:
-            rollout.cut(1)
-        valid = np.array([True, t != 2])
-        rollout.add(obs, a, logp, np.ones(2), np.zeros(2), np.zeros(2), obs, valid)
-    assert rollout.truncated[1, 1] == 1.0 and rollout.truncated[1, 0] == 0.0
-    assert rollout.valid[:3].tolist() == [[True, True], [True, True], [True, False]]
-    stats = ppo.update(rollout)
-    assert stats.samples == 5
+    scenario = tiny(load_scenario())
+    settings = dataclasses.replace(scenario.ppo, minibatch_size=16, epochs=1)
+    env = make_env(FAULTY_ID, scenario)
+    worker = RolloutWorker(env, (0, 0), (0, 1, 0))
+    ppo = PPO(settings, observation_shape(scenario.observation), 5, seed=0)
+    plan = DrawPlan(np.full(7, 1 / 7), ("left", "straight", "right"))
+    try:
+        part = worker.collect(2 * FAULT_EVERY, plan, ppo.numpy_actor())
+    finally:
+        worker.close()
+    lost = [t for t in range(2 * FAULT_EVERY) if not part.valid[t]]
+    assert lost == [FAULT_EVERY - 1, 2 * FAULT_EVERY - 1] == [e.t for e in part.lost]
+    for t in lost:
+        assert part.terminated[t] == 1.0 and part.rewards[t] == 0.0
+        # The episode running at the fault ends at its previous step, unless that step was
+        # an episode's own end already.
+        before = [f.t for f in part.finished]
+        assert part.truncated[t - 1] == 1.0 or t - 1 in before
+    # After the fault, a new episode starts: its first observation is a reset's.
+    t = lost[0] + 1
+    assert part.valid[t] and not np.array_equal(part.obs[t], part.next_obs[t - 1])
+    assert sum(f.length for f in part.finished) <= int(part.valid.sum())

@@ -185,14 +185,10 @@ def test_rollout_stores_cuts_and_clears() -> None:
     assert (r.capacity, r.n_envs, r.size, r.full) == (3, 2, 0, False)
     assert r.log_probs.dtype == np.float32 and r.rewards.dtype == np.float64
     assert r.terminated.dtype == r.truncated.dtype == np.float64 and r.actions.dtype == np.int64
-    r.cut(0)  # nothing stored: nothing to cut
-    assert not r.truncated.any()
     for t in range(3):
         r.add(np.full((2, *OBS), t), [t, t], [-0.5, -0.5], [1.0, 2.0], [0, 0], [0, 0],
               np.zeros((2, *OBS)))  # fmt: skip
     assert r.full and r.valid.all()
-    r.cut(1)
-    assert r.truncated.tolist() == [[0, 0], [0, 0], [0, 1.0]]
     with pytest.raises(RuntimeError, match=r"^rollout is full; update and clear it first$"):
         r.add(np.zeros((2, *OBS)), [0, 0], [0, 0], [0, 0], [0, 0], [0, 0], np.zeros((2, *OBS)))
     r.clear()

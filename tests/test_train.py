@@ -151,10 +151,43 @@ def test_subprocess_env_matches_the_in_process_env(scenario: Scenario, tmp_path:
     assert seed_columns(local) == seed_columns(sub)
 
 
-def test_two_envs_fill_the_metrics_from_both(scenario: Scenario, tmp_path: Path) -> None:
-    rows = train(scenario, tmp_path / "two", envs=2, episodes=20)
+def test_two_workers_are_reproducible_and_resume_to_the_uninterrupted_end(
+    scenario: Scenario, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from sumo_acl.train.workers import WorkerPool
+
+    rows = train(scenario, tmp_path / "a", envs=2, episodes=40, checkpoint_every=10)
     assert {r["env"] for r in rows} == {"0", "1"}
-    assert [int(r["episode"]) for r in rows] == list(range(20))
+    assert [int(r["episode"]) for r in rows] == list(range(40))
+    assert seed_columns(train(scenario, tmp_path / "b", envs=2, episodes=40)) == seed_columns(rows)
+    # The two workers run other episodes than one worker does (their own seeds).
+    assert seed_columns(train(scenario, tmp_path / "one", episodes=40)) != seed_columns(rows)
+
+    collect = WorkerPool.collect
+    calls = 0
+
+    def killed(self: WorkerPool, *args: object) -> object:
+        nonlocal calls
+        calls += 1
+        if calls > 3:
+            raise KeyboardInterrupt
+        return collect(self, *args)  # type: ignore[arg-type]
+
+    config = TrainConfig("rd-acppo-exp", episodes=40, seed=5, envs=2, checkpoint_every=10)
+    with monkeypatch.context() as patch:
+        patch.setattr(WorkerPool, "collect", killed)
+        with pytest.raises(KeyboardInterrupt):
+            Trainer(config, scenario, tmp_path / "cut", progress=False).run()
+    state = torch.load(tmp_path / "cut" / "checkpoint.pt", weights_only=True)
+    assert 0 < state["episodes"] < 40
+    # A worker was mid-episode: the resume replays its running episode.
+    assert any(w["episode"] is not None and w["episode"]["actions"] for w in state["workers"])
+    Trainer(config, scenario, tmp_path / "cut", resume=True, progress=False).run()
+    assert seed_columns(read_metrics(tmp_path / "cut" / "metrics.csv")) == seed_columns(rows)
+    torch.testing.assert_close(
+        load_policy(tmp_path / "a" / "policy.pt").state_dict(),
+        load_policy(tmp_path / "cut" / "policy.pt").state_dict(), rtol=0, atol=0,
+    )  # fmt: skip
 
 
 def run_cli(folder: Path, scenario_file: Path, *extra: str) -> subprocess.Popen[bytes]:

@@ -91,11 +91,6 @@ class Rollout:
             raise ValueError(f"keep {steps} steps: the rollout holds {self.size}")
         self.size = steps
 
-    def cut(self, env: int) -> None:
-        """End env ``env``'s episode at its latest stored step, as a truncation (it was lost)."""
-        if self.size:
-            self.truncated[self.size - 1, env] = 1.0
-
     def clear(self) -> None:
         """Forget the stored steps (the arrays are reused)."""
         self.size = 0
