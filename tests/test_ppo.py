@@ -120,8 +120,8 @@ def test_network_sizes_are_the_papers() -> None:
     ppo = PPO(PpoSettings(), OBS, 5, seed=0)
     assert [p.shape for p in ppo.actor.parameters()] == [(128, 42), (128,), (5, 128), (5,)]
     assert [p.shape for p in ppo.critic.parameters()] == [(64, 42), (64,), (1, 64), (1,)]
-    assert ppo.actor_optim.defaults["lr"] == 5e-4
-    assert ppo.critic_optim.defaults["lr"] == 1e-3
+    assert ppo.actor_optim.lr == 5e-4
+    assert ppo.critic_optim.lr == 1e-3
     assert torch.get_num_threads() == 1
 
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import torch
 
-from sumo_acl.ppo import PPO, Rollout, gae, load_policy
+from sumo_acl.ppo import PPO, NumpyActor, Rollout, gae, load_policy
 from sumo_acl.ppo.loss import actor_loss, critic_loss
 from sumo_acl.ppo.policy import POLICY_FORMAT, POLICY_VERSION, first_line
 from sumo_acl.scenario.schema import PpoSettings
@@ -82,9 +82,14 @@ def rollout_of(rng: np.random.Generator, steps: int, n_envs: int, ppo: PPO) -> R
 def test_one_epoch_one_minibatch_update_is_one_adam_step_on_the_whole_batch(
     steps: int, n_envs: int
 ) -> None:
-    """The update by hand: GAE, normalised advantages, one clipped step per network."""
+    """The update by hand: GAE, normalised advantages, one clipped step per network.
+
+    The reference is torch: autograd of :mod:`sumo_acl.ppo.loss`, torch's clipping and Adam.
+    """
     settings = PpoSettings(epochs=1, minibatch_size=64, actor_lr=0.01, critic_lr=0.02)
     ppo, twin = PPO(settings, OBS, 5, seed=4), PPO(settings, OBS, 5, seed=4)
+    actor_optim = torch.optim.Adam(twin.actor.parameters(), lr=settings.actor_lr)
+    critic_optim = torch.optim.Adam(twin.critic.parameters(), lr=settings.critic_lr)
     rollout = rollout_of(np.random.default_rng(5), steps, n_envs, ppo)
     adv, ret = twin.advantages(rollout)
     obs = torch.as_tensor(rollout.obs.reshape(-1, *OBS))
@@ -96,11 +101,11 @@ def test_one_epoch_one_minibatch_update_is_one_adam_step_on_the_whole_batch(
     )  # fmt: skip
     terms.loss.backward()
     torch.nn.utils.clip_grad_norm_(twin.actor.parameters(), settings.max_grad_norm)
-    twin.actor_optim.step()
+    actor_optim.step()
     v_loss = critic_loss(twin.critic(obs), torch.as_tensor(ret.ravel(), dtype=torch.float32))
     v_loss.backward()
     torch.nn.utils.clip_grad_norm_(twin.critic.parameters(), settings.max_grad_norm)
-    twin.critic_optim.step()
+    critic_optim.step()
 
     stats = ppo.update(rollout)
     for net, ref in ((ppo.actor, twin.actor), (ppo.critic, twin.critic)):
@@ -116,7 +121,7 @@ def test_one_epoch_one_minibatch_update_is_one_adam_step_on_the_whole_batch(
     again = ppo.update(rollout)  # the policy has moved: ratios differ from 1
     assert ppo.updates == 2
     assert again.approx_kl > 0.0 and again.approx_kl != again.clip_fraction
-    assert PPO(settings, OBS, 5, seed=4).critic_optim.defaults["lr"] == 0.02
+    assert PPO(settings, OBS, 5, seed=4).critic_optim.lr == 0.02
 
 
 def test_a_single_sample_minibatch_is_not_normalised_to_nan() -> None:
@@ -224,3 +229,51 @@ def test_policy_files_are_loaded_without_unpickling_code(tmp_path: Path) -> None
     junk.write_bytes(b"not a torch file")
     with pytest.raises(ValueError, match=r"not a readable torch file \((?!None\))"):
         load_policy(junk)
+
+
+def test_a_worker_s_part_goes_into_its_column_and_keep_shortens_the_rollout() -> None:
+    r = Rollout(3, 2, OBS)
+    steps = np.arange(3.0)
+    obs = np.ones((3, *OBS), dtype=np.float32) * steps[:, None, None]
+    r.put(1, obs, [1, 2, 3], [-0.1, -0.2, -0.3], steps, [0, 0, 1], [0, 1, 0], obs + 1,
+          [True, False, True])  # fmt: skip
+    assert r.full and r.size == 3
+    np.testing.assert_array_equal(r.obs[:, 1], obs)
+    np.testing.assert_array_equal(r.next_obs[:, 1], obs + 1)
+    assert not r.obs[:, 0].any()  # the other worker's column is untouched
+    assert r.actions[:, 1].tolist() == [1, 2, 3] and r.rewards[:, 1].tolist() == [0, 1, 2]
+    np.testing.assert_allclose(r.log_probs[:, 1], [-0.1, -0.2, -0.3])
+    assert r.terminated[:, 1].tolist() == [0, 0, 1] and r.truncated[:, 1].tolist() == [0, 1, 0]
+    assert r.valid[:, 1].tolist() == [True, False, True] and r.valid[:, 0].all()
+    with pytest.raises(ValueError, match=r"^2 steps for a rollout of 3$"):
+        r.put(0, obs[:2], [0, 0], [0, 0], [0, 0], [0, 0], [0, 0], obs[:2], [True, True])
+    r.keep(3)
+    assert r.size == 3
+    r.keep(1)
+    assert r.size == 1 and not r.full
+    r.keep(0)
+    assert r.size == 0
+    for bad in (-1, 1):
+        with pytest.raises(ValueError, match=rf"^keep {bad} steps: the rollout holds 0$"):
+            r.keep(bad)
+
+
+def test_an_action_covers_its_cumulative_probability_up_to_and_including_it() -> None:
+    """Action k is drawn for u in (cdf(k-1), cdf(k)]: u at cdf(0) exactly is action 0's."""
+    zeros = np.zeros
+    actor = NumpyActor(zeros((3, 4)), zeros(3), zeros((2, 3)), zeros(2), "tanh")
+    obs = zeros((1, 4))
+    cdf0 = float(np.exp(actor.log_probs(obs))[0, 0])
+    assert actor.sample(obs, np.array([cdf0]))[0].tolist() == [0]
+    assert actor.sample(obs, np.array([np.nextafter(cdf0, 1.0)]))[0].tolist() == [1]
+    with pytest.raises(ValueError, match=r"^activation 'gelu': allowed: tanh, relu$"):
+        NumpyActor(zeros((3, 4)), zeros(3), zeros((2, 3)), zeros(2), "gelu")
+
+
+def test_the_package_loads_its_torch_side_on_first_use() -> None:
+    import sumo_acl.ppo as package
+    from sumo_acl.ppo import learner, policy
+
+    assert package.PPO is learner.PPO and package.load_policy is policy.load_policy
+    with pytest.raises(AttributeError, match=r"^module 'sumo_acl.ppo' has no attribute 'nope'$"):
+        package.nope  # noqa: B018

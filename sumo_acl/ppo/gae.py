@@ -26,17 +26,21 @@ def gae(
     ``valid`` is False holds no transition (a step lost to a simulator fault): its advantage
     is 0 and nothing flows through it, so the steps before it keep only their own TD errors.
     """
-    steps = rewards.shape[0]
-    advantages = np.zeros_like(rewards, dtype=np.float64)
-    last = np.zeros(rewards.shape[1])
-    for t in reversed(range(steps)):
-        alive = 1.0 - terminated[t]
-        if not bootstrap_timeouts:
-            alive = alive * (1.0 - truncated[t])
-        delta = rewards[t] + gamma * next_values[t] * alive - values[t]
-        episode_goes_on = (1.0 - terminated[t]) * (1.0 - truncated[t])
-        last = delta + gamma * lam * episode_goes_on * last
-        if valid is not None:
-            last = np.where(valid[t], last, 0.0)
-        advantages[t] = last
+    steps, n_envs = rewards.shape
+    alive = 1.0 - terminated
+    if not bootstrap_timeouts:
+        alive = alive * (1.0 - truncated)
+    delta = rewards + gamma * next_values * alive - values
+    carry = gamma * lam * ((1.0 - terminated) * (1.0 - truncated))
+    ok = np.ones((steps, n_envs), dtype=bool) if valid is None else np.asarray(valid, dtype=bool)
+    advantages = np.zeros((steps, n_envs))
+    # The recursion itself on Python floats: a numpy call per step costs more than the step.
+    for env in range(n_envs):
+        d, c, v = delta[:, env].tolist(), carry[:, env].tolist(), ok[:, env].tolist()
+        column = [0.0] * steps
+        last = 0.0
+        for t in range(steps - 1, -1, -1):
+            last = d[t] + c[t] * last if v[t] else 0.0
+            column[t] = last
+        advantages[:, env] = column
     return advantages, advantages + values

@@ -1,4 +1,9 @@
-"""The paper's PPO: clipped objective, separate actor and critic optimisers, GAE."""
+"""The paper's PPO: clipped objective, separate actor and critic optimisers, GAE.
+
+The update runs in numpy (:mod:`sumo_acl.ppo.backprop`, :mod:`sumo_acl.ppo.adam`); the torch
+actor and critic hold the same weights (their parameters are views of the numpy buffers), so
+that policy files, checkpoints and evaluation see every step at once.
+"""
 
 from __future__ import annotations
 
@@ -9,9 +14,12 @@ from typing import Any
 
 import numpy as np
 import torch
+from threadpoolctl import threadpool_limits
+from torch import nn
 
+from sumo_acl.ppo.adam import Adam, clip_grad_norm
+from sumo_acl.ppo.backprop import Mlp, actor_loss_grad, critic_loss_grad
 from sumo_acl.ppo.gae import gae
-from sumo_acl.ppo.loss import actor_loss, critic_loss
 from sumo_acl.ppo.numpy_actor import NumpyActor
 from sumo_acl.ppo.policy import Actor, Critic, PolicyShape
 from sumo_acl.ppo.rollout import Rollout
@@ -42,6 +50,8 @@ class PPO:
         self, settings: PpoSettings, obs_shape: tuple[int, ...], n_actions: int, seed: int
     ) -> None:
         torch.set_num_threads(settings.torch_threads)
+        # numpy's BLAS too: its threads cost more than they give on these small matrices.
+        threadpool_limits(settings.torch_threads, user_api="blas")
         self.settings = settings
         init = torch.Generator().manual_seed(seed)
         self.actor = Actor(
@@ -49,8 +59,11 @@ class PPO:
             init,
         )
         self.critic = Critic(obs_shape, settings.critic_hidden, settings.activation, init)
-        self.actor_optim = torch.optim.Adam(self.actor.parameters(), lr=settings.actor_lr)
-        self.critic_optim = torch.optim.Adam(self.critic.parameters(), lr=settings.critic_lr)
+        n_in = int(np.prod(obs_shape))
+        self._actor_mlp = _bind(self.actor.net, n_in, settings.actor_hidden, n_actions, settings)
+        self._critic_mlp = _bind(self.critic.net, n_in, settings.critic_hidden, 1, settings)
+        self.actor_optim = Adam(self._actor_mlp.params, settings.actor_lr)
+        self.critic_optim = Adam(self._critic_mlp.params, settings.critic_lr)
         # Separate streams: sampling actions and shuffling minibatches do not disturb each other.
         self.sample_rng = np.random.default_rng([seed, 1])
         self.shuffle_rng = np.random.default_rng([seed, 2])
@@ -70,18 +83,14 @@ class PPO:
         return self._actor_np
 
     def _sync_actor(self) -> None:
-        first, last = self.actor.net[0], self.actor.net[2]
-        assert isinstance(first, torch.nn.Linear) and isinstance(last, torch.nn.Linear)
-        w1, b1, w2, b2 = (
-            t.detach().double().numpy().copy()
-            for t in (first.weight, first.bias, last.weight, last.bias)
-        )
+        m = self._actor_mlp
+        w1, b1, w2, b2 = (x.astype(np.float64) for x in (m.w1, m.b1, m.w2, m.b2))
         self._actor_np = NumpyActor(w1, b1, w2, b2, self.settings.activation)
 
-    @torch.no_grad()
     def values(self, obs: np.ndarray) -> np.ndarray:
         """Critic values of a batch of observations."""
-        return self.critic(torch.as_tensor(obs, dtype=torch.float32)).numpy().astype(np.float64)
+        x = np.asarray(obs, dtype=np.float32).reshape(len(obs), -1)
+        return self._critic_mlp.forward(x)[1][:, 0].astype(np.float64)
 
     def advantages(self, rollout: Rollout) -> tuple[np.ndarray, np.ndarray]:
         """GAE advantages and value targets of the filled part of ``rollout``, (T, n_envs)."""
@@ -114,17 +123,17 @@ class PPO:
         adv, returns = self.advantages(rollout)
         obs_shape = rollout.obs.shape[2:]
         keep = rollout.valid[:n].ravel()
-        b_obs = torch.as_tensor(rollout.obs[:n].reshape(n * rollout.n_envs, *obs_shape)[keep])
-        b_actions = torch.as_tensor(rollout.actions[:n].ravel()[keep])
-        b_logp = torch.as_tensor(rollout.log_probs[:n].ravel()[keep])
-        b_adv = torch.as_tensor(adv.ravel()[keep], dtype=torch.float32)
-        b_ret = torch.as_tensor(returns.ravel()[keep], dtype=torch.float32)
-        total = b_obs.shape[0]
+        b_obs = rollout.obs[:n].reshape(n * rollout.n_envs, -1)[keep]
+        b_actions = rollout.actions[:n].ravel()[keep]
+        b_logp = rollout.log_probs[:n].ravel()[keep]
+        b_adv = adv.ravel()[keep].astype(np.float32)
+        b_ret = returns.ravel()[keep].astype(np.float32)
+        total = len(b_obs)
         mb = min(s.minibatch_size, total)
         sums = np.zeros(5)
         count = 0
         for _ in range(s.epochs):
-            order = torch.as_tensor(self.shuffle_rng.permutation(total))
+            order = self.shuffle_rng.permutation(total)
             for lo in range(0, total, mb):
                 idx = order[lo : lo + mb]
                 sums += self._step(b_obs[idx], b_actions[idx], b_logp[idx], b_adv[idx], b_ret[idx])
@@ -144,38 +153,29 @@ class PPO:
 
     def _step(
         self,
-        obs: torch.Tensor,
-        actions: torch.Tensor,
-        old_logp: torch.Tensor,
-        adv: torch.Tensor,
-        returns: torch.Tensor,
+        obs: np.ndarray,
+        actions: np.ndarray,
+        old_logp: np.ndarray,
+        adv: np.ndarray,
+        returns: np.ndarray,
     ) -> np.ndarray:
+        """One gradient step of each network on a minibatch; [actor, critic loss, H, kl, clip]."""
         s = self.settings
-        if s.normalize_advantages and adv.numel() > 1:
-            adv = (adv - adv.mean()) / (adv.std() + 1e-8)
-        terms = actor_loss(
-            torch.log_softmax(self.actor(obs), dim=1), actions, old_logp, adv, s.clip,
-            s.entropy_coef,
-        )  # fmt: skip
-        self.actor_optim.zero_grad(set_to_none=True)
-        terms.loss.backward()
-        torch.nn.utils.clip_grad_norm_(self.actor.parameters(), s.max_grad_norm)
-        self.actor_optim.step()
+        if s.normalize_advantages and len(adv) > 1:
+            adv = (adv - adv.mean()) / (adv.std(ddof=1) + 1e-8)
+        actor, critic = self._actor_mlp, self._critic_mlp
+        hidden, logits = actor.forward(obs)
+        d_logits, terms = actor_loss_grad(logits, actions, old_logp, adv, s.clip, s.entropy_coef)
+        actor.backward(obs, hidden, d_logits)
+        clip_grad_norm(actor.grad, s.max_grad_norm)
+        self.actor_optim.step(actor.grad)
 
-        value_loss = critic_loss(self.critic(obs), returns)
-        self.critic_optim.zero_grad(set_to_none=True)
-        value_loss.backward()
-        torch.nn.utils.clip_grad_norm_(self.critic.parameters(), s.max_grad_norm)
-        self.critic_optim.step()
-        return np.array(
-            [
-                terms.loss.item(),
-                value_loss.item(),
-                terms.entropy.item(),
-                terms.approx_kl.item(),
-                terms.clip_fraction.item(),
-            ]
-        )
+        hidden, values = critic.forward(obs)
+        d_values, value_loss = critic_loss_grad(values[:, 0], returns)
+        critic.backward(obs, hidden, d_values[:, None])
+        clip_grad_norm(critic.grad, s.max_grad_norm)
+        self.critic_optim.step(critic.grad)
+        return np.array([terms[0], value_loss, terms[1], terms[2], terms[3]])
 
     def state_dict(self) -> dict[str, Any]:
         """A snapshot of networks, optimisers and random streams: enough to continue bit for bit."""
@@ -194,6 +194,7 @@ class PPO:
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         """Restore a :meth:`state_dict`."""
+        # In place: the torch parameters stay views of the numpy buffers.
         self.actor.load_state_dict(state["actor"])
         self.critic.load_state_dict(state["critic"])
         self.actor_optim.load_state_dict(state["actor_optim"])
@@ -202,3 +203,14 @@ class PPO:
         self.shuffle_rng.bit_generator.state = state["shuffle_rng"]
         self.updates = int(state["updates"])
         self._sync_actor()
+
+
+def _bind(net: nn.Sequential, n_in: int, hidden: int, n_out: int, settings: PpoSettings) -> Mlp:
+    """A numpy :class:`Mlp` holding ``net``'s initial weights; ``net``'s become views of it."""
+    mlp = Mlp(n_in, hidden, n_out, settings.activation)
+    layers = (net[0], net[2])
+    params = [p for layer in layers for p in (layer.weight, layer.bias)]
+    for param, view in zip(params, mlp.views(mlp.params), strict=True):
+        view[...] = param.detach().numpy()
+        param.data = torch.from_numpy(view)
+    return mlp

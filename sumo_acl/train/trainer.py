@@ -1,11 +1,14 @@
 """The one training loop of all five methods; they differ only in the curriculum.
 
-Each env's next episode gets its N_sv from the curriculum when the env's previous episode
-ends; rollouts of ``rollout_steps`` env steps feed PPO; each finished episode's return updates
-the curriculum. Checkpoints are taken right after a PPO update, when the rollout is empty:
-the episodes still running are saved as their reset seed, options and actions so far, and a
-resumed run rebuilds them by replaying those actions (the envs are deterministic), so it ends
-exactly where an uninterrupted run ends.
+Rollout workers (:mod:`sumo_acl.train.workers`), one env each, collect each rollout of
+``rollout_steps`` env steps in parallel with the actor as of the last PPO update. An episode
+draws its N_sv (and task, family member) when its first step is due, from the curriculum as it
+stood when that rollout began; the curriculum learns each finished episode's return after the
+rollout, in the order (step, worker), and PPO then updates on the whole rollout. Checkpoints
+are taken right after an update: each worker's running episode is saved as its reset seed,
+options and actions so far, with its random streams, and a resumed run rebuilds it by
+replaying those actions (the envs are deterministic), so it ends exactly where an
+uninterrupted run ends. A run is reproducible from its seed for a given number of workers.
 """
 
 from __future__ import annotations
@@ -72,6 +75,7 @@ class TrainConfig:
     """[ours] 20000: on the corrected simulation learning still gains past the paper's 8000."""
     seed: int = 0
     envs: int = 1
+    """Rollout workers, one env each; more than one: one subprocess each, in parallel."""
     checkpoint_every: int = 500
     """Take a checkpoint at the first PPO update at least this many episodes after the last."""
     snapshot_every: int = 500

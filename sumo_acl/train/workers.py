@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import contextlib
 import multiprocessing as mp
+import pickle
 import traceback
 from collections.abc import Sequence
 from multiprocessing.connection import Connection
@@ -114,8 +115,10 @@ class WorkerPool:
         """Every worker's next ``steps`` env steps, collected in parallel; one part each."""
         if self._local is not None:
             return [self._local.collect(steps, plan, actor)]
+        # Pickled once for all workers (Connection.recv unpickles what send_bytes sent).
+        message = pickle.dumps(("collect", (steps, plan, actor)), pickle.HIGHEST_PROTOCOL)
         for conn in self._conns:
-            conn.send(("collect", (steps, plan, actor)))
+            conn.send_bytes(message)
         return [self._receive(conn) for conn in self._conns]
 
     def close(self) -> None:

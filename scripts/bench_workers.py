@@ -1,0 +1,187 @@
+"""Training throughput with 1, 2, ... rollout workers, the env step against its floor, and a
+projection to more cores from the measured costs.
+
+    .venv/bin/python scripts/bench_workers.py [--episodes 3000] [--seed 5] [--workers 1 2]
+        [--method rd-acppo-exp] [--floor-episodes 100]
+
+In one run: ``sumo-acl train``'s loop (the library's :class:`Trainer`, no evaluation) for each
+worker count on the same seed and episode count, as env steps/s including the PPO updates;
+then the costs the projection is built from, measured in this process: an env step in a
+rollout worker (the actor's action included), the SUMO env step and the bare libsumo loop that
+replays the same episodes (``scripts/bench_env.py``'s floor), one PPO update on a full rollout,
+and one rollout part's round trip through a worker pipe (the plan and weights out, the arrays
+back). The projection for N cores is
+
+    steps/s(N) = R / (R / N * step + N * transfer(R / N) + update)
+
+with R the rollout's steps: collection in parallel, transfers received one after another, the
+update serial. It assumes a core per worker and no slowdown from sharing memory: a projection,
+not a measurement. Compare ratios within one run: machines are noisy.
+"""
+
+from __future__ import annotations
+
+import argparse
+import multiprocessing as mp
+import statistics
+import tempfile
+import time
+from multiprocessing.connection import Connection
+from pathlib import Path
+
+import numpy as np
+import torch
+from bench_env import machine, run_env, run_floor
+
+from sumo_acl.envs import SUMO_ENV_ID
+from sumo_acl.envs.intersection import network_tasks
+from sumo_acl.envs.observation import observation_shape
+from sumo_acl.ppo import PPO, Rollout
+from sumo_acl.scenario import load_scenario
+from sumo_acl.train import TrainConfig, Trainer
+from sumo_acl.train.collect import DrawPlan, RolloutPart, RolloutWorker, make_env
+
+#: Cores the projection is stated for.
+PROJECTED_CORES = (8, 16, 64)
+
+
+def train(workers: int, episodes: int, seed: int, method: str) -> tuple[int, float]:
+    """Env steps run and wall seconds of a training run with ``workers`` rollout workers."""
+    with tempfile.TemporaryDirectory() as tmp:
+        config = TrainConfig(
+            method, episodes=episodes, seed=seed, envs=workers, checkpoint_every=10**9
+        )
+        trainer = Trainer(config, load_scenario(), Path(tmp) / "run", progress=False)
+        start = time.perf_counter()
+        summary = trainer.run()
+        return summary.steps, time.perf_counter() - start
+
+
+def worker_step_seconds(steps: int, seed: int) -> float:
+    """Seconds per env step of a rollout worker collecting ``steps`` steps in this process."""
+    scenario = load_scenario()
+    ppo = PPO(scenario.ppo, observation_shape(scenario.observation), 5, seed)
+    plan = DrawPlan(np.full(7, 1 / 7), tuple(network_tasks(scenario)))
+    worker = RolloutWorker(make_env(SUMO_ENV_ID, scenario), (seed, 0), (seed, 1))
+    try:
+        worker.collect(256, plan, ppo.numpy_actor())  # warm up
+        start = time.perf_counter()
+        worker.collect(steps, plan, ppo.numpy_actor())
+        return (time.perf_counter() - start) / steps
+    finally:
+        worker.close()
+
+
+def update_seconds(seed: int) -> float:
+    """Median of three PPO updates on a full rollout of the default scenario's size."""
+    scenario = load_scenario()
+    s, shape = scenario.ppo, observation_shape(scenario.observation)
+    ppo = PPO(s, shape, 5, seed)
+    rng = np.random.default_rng(seed)
+    n = s.rollout_steps
+    obs = rng.normal(size=(n, *shape)).astype(np.float32)
+    actions, log_p = ppo.act(obs)
+    rollout = Rollout(n, 1, shape)
+    ends = (rng.random(n) < 0.07).astype(float)
+    rollout.put(0, obs, actions, log_p, rng.normal(size=n), ends, np.zeros(n), obs,
+                np.ones(n, dtype=bool))  # fmt: skip
+    times = []
+    for _ in range(3):
+        start = time.perf_counter()
+        ppo.update(rollout)
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def _echo(conn: Connection, shape: tuple[int, ...]) -> None:
+    """A stand-in worker: answers each (steps, plan, actor) with a part of that many steps."""
+    while True:
+        message = conn.recv()
+        if message is None:
+            return
+        steps = message[0]
+        part = RolloutPart(
+            obs=np.zeros((steps, *shape), np.float32), actions=np.zeros(steps, np.int64),
+            log_probs=np.zeros(steps, np.float32), rewards=np.zeros(steps),
+            terminated=np.zeros(steps), truncated=np.zeros(steps),
+            next_obs=np.zeros((steps, *shape), np.float32), valid=np.ones(steps, bool),
+            finished=[], lost=[], state={},
+        )  # fmt: skip
+        conn.send(part)
+
+
+def transfer_seconds(steps: list[int], seed: int, repeat: int = 20) -> dict[int, float]:
+    """Median round trip of one rollout part of each size: plan and weights out, part back."""
+    scenario = load_scenario()
+    shape = observation_shape(scenario.observation)
+    actor = PPO(scenario.ppo, shape, 5, seed).numpy_actor()
+    plan = DrawPlan(np.full(7, 1 / 7), tuple(network_tasks(scenario)))
+    ctx = mp.get_context("spawn")
+    parent, child = ctx.Pipe()
+    proc = ctx.Process(target=_echo, args=(child, shape), daemon=True)
+    proc.start()
+    out = {}
+    try:
+        for n in steps:
+            times = []
+            for _ in range(repeat):
+                start = time.perf_counter()
+                parent.send((n, plan, actor))
+                parent.recv()
+                times.append(time.perf_counter() - start)
+            out[n] = statistics.median(times)
+    finally:
+        parent.send(None)
+        proc.join()
+    return out
+
+
+def main() -> None:
+    """Measure, then print the table, the costs and the projection."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--episodes", type=int, default=3000, help="episodes of each run")
+    parser.add_argument("--seed", type=int, default=5)
+    parser.add_argument("--method", default="rd-acppo-exp")
+    parser.add_argument("--workers", type=int, nargs="+", default=[1, 2], help="worker counts")
+    parser.add_argument("--floor-episodes", type=int, default=100, help="episodes of the floor")
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+    print(f"machine: {machine()}")
+    runs = {w: train(w, args.episodes, args.seed, args.method) for w in args.workers}
+    base_steps, base_wall = runs[args.workers[0]]
+    base = base_steps / base_wall
+    print(f"\n{args.episodes} episodes of {args.method}, seed {args.seed}, no evaluation")
+    print(f"{'workers':>7} {'env steps':>9} {'wall s':>7} {'steps/s':>8} {'vs first':>8}")
+    for w, (steps, wall) in runs.items():
+        print(f"{w:>7} {steps:>9} {wall:>7.1f} {steps / wall:>8.0f} {steps / wall / base:>7.2f}x")
+
+    rollout = load_scenario().ppo.rollout_steps
+    step = worker_step_seconds(4 * rollout, args.seed)
+    scenes, _, env_s, env_steps = run_env(args.floor_episodes, 6)
+    floor_s, floor_steps, _ = run_floor(scenes)
+    update = update_seconds(args.seed)
+    sizes = sorted({rollout // n for n in (1, 2, *PROJECTED_CORES)})
+    transfer = transfer_seconds(sizes, args.seed)
+    print("\ncosts measured in this run")
+    print(f"  env step in a rollout worker (actor included): {1e3 * step:.3f} ms")
+    env_ms, floor_ms = 1e3 * env_s / env_steps, 1e3 * floor_s / floor_steps
+    print(f"  SUMO env step at N_sv = 6: {env_ms:.3f} ms; its floor, the bare libsumo loop: "
+          f"{floor_ms:.3f} ms ({env_ms / floor_ms:.2f}x)")  # fmt: skip
+    print(f"  PPO update on a rollout of {rollout} steps: {1e3 * update:.0f} ms")
+    for n, t in transfer.items():
+        print(f"  round trip of a {n}-step rollout part: {1e3 * t:.2f} ms")
+
+    def projected(cores: int) -> float:
+        part = rollout // cores
+        return rollout / (part * step + cores * transfer[part] + update)
+
+    one = projected(1)
+    print("\nprojection from these costs (not measured): env steps/s incl. updates")
+    for cores in (1, 2, *PROJECTED_CORES):
+        print(f"  {cores:>3} cores: {projected(cores):>7.0f} ({projected(cores) / one:.2f}x)")
+    print(f"  the serial update caps it at {rollout / update:.0f} steps/s "
+          f"({rollout / update / one:.1f}x)")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
