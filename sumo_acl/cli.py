@@ -249,6 +249,7 @@ def _evaluate(args: argparse.Namespace) -> int:
     from sumo_acl.envs.observation import observation_shape
     from sumo_acl.evaluation import evaluate, format_table, output
     from sumo_acl.evaluation.episodes import Policy
+    from sumo_acl.evaluation.workers import WorkerError
     from sumo_acl.ppo import load_policy
     from sumo_acl.ppo.policy import PolicyShape
     from sumo_acl.scenario import load_scenario
@@ -278,14 +279,20 @@ def _evaluate(args: argparse.Namespace) -> int:
     where += f", {scenario.traffic.mode} traffic" if scenario.traffic.mode != "fixed" else ""
     print(f"evaluating {what} on {args.backend}{where}: N_sv {','.join(map(str, n_sv))}, "
           f"{args.episodes} episodes each, seed {args.seed}, {args.split} scenes"
-          f"{', with SUMO safety measures' if ssm else ''} -> {args.out}")  # fmt: skip
+          f"{', with SUMO safety measures' if ssm else ''}"
+          f"{f', {args.jobs} processes' if args.jobs > 1 else ''} -> {args.out}")  # fmt: skip
     start = time.perf_counter()
     with tqdm(total=len(n_sv) * args.episodes, unit="ep", disable=args.no_progress,
               dynamic_ncols=True, file=sys.stderr) as bar:  # fmt: skip
-        records = evaluate(
-            policy, ENV_IDS[args.backend], scenario, n_sv, args.episodes, args.seed,
-            on_episode=lambda _: bar.update(1), ssm=ssm, split=args.split,
-        )  # fmt: skip
+        try:
+            records = evaluate(
+                policy, ENV_IDS[args.backend], scenario, n_sv, args.episodes, args.seed,
+                on_episode=lambda _: bar.update(1), ssm=ssm, split=args.split, jobs=args.jobs,
+            )  # fmt: skip
+        except WorkerError as err:  # not the user's doing: exit 1, but in one line too
+            bar.close()
+            print(f"sumo-acl: error: {' '.join(str(err).split())}", file=sys.stderr)
+            return 1
     wall = time.perf_counter() - start
     settings = output.EvalSettings(
         policy=source, backend=args.backend, episodes=args.episodes, driver=args.driver,
@@ -416,8 +423,9 @@ def build_parser() -> argparse.ArgumentParser:
     # TrainConfig.episodes, spelled out: importing the trainer here would load torch for --help
     train.add_argument("--episodes", type=_positive, default=20000, help="training episodes")
     train.add_argument("--seed", type=_seed, default=0, help="run seed")
-    train.add_argument("--envs", type=_positive, default=1,
-                       help="parallel envs (more than 1: one subprocess each)")  # fmt: skip
+    train.add_argument("--envs", "--workers", dest="envs", type=_positive, default=1,
+                       help="rollout workers, one env each (more than 1: one subprocess each, "
+                       "collecting in parallel; use one per core)")  # fmt: skip
     train.add_argument("--out", type=Path,
                        help="run folder (default runs/BACKEND/METHOD/seedSEED)")  # fmt: skip
     train.add_argument(
@@ -459,7 +467,8 @@ def build_parser() -> argparse.ArgumentParser:
                     help="SUMO: no surrogate safety measures (faster)")  # fmt: skip
     ev.add_argument("--out", type=Path, help="output folder (not with --snapshots)")
     ev.add_argument("--jobs", type=_positive, default=1,
-                    help="--snapshots: snapshots tested in parallel processes")  # fmt: skip
+                    help="episodes (with --snapshots: snapshots) tested in this many parallel "
+                    "processes; the results are those of one")  # fmt: skip
     ev.add_argument("--split", choices=("test", "validation"), default="test",
                     help="test scenes, or validation scenes of the training range (for tuning; "
                     "not with --snapshots)")  # fmt: skip

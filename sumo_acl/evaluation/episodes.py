@@ -3,20 +3,23 @@
 from __future__ import annotations
 
 import math
+import sys
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
-from typing import Any, cast
+from typing import TYPE_CHECKING, Any, TypeAlias, TypeGuard
 
 import gymnasium as gym
 import numpy as np
 
 from sumo_acl.envs import SUMO_ENV_ID, register_envs
-from sumo_acl.envs.intersection import IntersectionEnv, is_family
+from sumo_acl.envs.intersection import is_family, network_tasks
 from sumo_acl.evaluation.stats import Rate, wilson
-from sumo_acl.ppo import Actor
 from sumo_acl.scenario import Scenario
 from sumo_acl.seeds import EVAL_SEED_LIMIT, TRAIN_SEED_LIMIT, is_training_seed
 from sumo_acl.sim.events import OUTCOMES
+
+if TYPE_CHECKING:
+    from sumo_acl.ppo import Actor
 
 #: Separates the evaluation seed stream from every other use of the user's seed.
 _EVAL_STREAM = 0xE7A1
@@ -84,15 +87,20 @@ def split_seeds(split: str, seed: int, n_sv: int, episodes: int) -> np.ndarray:
     raise ValueError(f"split {split!r}: allowed: {', '.join(SPLITS)}")
 
 
+def check_ssm(env_id: str, ssm: bool) -> None:
+    """Raise ``ValueError`` if safety measures are asked of an env without them (not SUMO)."""
+    if ssm and env_id != SUMO_ENV_ID:
+        raise ValueError(f"safety measures (ssm) need the SUMO env, not {env_id}")
+
+
 def make_eval_env(
     env_id: str, scenario: Scenario, ssm: bool = False, render_mode: str | None = None
 ) -> gym.Env[Any, Any]:
     """The test env, without Gymnasium's wrappers; ``ssm`` (SUMO only) adds safety measures."""
     register_envs()
+    check_ssm(env_id, ssm)
     kwargs: dict[str, Any] = {"scenario": scenario, "disable_env_checker": True}
     if ssm:
-        if env_id != SUMO_ENV_ID:
-            raise ValueError(f"safety measures (ssm) need the SUMO env, not {env_id}")
         kwargs["ssm"] = True
     if render_mode is not None:
         kwargs["render_mode"] = render_mode
@@ -101,7 +109,14 @@ def make_eval_env(
 
 #: What :func:`evaluate` runs: a trained actor (greedy), an SB3 model (deterministic), or any
 #: callable obs -> action.
-Policy = Actor | Callable[[np.ndarray], int] | Any
+Policy: TypeAlias = "Actor | Callable[[np.ndarray], int] | Any"
+
+
+def _is_actor(policy: Policy) -> TypeGuard[Actor]:
+    # Only a loaded sumo_acl.ppo.policy makes actors: a driver's evaluation (and its worker
+    # processes) need not load torch.
+    module = sys.modules.get("sumo_acl.ppo.policy")
+    return module is not None and isinstance(policy, module.Actor)
 
 
 def as_callable(policy: Policy) -> Callable[[np.ndarray], int]:
@@ -109,7 +124,7 @@ def as_callable(policy: Policy) -> Callable[[np.ndarray], int]:
 
     An actor's greedy action, an SB3 model's deterministic one, or the callable itself.
     """
-    if isinstance(policy, Actor):
+    if _is_actor(policy):
         return lambda obs: int(policy.greedy(obs[None])[0])
     predict = getattr(policy, "predict", None)
     if callable(predict):  # a stable-baselines3 model or policy: its deterministic action
@@ -117,6 +132,59 @@ def as_callable(policy: Policy) -> Callable[[np.ndarray], int]:
     if not callable(policy):
         raise TypeError(f"policy: an Actor or a callable obs -> action, not {type(policy)}")
     return policy
+
+
+@dataclass(frozen=True)
+class Episode:
+    """One test episode of an evaluation: what it runs, from its place in the plan alone."""
+
+    n_sv: int
+    index: int
+    """The episode's number among those at its N_sv, from 0."""
+    task: str
+    seed: int
+    """The env seed (:func:`split_seeds`)."""
+
+
+def episode_plan(
+    split: str, seed: int, n_sv_values: Sequence[int], episodes: int, tasks: Sequence[str]
+) -> list[Episode]:
+    """Every episode of an evaluation, in its order: N_sv by N_sv, ``tasks`` in turn.
+
+    Each episode's seed and task follow from its N_sv and index, never from which process
+    runs it or what ran before, so the episodes may be run in any order and any process.
+    """
+    return [
+        Episode(n_sv, j, tasks[j % len(tasks)], int(env_seed))
+        for n_sv in n_sv_values
+        for j, env_seed in enumerate(split_seeds(split, seed, n_sv, episodes))
+    ]
+
+
+def run_episode(
+    env: gym.Env[Any, Any],
+    act: Callable[[np.ndarray], int],
+    episode: Episode,
+    gamma: float | None = None,
+) -> EpisodeRecord:
+    """Run ``episode`` on ``env`` (from :func:`make_eval_env`) with the policy ``act``."""
+    obs, _ = env.reset(seed=episode.seed, options={"n_sv": episode.n_sv, "task": episode.task})
+    total, discounted, weight = 0.0, 0.0, 1.0
+    while True:
+        action = int(act(obs))
+        obs, reward, terminated, truncated, info = env.step(action)
+        total += float(reward)
+        discounted += weight * float(reward)
+        weight *= gamma if gamma is not None else 0.0
+        if terminated or truncated:
+            break
+    measures = info.get("ssm")
+    return EpisodeRecord(
+        episode.n_sv, episode.task, episode.seed, info["outcome"], info["time"], total,
+        min_ttc=measures.min_ttc if measures else math.nan,
+        min_pet=measures.min_pet if measures else math.nan,
+        discounted=discounted if gamma is not None else math.nan,
+    )  # fmt: skip
 
 
 def evaluate(
@@ -130,6 +198,7 @@ def evaluate(
     ssm: bool = False,
     gamma: float | None = None,
     split: str = "test",
+    jobs: int = 1,
 ) -> list[EpisodeRecord]:
     """``episodes`` test episodes at each N_sv; tasks left, straight, right in turn.
 
@@ -138,42 +207,36 @@ def evaluate(
     (SUMO only) each record carries the EV's minimum TTC and PET; with ``gamma`` its
     discounted return from the start state. ``split`` "validation" runs scenes of the training
     range instead of the test scenes (for tuning).
+
+    ``jobs`` above 1 runs the episodes in that many worker processes (libsumo: one simulation
+    per process; the policy must pickle): the records are the same, in the same order, as in
+    one process, but ``on_episode`` then sees them in the order they finish.
     """
     act = as_callable(policy)
     if split not in SPLITS:  # before any simulator starts
         raise ValueError(f"split {split!r}: allowed: {', '.join(SPLITS)}")
+    if jobs < 1:
+        raise ValueError(f"jobs = {jobs}: must be at least 1")
     if is_family(scenario):
         raise ValueError(
             f"network.dir = {scenario.network.dir}: a junction family; evaluate on one network "
             "at a time (sumo-acl evaluate --network MEMBER_DIR)"
         )
+    check_ssm(env_id, ssm)  # before any worker starts
+    # The network's tasks: a T junction's stem has two.
+    plan = episode_plan(split, seed, n_sv_values, episodes, network_tasks(scenario))
+    if jobs > 1 and len(plan) > 1:
+        from sumo_acl.evaluation.workers import run_in_workers
+
+        return run_in_workers(policy, env_id, scenario, plan, jobs, on_episode, ssm, gamma)
     env = make_eval_env(env_id, scenario, ssm=ssm)
-    tasks = cast(IntersectionEnv, env).tasks  # the network's: a T junction's stem has two
     records: list[EpisodeRecord] = []
     try:
-        for n_sv in n_sv_values:
-            for j, env_seed in enumerate(split_seeds(split, seed, n_sv, episodes)):
-                task = tasks[j % len(tasks)]
-                obs, _ = env.reset(seed=int(env_seed), options={"n_sv": n_sv, "task": task})
-                total, discounted, weight = 0.0, 0.0, 1.0
-                while True:
-                    action = int(act(obs))
-                    obs, reward, terminated, truncated, info = env.step(action)
-                    total += float(reward)
-                    discounted += weight * float(reward)
-                    weight *= gamma if gamma is not None else 0.0
-                    if terminated or truncated:
-                        break
-                measures = info.get("ssm")
-                record = EpisodeRecord(
-                    n_sv, task, int(env_seed), info["outcome"], info["time"], total,
-                    min_ttc=measures.min_ttc if measures else math.nan,
-                    min_pet=measures.min_pet if measures else math.nan,
-                    discounted=discounted if gamma is not None else math.nan,
-                )  # fmt: skip
-                records.append(record)
-                if on_episode is not None:
-                    on_episode(record)
+        for episode in plan:
+            record = run_episode(env, act, episode, gamma)
+            records.append(record)
+            if on_episode is not None:
+                on_episode(record)
     finally:
         env.close()
     return records

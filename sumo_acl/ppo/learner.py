@@ -121,7 +121,6 @@ class PPO:
         if n == 0 or not rollout.valid[:n].any():
             raise ValueError("update on a rollout without transitions")
         adv, returns = self.advantages(rollout)
-        obs_shape = rollout.obs.shape[2:]
         keep = rollout.valid[:n].ravel()
         b_obs = rollout.obs[:n].reshape(n * rollout.n_envs, -1)[keep]
         b_actions = rollout.actions[:n].ravel()[keep]
@@ -208,8 +207,9 @@ class PPO:
 def _bind(net: nn.Sequential, n_in: int, hidden: int, n_out: int, settings: PpoSettings) -> Mlp:
     """A numpy :class:`Mlp` holding ``net``'s initial weights; ``net``'s become views of it."""
     mlp = Mlp(n_in, hidden, n_out, settings.activation)
-    layers = (net[0], net[2])
-    params = [p for layer in layers for p in (layer.weight, layer.bias)]
+    first, last = net[0], net[2]
+    assert isinstance(first, nn.Linear) and isinstance(last, nn.Linear)
+    params = [first.weight, first.bias, last.weight, last.bias]
     for param, view in zip(params, mlp.views(mlp.params), strict=True):
         view[...] = param.detach().numpy()
         param.data = torch.from_numpy(view)
