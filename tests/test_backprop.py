@@ -8,7 +8,7 @@ import torch
 
 from sumo_acl.ppo import PPO
 from sumo_acl.ppo.adam import Adam, clip_grad_norm
-from sumo_acl.ppo.backprop import Mlp, actor_loss_grad, critic_loss_grad
+from sumo_acl.ppo.backprop import Mlp, actor_loss_grad, critic_loss_grad, log_softmax
 from sumo_acl.ppo.loss import actor_loss, critic_loss
 from sumo_acl.scenario.schema import PpoSettings
 
@@ -54,6 +54,7 @@ def test_actor_and_critic_gradients_are_autograd_s(activation: str) -> None:
     d_logits, mine = actor_loss_grad(
         logits, b["actions"], b["old_log_p"], b["adv"], settings.clip, settings.entropy_coef
     )
+    assert d_logits.dtype == np.float32
     actor.backward(b["obs"], hidden, d_logits)
     np.testing.assert_allclose(actor.grad, torch_grads(ppo.actor), rtol=1e-4, atol=1e-6)
     expected = [terms.loss, terms.entropy, terms.approx_kl, terms.clip_fraction]
@@ -124,3 +125,62 @@ def test_the_torch_modules_are_views_of_the_numpy_buffers() -> None:
     assert ppo._critic_mlp.b2[0] == 7.0
     with pytest.raises(ValueError, match=r"^activation 'gelu': allowed: tanh, relu$"):
         Mlp(3, 4, 2, "gelu")
+
+
+def test_log_softmax_is_stable_for_logits_far_apart() -> None:
+    logits = np.array([[1000.0, 999.0, 0.0], [-1000.0, -1001.0, -2000.0]], dtype=np.float32)
+    log_p, p = log_softmax(logits)
+    expected = torch.log_softmax(torch.as_tensor(logits, dtype=torch.float64), dim=1).numpy()
+    np.testing.assert_allclose(log_p, expected, rtol=1e-6)
+    np.testing.assert_allclose(p.sum(axis=1), 1.0, rtol=1e-6)
+    assert log_p.dtype == p.dtype == np.float32
+
+
+def test_a_ratio_on_the_clip_edge_is_not_counted_as_clipped() -> None:
+    logits = np.zeros((2, 2), dtype=np.float32)
+    log_p = log_softmax(logits)[0][:, 0]
+    old = log_p - np.array([0.2, 0.0], dtype=np.float32)
+    edge = float(np.exp(log_p[0] - old[0]) - 1.0)  # ratio - 1 of sample 0, as the code has it
+    _, terms = actor_loss_grad(logits, np.zeros(2, int), old, np.ones(2, np.float32), edge, 0.0)
+    assert terms[3] == 0.0
+    _, terms = actor_loss_grad(logits, np.zeros(2, int), old, np.ones(2, np.float32), 0.1, 0.0)
+    assert terms[3] == 0.5
+
+
+def test_clipping_scales_only_a_gradient_above_the_limit() -> None:
+    small = np.array([0.3, 0.4], dtype=np.float32)
+    assert clip_grad_norm(small, 100.0) == pytest.approx(0.5)
+    np.testing.assert_array_equal(small, np.array([0.3, 0.4], dtype=np.float32))
+    # torch's factor max / (norm + 1e-6): at a norm of 5e-6 the 1e-6 counts.
+    tiny = np.array([3e-6, 4e-6], dtype=np.float32)
+    clip_grad_norm(tiny, 1e-6)
+    np.testing.assert_allclose(tiny, np.array([3e-6, 4e-6]) / 6, rtol=1e-5)
+
+
+def test_the_update_runs_in_float32_and_its_state_is_a_copy() -> None:
+    from sumo_acl.ppo import Rollout
+
+    ppo = PPO(PpoSettings(epochs=1, minibatch_size=8), OBS, 5, seed=2)
+    rng = np.random.default_rng(3)
+    obs = rng.normal(size=(8, *OBS)).astype(np.float32)
+    actions, log_p = ppo.act(obs)
+    rollout = Rollout(8, 1, OBS)
+    rollout.put(0, obs, actions, log_p, rng.normal(size=8), np.zeros(8), np.zeros(8), obs,
+                np.ones(8, bool))  # fmt: skip
+    state = ppo.state_dict()
+    before = {k: v.clone() for k, v in state["actor"].items()}
+    ppo.update(rollout)
+    for mlp, optim in ((ppo._actor_mlp, ppo.actor_optim), (ppo._critic_mlp, ppo.critic_optim)):
+        assert mlp.params.dtype == mlp.grad.dtype == optim.exp_avg_sq.dtype == np.float32
+    # The snapshot kept the weights of its moment, not views of the moving ones.
+    for name, tensor in state["actor"].items():
+        torch.testing.assert_close(tensor, before[name], rtol=0, atol=0)
+    assert not torch.equal(state["actor"]["net.0.weight"], ppo.actor.net[0].weight.detach())
+
+
+def test_the_learner_caps_numpy_s_blas_threads() -> None:
+    from threadpoolctl import threadpool_info, threadpool_limits
+
+    threadpool_limits(2, user_api="blas")
+    PPO(PpoSettings(torch_threads=1), OBS, 5, seed=0)
+    assert {p["num_threads"] for p in threadpool_info() if p["user_api"] == "blas"} == {1}

@@ -32,15 +32,15 @@ def gae(
         alive = alive * (1.0 - truncated)
     delta = rewards + gamma * next_values * alive - values
     carry = gamma * lam * ((1.0 - terminated) * (1.0 - truncated))
-    ok = np.ones((steps, n_envs), dtype=bool) if valid is None else np.asarray(valid, dtype=bool)
     advantages = np.zeros((steps, n_envs))
     # The recursion itself on Python floats: a numpy call per step costs more than the step.
     for env in range(n_envs):
-        d, c, v = delta[:, env].tolist(), carry[:, env].tolist(), ok[:, env].tolist()
-        column = [0.0] * steps
+        d, c = delta[:, env].tolist(), carry[:, env].tolist()
+        v = [True] * steps if valid is None else valid[:, env].tolist()
+        column = []
         last = 0.0
         for t in range(steps - 1, -1, -1):
             last = d[t] + c[t] * last if v[t] else 0.0
-            column[t] = last
-        advantages[:, env] = column
+            column.append(last)
+        advantages[:, env] = column[::-1]
     return advantages, advantages + values

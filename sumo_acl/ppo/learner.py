@@ -89,8 +89,7 @@ class PPO:
 
     def values(self, obs: np.ndarray) -> np.ndarray:
         """Critic values of a batch of observations."""
-        x = np.asarray(obs, dtype=np.float32).reshape(len(obs), -1)
-        return self._critic_mlp.forward(x)[1][:, 0].astype(np.float64)
+        return self._critic_mlp.forward(obs.reshape(len(obs), -1))[1][:, 0].astype(np.float64)
 
     def advantages(self, rollout: Rollout) -> tuple[np.ndarray, np.ndarray]:
         """GAE advantages and value targets of the filled part of ``rollout``, (T, n_envs)."""
