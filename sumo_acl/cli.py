@@ -163,9 +163,11 @@ def _train(args: argparse.Namespace) -> int:
     print(f"policy: {out / POLICY_FILE}")
     if args.eval_episodes:
         actor = load_policy(out / POLICY_FILE)
+        # As many processes as the training had workers (the records are those of one).
         records = evaluate(
-            actor, ENV_IDS[config.backend], scenario, range(7), args.eval_episodes, args.seed
-        )
+            actor, ENV_IDS[config.backend], scenario, range(7), args.eval_episodes, args.seed,
+            jobs=config.envs,
+        )  # fmt: skip
         print(f"evaluation on {config.backend}: {args.eval_episodes} episodes per N_sv "
               "(greedy policy, tasks in equal shares, seeds disjoint from training); "
               "rates in % with Wilson 95% intervals")  # fmt: skip
