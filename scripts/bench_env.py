@@ -14,7 +14,8 @@ scene and 3 actions, 15 Hz) as a reference. Last, SUMO resets on cross4 against 
 committed default junction family, where each episode draws its member and a change of
 network restarts the simulation on it (``--family-resets``); and SUMO steps with the
 right-of-way and arrival rows (``scenarios/family.toml``'s) against steps without them
-(``--row-episodes``).
+(``--row-episodes``). A count of 0 skips that comparison.
+Only ``step`` is timed, not the drawing of the actions (the floor draws none).
 Compare ratios: machines are noisy.
 """
 
@@ -83,17 +84,18 @@ def run_env(
         placements = unwrapped.placements
         periods = []
         done = 0
-        t = time.perf_counter()
         while True:
             # Mostly keep and faster, so that episodes reach the junction like a policy's.
             action = int(rng.choice(5, p=[0.05, 0.45, 0.05, 0.1, 0.35]))
+            # Only the step is timed: the floor draws no actions (the draw costs about 7 us).
+            t = time.perf_counter()
             _, _, terminated, truncated, info = env.step(action)
+            step_s += time.perf_counter() - t
             sim_steps = round(info["time"] / env.unwrapped.scenario.episode.step_length)
             periods.append(sim_steps - done)
             done = sim_steps
             if terminated or truncated:
                 break
-        step_s += time.perf_counter() - t
         steps += len(periods)
         scenes.append((placements, periods, list(commands)))
     if undo:
@@ -219,13 +221,14 @@ def run_stock(episodes: int) -> tuple[list[float], float, int]:
         t = time.perf_counter()
         env.reset(seed=ep)
         reset_s.append(time.perf_counter() - t)
-        t = time.perf_counter()
         while True:
-            _, _, terminated, truncated, _ = env.step(int(rng.integers(env.action_space.n)))
+            action = int(rng.integers(env.action_space.n))
+            t = time.perf_counter()
+            _, _, terminated, truncated, _ = env.step(action)
+            step_s += time.perf_counter() - t
             steps += 1
             if terminated or truncated:
                 break
-        step_s += time.perf_counter() - t
     env.close()
     return reset_s, step_s, steps
 
@@ -290,6 +293,64 @@ def run_row(episodes: int, n_sv: int, rows: bool) -> tuple[float, int]:
     return step_s, steps
 
 
+def bench_highway(episodes: int, n_sv: int, repeat: int, env_rate: float) -> None:
+    """The highway-env backend, fast and plain road, and stock highway-env, on ``episodes``."""
+    # Our highway backend with its fast road (the default) and with highway-env's own road and
+    # IDM methods (fast=False), alternating, best of each: the same episodes and actions.
+    hw_s = hw_plain_s = math.inf
+    for _ in range(repeat):
+        _, hw_reset_s, run_s, hw_steps = run_env(episodes, n_sv, sumo_acl.HIGHWAY_ENV_ID)
+        hw_s = min(hw_s, run_s)
+        _, plain_reset_s, run_s, plain_steps = run_env(
+            episodes, n_sv, sumo_acl.HIGHWAY_ENV_ID, fast=False
+        )
+        hw_plain_s = min(hw_plain_s, run_s)
+    stock_reset_s, stock_s, stock_steps = run_stock(episodes)
+    hw_rate, stock_rate = hw_steps / hw_s, stock_steps / stock_s
+    plain_rate = plain_steps / hw_plain_s
+    assert plain_steps == hw_steps, "the two highway roads drove different episodes"
+    print(
+        f"highway-env: {episodes} episodes each, {hw_steps} steps "
+        f"(ours, N_sv = {n_sv}; best of {repeat}), {stock_steps} steps (stock)"
+    )
+    print(f"{'':44s}{'steps/s':>10s}{'ms/step':>10s}{'reset ms':>10s}")
+    for name, rate, resets in (
+        ("env: HighwayIntersection-v0", hw_rate, hw_reset_s),
+        ("env: HighwayIntersection-v0, fast=False", plain_rate, plain_reset_s),
+        ("stock highway-env intersection-v0", stock_rate, stock_reset_s),
+    ):
+        print(f"{name:44s}{rate:10.1f}{1e3 / rate:10.2f}{1e3 * statistics.median(resets):10.2f}")
+    print(f"fast road / highway-env's road (fast=False): {hw_rate / plain_rate:.2f}x")
+    print(f"SUMO env step / HighwayIntersection-v0 step: {env_rate / hw_rate:.0f}x faster")
+
+
+def bench_family(resets: int, n_sv: int) -> None:
+    """SUMO resets on cross4 against resets on the default junction family."""
+    one, _ = run_resets(resets, n_sv, family=False)
+    fam, changes = run_resets(resets, n_sv, family=True)
+    ratio = statistics.mean(fam) / statistics.mean(one)
+    print(f"SUMO reset, {resets} resets at N_sv = {n_sv}: cross4 median "
+          f"{1e3 * statistics.median(one):.2f} ms; the default family (a member drawn per "
+          f"episode, {changes} network changes) median {1e3 * statistics.median(fam):.2f} ms, "
+          f"mean {1e3 * statistics.mean(fam):.2f} ms: {ratio:.1f}x")  # fmt: skip
+
+
+def bench_rows(episodes: int, n_sv: int, repeat: int) -> None:
+    """SUMO steps with the right-of-way and arrival rows against steps without them."""
+    # The two rows read each SV's road every step; without them the env reads none.
+    row_s = plain_s = math.inf
+    for _ in range(repeat):
+        run_s, row_steps = run_row(episodes, n_sv, rows=True)
+        row_s = min(row_s, run_s)
+        run_s, plain_row_steps = run_row(episodes, n_sv, rows=False)
+        plain_s = min(plain_s, run_s)
+    assert row_steps == plain_row_steps, "the rows changed the episodes"
+    print(f"SUMO step with the right-of-way and arrival rows: {row_steps} steps at N_sv = "
+          f"{n_sv} "
+          f"(best of {repeat}), {row_steps / row_s:.0f} steps/s with them, "
+          f"{row_steps / plain_s:.0f} without: {row_s / plain_s:.2f}x the time")  # fmt: skip
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=200)
@@ -314,19 +375,6 @@ def main() -> None:
         env_s = min(env_s, run_s)
         run_s, floor_steps, load_s = run_floor(scenes)
         floor_s = min(floor_s, run_s)
-    # Our highway backend with its fast road (the default) and with highway-env's own road and
-    # IDM methods (fast=False), alternating, best of each: the same episodes and actions.
-    hw_s = hw_plain_s = math.inf
-    for _ in range(args.repeat):
-        _, hw_reset_s, run_s, hw_steps = run_env(
-            args.highway_episodes, args.n_sv, sumo_acl.HIGHWAY_ENV_ID
-        )
-        hw_s = min(hw_s, run_s)
-        _, plain_reset_s, run_s, plain_steps = run_env(
-            args.highway_episodes, args.n_sv, sumo_acl.HIGHWAY_ENV_ID, fast=False
-        )
-        hw_plain_s = min(hw_plain_s, run_s)
-    stock_reset_s, stock_s, stock_steps = run_stock(args.highway_episodes)
     env_rate, floor_rate = env_steps / env_s, floor_steps / floor_s
     print(f"machine: {machine()}")
     print(f"scene: default scenario, N_sv = {args.n_sv}, {args.episodes} episodes, "
@@ -339,41 +387,13 @@ def main() -> None:
     print(f"reset, remove + re-add (env): median {1e3 * statistics.median(reset_s):.2f} ms, "
           f"mean {1e3 * statistics.mean(reset_s):.2f} ms")  # fmt: skip
     print(f"reset by simulation.load (not used): median {1e3 * load_s:.2f} ms")
-    hw_rate, stock_rate = hw_steps / hw_s, stock_steps / stock_s
-    plain_rate = plain_steps / hw_plain_s
-    assert plain_steps == hw_steps, "the two highway roads drove different episodes"
-    print(
-        f"highway-env: {args.highway_episodes} episodes each, {hw_steps} steps "
-        f"(ours, N_sv = {args.n_sv}; best of {args.repeat}), {stock_steps} steps (stock)"
-    )
-    print(f"{'':44s}{'steps/s':>10s}{'ms/step':>10s}{'reset ms':>10s}")
-    for name, rate, resets in (
-        ("env: HighwayIntersection-v0", hw_rate, hw_reset_s),
-        ("env: HighwayIntersection-v0, fast=False", plain_rate, plain_reset_s),
-        ("stock highway-env intersection-v0", stock_rate, stock_reset_s),
-    ):
-        print(f"{name:44s}{rate:10.1f}{1e3 / rate:10.2f}{1e3 * statistics.median(resets):10.2f}")
-    print(f"fast road / highway-env's road (fast=False): {hw_rate / plain_rate:.2f}x")
-    print(f"SUMO env step / HighwayIntersection-v0 step: {env_rate / hw_rate:.0f}x faster")
-    one, _ = run_resets(args.family_resets, args.n_sv, family=False)
-    fam, changes = run_resets(args.family_resets, args.n_sv, family=True)
-    ratio = statistics.mean(fam) / statistics.mean(one)
-    print(f"SUMO reset, {args.family_resets} resets at N_sv = {args.n_sv}: cross4 median "
-          f"{1e3 * statistics.median(one):.2f} ms; the default family (a member drawn per "
-          f"episode, {changes} network changes) median {1e3 * statistics.median(fam):.2f} ms, "
-          f"mean {1e3 * statistics.mean(fam):.2f} ms: {ratio:.1f}x")  # fmt: skip
-    # The two rows read each SV's road every step; without them the env reads none.
-    row_s = plain_s = math.inf
-    for _ in range(args.repeat):
-        run_s, row_steps = run_row(args.row_episodes, args.n_sv, rows=True)
-        row_s = min(row_s, run_s)
-        run_s, plain_row_steps = run_row(args.row_episodes, args.n_sv, rows=False)
-        plain_s = min(plain_s, run_s)
-    assert row_steps == plain_row_steps, "the rows changed the episodes"
-    print(f"SUMO step with the right-of-way and arrival rows: {row_steps} steps at N_sv = "
-          f"{args.n_sv} "
-          f"(best of {args.repeat}), {row_steps / row_s:.0f} steps/s with them, "
-          f"{row_steps / plain_s:.0f} without: {row_s / plain_s:.2f}x the time")  # fmt: skip
+    # A count of 0 skips its comparison.
+    if args.highway_episodes:
+        bench_highway(args.highway_episodes, args.n_sv, args.repeat, env_rate)
+    if args.family_resets:
+        bench_family(args.family_resets, args.n_sv)
+    if args.row_episodes:
+        bench_rows(args.row_episodes, args.n_sv, args.repeat)
 
 
 if __name__ == "__main__":

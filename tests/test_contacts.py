@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable, Iterator
 from contextlib import AbstractContextManager
@@ -93,6 +94,67 @@ def test_path_entry_distance() -> None:
     assert entry[0] == pytest.approx(10.0 - 1.0 - 1.0) and entry[1:] == (1.0, 0.0)
     assert path_entry([(0.0, 5.0), (30.0, 5.0)], box, 1.0, 40.0) is None  # passes 0.5 m clear
     assert path_entry([(0.0, 0.0), (30.0, 0.0)], box, 1.0, 5.0) is None  # beyond the horizon
+
+
+def loop_path_entry(
+    points: list[tuple[float, float]], box: Outline, inflate: float, horizon: float
+) -> tuple[float, float, float] | None:
+    """path_entry as first written: Liang-Barsky as a loop over the four sides."""
+    c, s = math.cos(box.psi), math.sin(box.psi)
+    hx, hy = 0.5 * box.length + inflate, 0.5 * box.width + inflate
+    radius = math.hypot(hx, hy)
+    travelled = 0.0
+    for (x0, y0), (x1, y1) in itertools.pairwise(points):
+        seg = math.hypot(x1 - x0, y1 - y0)
+        if seg == 0.0:
+            continue
+        if math.hypot(0.5 * (x0 + x1) - box.x, 0.5 * (y0 + y1) - box.y) > 0.5 * seg + radius:
+            travelled += seg
+            if travelled > horizon:
+                return None
+            continue
+        ax, ay = (x0 - box.x) * c + (y0 - box.y) * s, -(x0 - box.x) * s + (y0 - box.y) * c
+        bx, by = (x1 - box.x) * c + (y1 - box.y) * s, -(x1 - box.x) * s + (y1 - box.y) * c
+        t_in, t_out = 0.0, 1.0
+        for p, q in ((-(bx - ax), ax + hx), (bx - ax, hx - ax), (-(by - ay), ay + hy),
+                     (by - ay, hy - ay)):  # fmt: skip
+            if p == 0.0:
+                if q < 0.0:
+                    t_in, t_out = 1.0, 0.0
+                    break
+            elif p < 0.0:
+                t_in = max(t_in, q / p)
+            else:
+                t_out = min(t_out, q / p)
+        if t_in <= t_out:
+            at = travelled + t_in * seg
+            return (at, (x1 - x0) / seg, (y1 - y0) / seg) if at <= horizon else None
+        travelled += seg
+        if travelled > horizon:
+            return None
+    return None
+
+
+def test_path_entry_is_the_loop_form_to_the_bit() -> None:
+    # The clip is written out side by side for speed: it must decide and round as the loop.
+    rng = np.random.default_rng(0)
+    hits = 0
+    for k in range(20000):
+        n = int(rng.integers(2, 7))
+        if k % 3 == 0:  # on a grid, the box square to it: parallel sides and exact touches
+            points = [(float(x), float(y)) for x, y in rng.integers(-6, 7, size=(n, 2))]
+            box = Outline(float(rng.integers(-3, 4)), float(rng.integers(-3, 4)),
+                          float(rng.choice([0.0, math.pi / 2, math.pi])),
+                          float(rng.integers(1, 8)), float(rng.integers(1, 4)))  # fmt: skip
+        else:
+            points = [(float(x), float(y)) for x, y in rng.uniform(-15.0, 15.0, size=(n, 2))]
+            box = Outline(*rng.uniform(-5.0, 5.0, 2), rng.uniform(-math.pi, math.pi),
+                          rng.uniform(1.0, 20.0), rng.uniform(1.0, 4.0))  # fmt: skip
+        inflate, horizon = float(rng.choice([0.0, 1.25])), float(rng.choice([5.0, 30.0]))
+        expected = loop_path_entry(points, box, inflate, horizon)
+        assert path_entry(points, box, inflate, horizon) == expected
+        hits += expected is not None
+    assert 2000 < hits < 18000
 
 
 def test_contacts_of_every_kind_are_reported_in_their_step(

@@ -36,7 +36,6 @@ remove and re-add vehicles instead of reloading the simulation (measured in
 from __future__ import annotations
 
 import contextlib
-import dataclasses
 import itertools
 import math
 import os
@@ -45,7 +44,7 @@ import tempfile
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import libsumo
 import numpy as np
@@ -54,7 +53,14 @@ from sumo_acl.netgen import JunctionSpec, Movement, movements, network_files
 from sumo_acl.netgen.layout import read_layout
 from sumo_acl.netgen.spec import in_edge, out_edge
 from sumo_acl.scenario.schema import Scenario
-from sumo_acl.sim.contact import Frame, Outline, contact_reach, overlap_by_axes, path_entry
+from sumo_acl.sim.contact import (
+    Frame,
+    Segment,
+    contact_reach,
+    overlap_by_axes,
+    path_segments,
+    segments_entry,
+)
 from sumo_acl.sim.events import SimulatorFault, StepEvents
 from sumo_acl.sim.physics import LANE_CHANGE_DURATION_S, capped_speed, lane_change_min_speed
 from sumo_acl.sim.placement import EGO_ID, Placement, PlacementDrawer, links_of
@@ -83,6 +89,8 @@ SSM_MEASURES = "TTC PET"
 #: (one context subscription: SUMO picks the near vehicles in C++).
 NEAR_VARS = (libsumo.VAR_POSITION, libsumo.VAR_ANGLE, libsumo.VAR_SPEED, libsumo.VAR_LANE_ID,
              libsumo.VAR_LANEPOSITION)  # fmt: skip
+# The same ids as module globals: the step loop reads them every simulation step.
+VAR_POSITION, VAR_ANGLE, VAR_SPEED, VAR_LANE_ID, VAR_LANEPOSITION = NEAR_VARS
 #: Margin, m, added to the front-to-front distance within which two vehicles can touch.
 NEAR_MARGIN_M = 1.0
 #: Lateral offset, m, from the lane centre beyond which the EV is mid-way through a change.
@@ -168,13 +176,25 @@ class SimulationError(SimulatorFault):
 _LIBSUMO_ERRORS = (libsumo.TraCIException, libsumo.FatalTraCIError)
 
 
-@contextlib.contextmanager
-def _faults(during: str) -> Iterator[None]:
-    """Turn any libsumo error into a :class:`SimulationError` naming what was being done."""
-    try:
-        yield
-    except _LIBSUMO_ERRORS as err:
-        raise SimulationError(f"SUMO failed during {during}: {err}") from None
+class _Faults:
+    """Turn any libsumo error into a :class:`SimulationError` naming what was being done.
+
+    A class, not a ``contextlib.contextmanager``: it wraps every step and observation, and a
+    generator's set-up costs a microsecond each time.
+    """
+
+    __slots__ = ("during",)
+
+    def __init__(self, during: str) -> None:
+        self.during = during
+
+    def __enter__(self) -> None:
+        return None
+
+    def __exit__(self, kind: type[BaseException] | None, err: BaseException | None,
+                 traceback: object) -> None:  # fmt: skip
+        if isinstance(err, _LIBSUMO_ERRORS):
+            raise SimulationError(f"SUMO failed during {self.during}: {err}") from None
 
 
 def near_radius(scenario: Scenario) -> float:
@@ -188,21 +208,17 @@ def near_radius(scenario: Scenario) -> float:
     return reach + 0.5 * (ego.length + sv.length) + NEAR_MARGIN_M
 
 
-def _frame(values: Subscribed, half: tuple[float, float]) -> Frame:
-    """A vehicle's rectangle for the separating-axes test, from its subscribed values."""
-    x, y = values[libsumo.VAR_POSITION]
-    # SUMO: front bumper, degrees clockwise from north -> centre, radians from east.
-    psi = math.radians(90.0 - values[libsumo.VAR_ANGLE])
-    c, s = math.cos(psi), math.sin(psi)
-    return x - half[0] * c, y - half[0] * s, c, s, half[0], half[1]
+class _Limits(NamedTuple):
+    """What the EV's speed cap needs of a lane on its way to an exit edge."""
 
-
-def _outline(values: Subscribed, length: float, width: float) -> Outline:
-    """A vehicle's rectangle from its subscribed front position and angle."""
-    x, y = values[libsumo.VAR_POSITION]
-    # SUMO: front bumper, degrees clockwise from north -> radians from east.
-    psi = math.radians(90.0 - float(values[libsumo.VAR_ANGLE]))
-    return Outline.from_front(x, y, psi, length, width)
+    slowest: float
+    """Lowest speed limit of the lane and those after it, m/s."""
+    limit: float
+    """The lane's speed limit, m/s."""
+    next_limit: float | None
+    """The next lane's speed limit, m/s (None: the last lane)."""
+    length: float
+    """The lane's length, m."""
 
 
 @dataclass(frozen=True)
@@ -325,6 +341,18 @@ class SumoBackend:
             lane: sum(math.dist(a, b) for a, b in itertools.pairwise(shape))
             for lane, shape in self._shape.items()
         }
+        self._geometry = {
+            lane: (shape, [math.dist(a, b) for a, b in itertools.pairwise(shape)],
+                   self._shape_length[lane], max(self._lane_length[lane], 1e-9))
+            for lane, shape in self._shape.items()
+        }  # fmt: skip
+        """Per lane, for the path search: its shape, its segments' lengths, the shape's length
+        and the lane's (at least 1e-9 m: a divisor)."""
+        self._chains: dict[tuple[str, str], tuple[tuple[str, float], ...]] = {}
+        """Per (lane, exit edge): the lanes after it and their shapes' lengths."""
+        self._tails: dict[tuple[str, str, int, int], list[Segment]] = {}
+        """Per (lane, exit edge, first shape point, lanes after it): a path's fixed segments."""
+        self._limits_of: dict[tuple[str, str], _Limits] = {}
         self._slowest: dict[tuple[str, str], float] = {}
         self._reaction_steps = max(round(REACTION_PERIOD_S / scenario.episode.step_length), 1)
         self._reaction_due = 0
@@ -332,6 +360,8 @@ class SumoBackend:
         """SVs stopping for the EV in the junction (their speed is commanded)."""
         self._sv_move: dict[str, Movement] = {}
         """Every vehicle's movement this episode (its exit edge: ``.edges[1]``)."""
+        self._sv_exit: dict[str, str] = {}
+        """Every vehicle's exit edge this episode (``.edges[1]`` builds it anew each time)."""
         self._ego_now: Subscribed = {}
         """The EV's subscribed values after the last simulation step it was in."""
         self._commanded = 0.0
@@ -452,7 +482,7 @@ class SumoBackend:
 
     def reset(self, rng: np.random.Generator, n_sv: int, task: str) -> None:
         """Start an episode: the EV on its arm with ``task``, and exactly ``n_sv`` SVs."""
-        with _faults("reset"):
+        with _Faults("reset"):
             self._reset(rng, n_sv, task)
 
     def _reset(self, rng: np.random.Generator, n_sv: int, task: str) -> None:
@@ -501,6 +531,7 @@ class SumoBackend:
         self._entering = []
         self._steady_svs = list(self._svs)
         self._sv_move = {p.vehicle: p.movement for p in placed}
+        self._sv_exit = {p.vehicle: p.movement.edges[1] for p in placed}
         self._braking = set()
         self._reaction_due = 0
         self._ego_move = ego.movement
@@ -525,17 +556,17 @@ class SumoBackend:
 
     def step(self, action: int) -> StepEvents:
         """Apply ``action`` (0 left, 1 keep, 2 right, 3 slower, 4 faster) for one period."""
-        with _faults("a step"):
+        with _Faults("a step"):
             return self._step(action)
 
     def _lane_change(self, direction: int) -> int | None:
         """Request a change one lane over; the target lane index, or None for a no-op."""
         ego = self._ego_now
-        lane = str(ego[libsumo.VAR_LANE_ID])
+        lane = str(ego[VAR_LANE_ID])
         road, index = lane.rsplit("_", 1)
         if road.startswith(":"):
             return None  # inside the junction: no lane change
-        if float(ego[libsumo.VAR_SPEED]) < self._min_lc_speed:
+        if float(ego[VAR_SPEED]) < self._min_lc_speed:
             return None  # too slow to move sideways by a lane in the manoeuvre's time
         if abs(libsumo.vehicle.getLateralLanePosition(EGO_ID)) > LATERAL_EPS_M:
             return None  # a change is still under way
@@ -554,7 +585,7 @@ class SumoBackend:
         """Whether SUMO began the requested change (it may not, e.g. at the stop line)."""
         if self._ego_gone:
             return False
-        lane = str(self._ego_now[libsumo.VAR_LANE_ID])
+        lane = str(self._ego_now[VAR_LANE_ID])
         return lane != start_lane or (
             abs(libsumo.vehicle.getLateralLanePosition(EGO_ID)) > LATERAL_EPS_M
         )
@@ -566,14 +597,24 @@ class SumoBackend:
         values: it runs every simulation step a vehicle is near.
         """
         ego = near[EGO_ID]
-        ego_frame = _frame(ego, self._ego_half)
+        ego_half, ego_half_width = self._ego_half
+        x, y = ego[VAR_POSITION]
+        # SUMO: front bumper, degrees clockwise from north -> centre, radians from east.
+        psi = math.radians(90.0 - ego[VAR_ANGLE])
+        c, s = math.cos(psi), math.sin(psi)
+        ex, ey = x - ego_half * c, y - ego_half * s
+        half, half_width = self._sv_half
+        reach = self._reach
         for vid, values in near.items():
             if vid == EGO_ID:
                 continue
-            frame = _frame(values, self._sv_half)
-            if math.hypot(
-                frame[0] - ego_frame[0], frame[1] - ego_frame[1]
-            ) <= self._reach and overlap_by_axes(ego_frame, frame):
+            x, y = values[VAR_POSITION]
+            psi = math.radians(90.0 - values[VAR_ANGLE])
+            vc, vs = math.cos(psi), math.sin(psi)
+            vx, vy = x - half * vc, y - half * vs
+            if math.hypot(vx - ex, vy - ey) <= reach and overlap_by_axes(
+                (ex, ey, c, s, ego_half, ego_half_width), (vx, vy, vc, vs, half, half_width)
+            ):
                 return True
         return False
 
@@ -586,23 +627,34 @@ class SumoBackend:
             self._slowest[key] = min(self._lane_limit[lane], ahead)
         return self._slowest[key]
 
-    def _cap_speed(self) -> None:
-        """Command the ladder speed, capped by this lane's and the next lane's limits."""
-        ego, ego_cfg = self._ego_now, self.scenario.ego
-        target = ego_cfg.target_speeds[self._speed_index]
-        lane = str(ego[libsumo.VAR_LANE_ID])
-        exit_edge = self._ego_exit
-        if target <= self._slowest_ahead(lane, exit_edge):
-            speed = target  # no limit ahead binds: nothing to compute
-        else:
-            following = self._next_lane.get((lane, exit_edge))
-            distance = self._lane_length[lane] - float(ego[libsumo.VAR_LANEPOSITION])
-            speed = capped_speed(
-                target,
+    def _limits(self, key: tuple[str, str]) -> _Limits:
+        """What the speed cap needs of a (lane, exit edge), worked out once."""
+        limits = self._limits_of.get(key)
+        if limits is None:
+            lane, exit_edge = key
+            following = self._next_lane.get(key)
+            limits = self._limits_of[key] = _Limits(
+                self._slowest_ahead(lane, exit_edge),
                 self._lane_limit[lane],
                 None if following is None else self._lane_limit[following],
-                distance,
-                ego_cfg.decel,
+                self._lane_length[lane],
+            )
+        return limits
+
+    def _cap_speed(self, target: float) -> None:
+        """Command the ladder speed ``target``, capped by this lane's and the next's limits."""
+        ego = self._ego_now
+        key = (ego[VAR_LANE_ID], self._ego_exit)
+        slowest, limit, next_limit, length = self._limits_of.get(key) or self._limits(key)
+        if target <= slowest:
+            speed = target  # no limit ahead binds: nothing to compute
+        else:
+            speed = capped_speed(
+                target,
+                limit,
+                next_limit,
+                length - float(ego[VAR_LANEPOSITION]),
+                self.scenario.ego.decel,
                 self.scenario.episode.step_length,
             )
         if speed != self._commanded:
@@ -612,7 +664,7 @@ class SumoBackend:
     def _step(self, action: int) -> StepEvents:
         ego_cfg = self.scenario.ego
         target_lane: int | None = None
-        start_lane = str(self._ego_now[libsumo.VAR_LANE_ID])
+        start_lane = str(self._ego_now[VAR_LANE_ID])
         if action == 0:
             target_lane = self._lane_change(+1)  # SUMO lane indices grow to the left
         elif action == 2:
@@ -620,11 +672,10 @@ class SumoBackend:
         elif action in (3, 4):
             index = self._speed_index + (1 if action == 4 else -1)
             self._speed_index = min(max(index, 0), len(ego_cfg.target_speeds) - 1)
-        simulation, step, near_of = (
-            libsumo.simulation,
-            libsumo.simulationStep,
-            libsumo.vehicle.getContextSubscriptionResults,
-        )
+        # Looked up per call, not once: a recorder may wrap them (tests, scripts/bench_env.py).
+        simulation, step = libsumo.simulation, libsumo.simulationStep
+        near_of = libsumo.vehicle.getContextSubscriptionResults
+        arrived_number, arrived_ids = simulation.getArrivedNumber, simulation.getArrivedIDList
         outcome = None
         # The last period is cut at t_max, so that an episode never runs past it.
         steps = min(self._steps_per_action, self._max_sim_steps - self._sim_steps)
@@ -635,29 +686,30 @@ class SumoBackend:
         if not capping and self._commanded != target:
             self._commanded = target
             libsumo.vehicle.setSpeed(EGO_ID, target)
+        steady, ssm = self._steady, self.ssm
         for k in range(steps):
             if capping:
-                self._cap_speed()
-            if self._steady:
+                self._cap_speed(target)
+            if steady:
                 self._keep_traffic_steady()
             step()
             self._sim_steps += 1
-            if simulation.getArrivedNumber() and EGO_ID in simulation.getArrivedIDList():
+            if arrived_number() and EGO_ID in arrived_ids():
                 outcome = "success"
                 self._arrive()
                 break
             near = near_of(EGO_ID)
-            self._ego_now = near[EGO_ID]
+            ego_now = self._ego_now = near[EGO_ID]
             if k == 0 and target_lane is not None:
                 lane_changed = self._lane_change_started(start_lane)
             if len(near) > 1 and self._touches(near):
                 outcome = "collision"
-                if self.ssm:
+                if ssm:
                     self._poll_ssm()
                 break
-            if self.ssm:
+            if ssm:
                 self._poll_ssm()
-            if str(self._ego_now[libsumo.VAR_LANE_ID]).startswith(":"):
+            if ego_now[VAR_LANE_ID].startswith(":"):
                 # Drivers look again every reaction period, from the step the EV entered on.
                 self._reaction_due -= 1
                 if self._reaction_due <= 0:
@@ -669,7 +721,7 @@ class SumoBackend:
         return StepEvents(
             outcome=outcome,  # type: ignore[arg-type]
             lane_changed=lane_changed,
-            ego_speed=float(self._ego_now[libsumo.VAR_SPEED]),
+            ego_speed=float(self._ego_now[VAR_SPEED]),
             elapsed=self._sim_steps * self.scenario.episode.step_length,
         )
 
@@ -718,35 +770,63 @@ class SumoBackend:
             self._steady_svs.append(name)
             self._entering.append(name)
             self._sv_move[name] = p.movement
+            self._sv_exit[name] = p.movement.edges[1]
             self._placements.append(p)
             positions.append((p.movement.edges[0], p.lane, p.pos, p.speed))
 
-    def _path_ahead(self, lane: str, pos: float, exit_edge: str) -> list[tuple[float, float]]:
-        """Points of a vehicle's path from its lane position on, through the junction."""
-        shape = self._shape[lane]
+    def _followers(self, lane: str, exit_edge: str) -> tuple[tuple[str, float], ...]:
+        """The lanes after ``lane`` on the way to ``exit_edge``, with their shapes' lengths."""
+        key = (lane, exit_edge)
+        chain = self._chains.get(key)
+        if chain is None:
+            out = []
+            following = self._next_lane.get(key)
+            while following is not None:
+                out.append((following, self._shape_length[following]))
+                following = self._next_lane.get((following, exit_edge))
+            chain = self._chains[key] = tuple(out)
+        return chain
+
+    def _path_ahead(self, lane: str, pos: float, exit_edge: str) -> list[Segment]:
+        """Segments of a vehicle's path from its lane position on, through the junction.
+
+        Only the first, partial segment depends on the position; the others are worked out
+        once per lane, exit edge, first shape point and number of lanes after it.
+        """
+        shape, lengths, shape_length, lane_length = self._geometry[lane]
         # Lane positions run along the lane's length, which may differ from its drawn shape.
-        start = pos * self._shape_length[lane] / max(self._lane_length[lane], 1e-9)
+        start = pos * shape_length / lane_length
         s = start
-        points: list[tuple[float, float]] = []
-        for a, b in itertools.pairwise(shape):
-            if points:
-                points.append(b)
-                continue
-            seg = math.dist(a, b)
+        first: list[Segment] = []
+        tail_from = len(shape) - 1  # past the drawn shape: the path starts at its end
+        for index, seg in enumerate(lengths):
             if s <= seg:
+                (ax, ay), (bx, by) = shape[index], shape[index + 1]
                 t = s / seg if seg else 0.0
-                points.extend(((a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])), b))
-            else:
-                s -= seg
-        if not points:
-            points.append(shape[-1])
-        length = self._shape_length[lane] - start
-        following = self._next_lane.get((lane, exit_edge))
-        while following is not None and length < REACTION_HORIZON_M:
-            points.extend(self._shape[following])
-            length += self._shape_length[following]
-            following = self._next_lane.get((following, exit_edge))
-        return points
+                # path_segments of (the point at s, b), written out.
+                px, py = ax + t * (bx - ax), ay + t * (by - ay)
+                part = math.hypot(bx - px, by - py)
+                if part != 0.0:
+                    first = [(px, py, bx, by, part, 0.5 * (px + bx), 0.5 * (py + by))]
+                tail_from = index + 1
+                break
+            s -= seg
+        length = shape_length - start
+        followers = self._chains.get((lane, exit_edge)) or self._followers(lane, exit_edge)
+        count = 0
+        for _, following_length in followers:
+            if length >= REACTION_HORIZON_M:
+                break
+            length += following_length
+            count += 1
+        key = (lane, exit_edge, tail_from, count)
+        tail = self._tails.get(key)
+        if tail is None:
+            points = shape[tail_from:]
+            for following, _ in followers[:count]:
+                points = points + self._shape[following]
+            tail = self._tails[key] = path_segments(points)
+        return first + tail if first else tail
 
     def _react(self) -> None:
         """SVs whose path the EV blocks inside the junction brake to stop short of it.
@@ -760,42 +840,47 @@ class SumoBackend:
         """
         vehicle = libsumo.vehicle
         ego_cfg, traffic = self.scenario.ego, self.scenario.traffic
-        box = _outline(self._ego_now, ego_cfg.length, ego_cfg.width)
-        ego_dir = (math.cos(box.psi), math.sin(box.psi))
-        ego_speed = float(self._ego_now[libsumo.VAR_SPEED])
+        ego_now = self._ego_now
+        # The EV's outline (Outline.from_front's arithmetic, on plain floats).
+        x, y = ego_now[VAR_POSITION]
+        # SUMO: front bumper, degrees clockwise from north -> radians from east.
+        psi = math.radians(90.0 - float(ego_now[VAR_ANGLE]))
+        c, s = math.cos(psi), math.sin(psi)
+        half = 0.5 * ego_cfg.length
+        box_x, box_y = x - half * c, y - half * s
+        ego_speed = float(ego_now[VAR_SPEED])
         # Where the EV is and where it will be: a driver sees a car moving into their path.
-        # The outline carried on along its heading sweeps one longer rectangle.
+        # The outline carried on along its heading sweeps one longer rectangle, grown by the
+        # SVs' half width and the clearance.
         ahead = ego_speed * REACTION_PREDICT_S
-        swept = dataclasses.replace(
-            box,
-            x=box.x + 0.5 * ahead * ego_dir[0],
-            y=box.y + 0.5 * ahead * ego_dir[1],
-            length=box.length + ahead,
-        )
         inflate = 0.5 * traffic.width + REACTION_CLEARANCE_M
-        dt = self.scenario.episode.step_length
+        swept: Frame = (box_x + 0.5 * ahead * c, box_y + 0.5 * ahead * s, c, s,
+                        0.5 * (ego_cfg.length + ahead) + inflate,
+                        0.5 * ego_cfg.width + inflate)  # fmt: skip
+        along_min = math.cos(REACTION_ALONG_RAD)
+        period = self._reaction_steps * self.scenario.episode.step_length
         present = set(vehicle.getIDList())
         blocked: set[str] = set()
         for sv in self._svs:
             if sv not in present:
                 continue
             lane = vehicle.getLaneID(sv)
-            exit_edge = self._sv_move[sv].edges[1]
+            exit_edge = self._sv_exit[sv]
             if (lane, exit_edge) not in self._next_lane:
                 continue  # on its exit lane: past the junction
             pos = vehicle.getLanePosition(sv)
             if self._lane_length[lane] - pos > REACTION_HORIZON_M:
                 continue  # the junction is beyond its horizon
             speed = vehicle.getSpeed(sv)
-            entry = path_entry(self._path_ahead(lane, pos, exit_edge), swept, inflate,
-                               REACTION_HORIZON_M)  # fmt: skip
+            entry = segments_entry(self._path_ahead(lane, pos, exit_edge), swept,
+                                   REACTION_HORIZON_M)  # fmt: skip
             if entry is None:
                 continue
             distance, ux, uy = entry
             # Along the path (a merge), the EV is a leader to keep behind; across it, a car to
             # stop short of.
-            along = ux * ego_dir[0] + uy * ego_dir[1]
-            leader_speed = ego_speed * along if along > math.cos(REACTION_ALONG_RAD) else 0.0
+            along = ux * c + uy * s
+            leader_speed = ego_speed * along if along > along_min else 0.0
             if speed <= leader_speed:
                 continue
             room = distance - REACTION_STOP_GAP_M
@@ -804,7 +889,6 @@ class SumoBackend:
                 decel = min(decel, (speed * speed - leader_speed * leader_speed) / (2.0 * room))
             if sv not in self._braking:
                 vehicle.setSpeedMode(sv, SV_BRAKING_SPEED_MODE)
-            period = self._reaction_steps * dt
             vehicle.slowDown(sv, max(speed - decel * period, 0.0), period)
             blocked.add(sv)
         self._release(self._braking - blocked, present)
@@ -854,25 +938,26 @@ class SumoBackend:
     # -- state ----------------------------------------------------------------------------
 
     def _centre_states(self, ids: list[str], length: float) -> np.ndarray:
-        out = np.empty((len(ids), 4))
         vehicle = libsumo.vehicle
-        for row, vid in enumerate(ids):
-            x, y = vehicle.getPosition(vid)
+        position, angle, speed = vehicle.getPosition, vehicle.getAngle, vehicle.getSpeed
+        half = 0.5 * length
+        rows = []
+        for vid in ids:
+            x, y = position(vid)
             # SUMO: front bumper, degrees clockwise from north -> centre, radians from east.
-            psi = math.radians(90.0 - vehicle.getAngle(vid))
-            half = 0.5 * length
-            out[row] = (x - half * math.cos(psi), y - half * math.sin(psi),
-                        vehicle.getSpeed(vid), psi)  # fmt: skip
-        return out
+            psi = math.radians(90.0 - angle(vid))
+            rows.append((x - half * math.cos(psi), y - half * math.sin(psi), speed(vid), psi))
+        # One array from the rows: filling an array row by row costs a microsecond a row.
+        return np.array(rows, dtype=np.float64).reshape(len(ids), 4)
 
     @staticmethod
     def _state_of(values: Subscribed, length: float) -> np.ndarray:
         """Centre x, y, speed, psi from subscribed front position, angle and speed."""
-        x, y = values[libsumo.VAR_POSITION]
-        psi = math.radians(90.0 - values[libsumo.VAR_ANGLE])
+        x, y = values[VAR_POSITION]
+        psi = math.radians(90.0 - values[VAR_ANGLE])
         half = 0.5 * length
         return np.array(
-            [x - half * math.cos(psi), y - half * math.sin(psi), values[libsumo.VAR_SPEED], psi]
+            [x - half * math.cos(psi), y - half * math.sin(psi), values[VAR_SPEED], psi]
         )
 
     def ego_state(self) -> np.ndarray:
@@ -883,7 +968,7 @@ class SumoBackend:
 
     def sv_states(self) -> np.ndarray:
         """(n, 4) states of the SVs still in the simulation, in SV id order."""
-        with _faults("reading the SVs' states"):
+        with _Faults("reading the SVs' states"):
             present = set(libsumo.vehicle.getIDList())
             self._svs = [v for v in self._svs if v in present]
             return self._centre_states(self._svs, self.scenario.traffic.length)
@@ -894,10 +979,10 @@ class SumoBackend:
         A vehicle on its exit arm has crossed the junction: it has right of way over no one.
         """
         assert self._ego_move is not None, "reset() first"
-        with _faults("reading the SVs' roads"):
+        with _Faults("reading the SVs' roads"):
             svs = [m if libsumo.vehicle.getRoadID(v) != m.edges[1] else None
                    for v in self._svs for m in (self._sv_move[v],)]  # fmt: skip
-        ego_lane = str(self._ego_now.get(libsumo.VAR_LANE_ID, ""))
+        ego_lane = str(self._ego_now.get(VAR_LANE_ID, ""))
         past = self._ego_gone or ego_lane.rsplit("_", 1)[0] == self._ego_exit
         return (None if past else self._ego_move), svs
 

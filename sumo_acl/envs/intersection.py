@@ -421,13 +421,9 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         """Apply one action for the action period."""
         if self._done:
             raise RuntimeError("step() called on a finished episode; call reset() first")
-        if isinstance(action, (bool, np.bool_)) or not self.action_space.contains(
-            np.int64(action) if isinstance(action, (int, np.integer)) else action
-        ):
-            raise ValueError(
-                f"action {action!r}: not in Discrete({len(ACTIONS)}); allowed: "
-                + ", ".join(f"{i} {name}" for i, name in enumerate(ACTIONS))
-            )
+        # A plain int in range is the common case, and cheap to tell; the rest is checked fully.
+        if type(action) is not int or not 0 <= action < len(ACTIONS):
+            self._check_action(action)
         episode = self.scenario.episode
         try:
             events = self.backend.step(int(action))
@@ -458,6 +454,16 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         if self.render_mode == "human":
             self.render()
         return obs, reward, terminated, truncated, info
+
+    def _check_action(self, action: Any) -> None:
+        """Raise ValueError unless ``action`` is in the action space (bools are not)."""
+        if isinstance(action, (bool, np.bool_)) or not self.action_space.contains(
+            np.int64(action) if isinstance(action, (int, np.integer)) else action
+        ):
+            raise ValueError(
+                f"action {action!r}: not in Discrete({len(ACTIONS)}); allowed: "
+                + ", ".join(f"{i} {name}" for i, name in enumerate(ACTIONS))
+            )
 
     def close(self) -> None:
         """Release the simulator; safe to call more than once."""

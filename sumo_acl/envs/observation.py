@@ -133,13 +133,13 @@ def build_observation(
         # The SVs the EV must yield to first: row 1 is then always the nearest of them, and a
         # policy learns what to do about it in one place, not in each of six rows.
         order.sort(key=lambda i: -yields[i])
-    others = [others[i] for i in order]
     cos, sin = math.cos(epsi), math.sin(epsi)
     evx, evy = ev * cos, ev * sin
     rows = [(ex / ps, ey / ps, evx / vs, evy / vs, sin, cos)]
     # The origin of the SV rows: the junction centre, or the EV (position and velocity).
     ox, oy, ovx, ovy = (ex, ey, evx, evy) if settings.frame == "ego" else (0.0, 0.0, 0.0, 0.0)
-    for x, y, speed, psi in others:
+    for i in order:  # the SV rows in that order, with no list rebuilt for it
+        x, y, speed, psi = others[i]
         cos, sin = math.cos(psi), math.sin(psi)
         rows.append(
             ((x - ox) / ps, (y - oy) / ps, (speed * cos - ovx) / vs, (speed * sin - ovy) / vs,

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 #: Overlap depth, m, below which two rectangles only touch (float noise, not contact).
@@ -70,6 +71,21 @@ def overlap_by_axes(a: Frame, b: Frame) -> bool:
     return True
 
 
+#: A path's segment as :func:`segments_entry` walks it: start x, y, end x, y, length, m, and
+#: middle x, y. A path's segments are worked out once and searched every reaction period.
+Segment = tuple[float, float, float, float, float, float, float]
+
+
+def path_segments(points: Sequence[tuple[float, float]]) -> list[Segment]:
+    """A polyline's segments, in order; those of zero length are left out."""
+    out: list[Segment] = []
+    for (x0, y0), (x1, y1) in itertools.pairwise(points):
+        seg = math.hypot(x1 - x0, y1 - y0)
+        if seg != 0.0:
+            out.append((x0, y0, x1, y1, seg, 0.5 * (x0 + x1), 0.5 * (y0 + y1)))
+    return out
+
+
 def path_entry(
     points: list[tuple[float, float]], box: Outline, inflate: float, horizon: float
 ) -> tuple[float, float, float] | None:
@@ -79,34 +95,59 @@ def path_entry(
     and the path's direction there (unit x, y); None if the path does not enter the box
     within ``horizon`` m. A path that starts inside the box enters it at 0.
     """
-    c, s = math.cos(box.psi), math.sin(box.psi)
-    hx, hy = 0.5 * box.length + inflate, 0.5 * box.width + inflate
+    grown = (box.x, box.y, math.cos(box.psi), math.sin(box.psi), 0.5 * box.length + inflate,
+             0.5 * box.width + inflate)  # fmt: skip
+    return segments_entry(path_segments(points), grown, horizon)
+
+
+def segments_entry(
+    segments: Iterable[Segment], grown: Frame, horizon: float
+) -> tuple[float, float, float] | None:
+    """:func:`path_entry` on a path's :func:`path_segments` and the grown box's frame."""
+    bx, by, c, s, hx, hy = grown
     radius = math.hypot(hx, hy)
     travelled = 0.0
-    for (x0, y0), (x1, y1) in itertools.pairwise(points):
-        seg = math.hypot(x1 - x0, y1 - y0)
-        if seg == 0.0:
-            continue
+    for x0, y0, x1, y1, seg, mx, my in segments:
         # A segment whose middle is farther from the box than both half-extents cannot meet it.
-        if math.hypot(0.5 * (x0 + x1) - box.x, 0.5 * (y0 + y1) - box.y) > 0.5 * seg + radius:
+        if math.hypot(mx - bx, my - by) > 0.5 * seg + radius:
             travelled += seg
             if travelled > horizon:
                 return None
             continue
-        # The segment in the box's frame, clipped against the box (Liang-Barsky).
-        ax, ay = (x0 - box.x) * c + (y0 - box.y) * s, -(x0 - box.x) * s + (y0 - box.y) * c
-        bx, by = (x1 - box.x) * c + (y1 - box.y) * s, -(x1 - box.x) * s + (y1 - box.y) * c
+        # The segment in the box's frame, clipped against the box (Liang-Barsky): the range
+        # t_in..t_out of the segment's parameter inside the sides u = -hx, u = hx, then
+        # v = -hy, v = hy. Written out side by side: most segments near the EV get here.
+        rx0, ry0, rx1, ry1 = x0 - bx, y0 - by, x1 - bx, y1 - by
+        ax, ay = rx0 * c + ry0 * s, -rx0 * s + ry0 * c
+        du, dv = (rx1 * c + ry1 * s) - ax, (-rx1 * s + ry1 * c) - ay
         t_in, t_out = 0.0, 1.0
-        for p, q in ((-(bx - ax), ax + hx), (bx - ax, hx - ax), (-(by - ay), ay + hy),
-                     (by - ay, hy - ay)):  # fmt: skip
-            if p == 0.0:
-                if q < 0.0:
+        if du == 0.0:
+            if ax + hx < 0.0 or hx - ax < 0.0:
+                t_in, t_out = 1.0, 0.0  # parallel to the sides, and outside
+        elif du > 0.0:
+            t = (ax + hx) / -du
+            t_in = t if t > t_in else t_in
+            t = (hx - ax) / du
+            t_out = t if t < t_out else t_out
+        else:
+            t = (ax + hx) / -du
+            t_out = t if t < t_out else t_out
+            t = (hx - ax) / du
+            t_in = t if t > t_in else t_in
+        if t_in <= t_out:
+            if dv == 0.0:
+                if ay + hy < 0.0 or hy - ay < 0.0:
                     t_in, t_out = 1.0, 0.0
-                    break
-            elif p < 0.0:
-                t_in = max(t_in, q / p)
+            elif dv > 0.0:
+                t = (ay + hy) / -dv
+                t_in = t if t > t_in else t_in
+                t = (hy - ay) / dv
+                t_out = t if t < t_out else t_out
             else:
-                t_out = min(t_out, q / p)
+                t = (ay + hy) / -dv
+                t_out = t if t < t_out else t_out
+                t = (hy - ay) / dv
+                t_in = t if t > t_in else t_in
         if t_in <= t_out:
             at = travelled + t_in * seg
             return (at, (x1 - x0) / seg, (y1 - y0) / seg) if at <= horizon else None
