@@ -328,3 +328,23 @@ def test_the_cli_trains_as_long_as_the_library_by_default() -> None:
 
     args = build_parser().parse_args(["train"])
     assert args.episodes == TrainConfig.episodes == TrainSweep().episodes
+
+
+def test_tensorboard_holds_every_episode_s_scalars_and_each_update_s(
+    scenario: Scenario, tmp_path: Path
+) -> None:
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    rows = train(scenario, tmp_path / "run", episodes=30)
+    events = EventAccumulator(str(tmp_path / "run" / "tb"))
+    events.Reload()
+    tags = set(events.Tags()["scalars"])
+    assert {"episode/return", "episode/n_sv", "episode/success", "loss/actor"} <= tags
+    for tag, column in (("episode/return", "return"), ("episode/n_sv", "n_sv"),
+                        ("curriculum/prob_6", "prob_6")):  # fmt: skip
+        scalars = events.Scalars(tag)
+        assert [s.step for s in scalars] == list(range(30))
+        np.testing.assert_allclose([s.value for s in scalars], [float(r[column]) for r in rows],
+                                   rtol=1e-6, atol=1e-6)  # fmt: skip
+    success = [s.value for s in events.Scalars("episode/success")]
+    assert success == [float(r["outcome"] == "success") for r in rows]

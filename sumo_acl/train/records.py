@@ -113,14 +113,17 @@ class TensorBoard:
         )
 
     def episode(self, row: dict[str, Any]) -> None:
-        """One finished episode."""
-        step = row["episode"]
-        w = self._writer
-        w.add_scalar("episode/return", row["return"], step)
-        w.add_scalar("episode/n_sv", row["n_sv"], step)
-        w.add_scalar("episode/success", float(row["outcome"] == "success"), step)
-        for i in range(N_ARMS):
-            w.add_scalar(f"curriculum/prob_{i}", row[f"prob_{i}"], step)
+        """One finished episode: its scalars as one event (one write, not one per scalar)."""
+        from tensorboard.compat.proto.summary_pb2 import Summary
+
+        scalars = [
+            ("episode/return", row["return"]),
+            ("episode/n_sv", row["n_sv"]),
+            ("episode/success", float(row["outcome"] == "success")),
+            *((f"curriculum/prob_{i}", row[f"prob_{i}"]) for i in range(N_ARMS)),
+        ]
+        summary = Summary(value=[Summary.Value(tag=t, simple_value=float(v)) for t, v in scalars])
+        self._writer.file_writer.add_summary(summary, row["episode"])
 
     def fault(self, episode: int, faults: int) -> None:
         """A simulator fault cost an episode; ``faults`` so far."""
