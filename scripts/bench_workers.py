@@ -2,10 +2,11 @@
 projection to more cores from the measured costs.
 
     .venv/bin/python scripts/bench_workers.py [--episodes 3000] [--seed 5] [--workers 1 2]
-        [--method rd-acppo-exp] [--floor-episodes 100]
+        [--method rd-acppo-exp] [--floor-episodes 100] [--repeat 2]
 
-In one run: ``sumo-acl train``'s loop (the library's :class:`Trainer`, no evaluation) for each
-worker count on the same seed and episode count, as env steps/s including the PPO updates;
+In one run: ``sumo-acl train`` (no evaluation) for each worker count on the same seed and
+episode count, as env steps/s including the PPO updates over the training loop (start-up is
+listed apart: the command's whole wall time);
 then the costs the projection is built from, measured in this process: an env step in a
 rollout worker (the actor's action included), the SUMO env step and the bare libsumo loop that
 replays the same episodes (``scripts/bench_env.py``'s floor), one PPO update on a full rollout,
@@ -24,6 +25,8 @@ from __future__ import annotations
 import argparse
 import multiprocessing as mp
 import statistics
+import subprocess
+import sys
 import tempfile
 import time
 from multiprocessing.connection import Connection
@@ -38,23 +41,31 @@ from sumo_acl.envs.intersection import network_tasks
 from sumo_acl.envs.observation import observation_shape
 from sumo_acl.ppo import PPO, Rollout
 from sumo_acl.scenario import load_scenario
-from sumo_acl.train import TrainConfig, Trainer
 from sumo_acl.train.collect import DrawPlan, RolloutPart, RolloutWorker, make_env
 
 #: Cores the projection is stated for.
 PROJECTED_CORES = (8, 16, 64)
 
 
-def train(workers: int, episodes: int, seed: int, method: str) -> tuple[int, float]:
-    """Env steps run and wall seconds of a training run with ``workers`` rollout workers."""
+def train(workers: int, episodes: int, seed: int, method: str) -> tuple[int, float, float]:
+    """``sumo-acl train`` with ``workers`` rollout workers, as a user runs it.
+
+    Returns the env steps, the training loop's wall seconds (what ``train`` reports: from the
+    first rollout to the last update) and the whole command's wall seconds (start-up included).
+    """
     with tempfile.TemporaryDirectory() as tmp:
-        config = TrainConfig(
-            method, episodes=episodes, seed=seed, envs=workers, checkpoint_every=10**9
-        )
-        trainer = Trainer(config, load_scenario(), Path(tmp) / "run", progress=False)
+        out = Path(tmp) / "run"
+        command = [
+            sys.executable, "-m", "sumo_acl.cli", "train", "--method", method,
+            "--episodes", str(episodes), "--seed", str(seed), "--workers", str(workers),
+            "--eval-episodes", "0", "--checkpoint-every", str(10**9), "--snapshot-every", "0",
+            "--no-progress", "--out", str(out),
+        ]  # fmt: skip
         start = time.perf_counter()
-        summary = trainer.run()
-        return summary.steps, time.perf_counter() - start
+        subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
+        whole = time.perf_counter() - start
+        state = torch.load(out / "checkpoint.pt", weights_only=True)
+        return int(state["steps"]), float(state["wall_s"]), whole
 
 
 def worker_step_seconds(steps: int, seed: int) -> float:
@@ -144,16 +155,26 @@ def main() -> None:
     parser.add_argument("--method", default="rd-acppo-exp")
     parser.add_argument("--workers", type=int, nargs="+", default=[1, 2], help="worker counts")
     parser.add_argument("--floor-episodes", type=int, default=100, help="episodes of the floor")
+    parser.add_argument("--repeat", type=int, default=2, help="runs of each worker count")
     args = parser.parse_args()
     torch.set_num_threads(1)
     print(f"machine: {machine()}")
-    runs = {w: train(w, args.episodes, args.seed, args.method) for w in args.workers}
-    base_steps, base_wall = runs[args.workers[0]]
+    runs: dict[int, tuple[int, float, float]] = {}
+    for _ in range(args.repeat):  # worker counts alternating; the fastest run of each counts
+        for w in args.workers:
+            run = train(w, args.episodes, args.seed, args.method)
+            if w not in runs or run[1] < runs[w][1]:
+                runs[w] = run
+    base_steps, base_wall, _ = runs[args.workers[0]]
     base = base_steps / base_wall
-    print(f"\n{args.episodes} episodes of {args.method}, seed {args.seed}, no evaluation")
-    print(f"{'workers':>7} {'env steps':>9} {'wall s':>7} {'steps/s':>8} {'vs first':>8}")
-    for w, (steps, wall) in runs.items():
-        print(f"{w:>7} {steps:>9} {wall:>7.1f} {steps / wall:>8.0f} {steps / wall / base:>7.2f}x")
+    print(f"\n`sumo-acl train` for {args.episodes} episodes of {args.method}, seed {args.seed}, "
+          "no evaluation; steps/s over the training loop, as train reports it; best of "
+          f"{args.repeat}, alternating")  # fmt: skip
+    print(f"{'workers':>7} {'env steps':>9} {'loop s':>7} {'steps/s':>8} {'vs first':>8} "
+          f"{'command s':>9}")  # fmt: skip
+    for w, (steps, wall, whole) in runs.items():
+        print(f"{w:>7} {steps:>9} {wall:>7.1f} {steps / wall:>8.0f} {steps / wall / base:>7.2f}x "
+              f"{whole:>9.1f}")  # fmt: skip
 
     rollout = load_scenario().ppo.rollout_steps
     step = worker_step_seconds(4 * rollout, args.seed)

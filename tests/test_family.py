@@ -325,7 +325,7 @@ def test_training_draws_members_by_failures_and_resumes_the_draw(
     # sampler's scores come back from the checkpoint, the workers' draws with their state.
     from sumo_acl.train.workers import WorkerPool
 
-    collect = WorkerPool.collect
+    finish = WorkerPool.finish
     calls = 0
 
     def killed(self: WorkerPool, *args: object) -> object:
@@ -333,11 +333,11 @@ def test_training_draws_members_by_failures_and_resumes_the_draw(
         calls += 1
         if calls > 3:
             raise KeyboardInterrupt
-        return collect(self, *args)  # type: ignore[arg-type]
+        return finish(self, *args)  # type: ignore[arg-type]
 
     cut = tmp_path / "cut"
     with monkeypatch.context() as patch:
-        patch.setattr(WorkerPool, "collect", killed)
+        patch.setattr(WorkerPool, "finish", killed)
         with pytest.raises(KeyboardInterrupt):
             Trainer(config, scenario, cut, progress=False).run()
     kept = torch.load(cut / "checkpoint.pt", weights_only=False)["episodes"]

@@ -57,6 +57,12 @@ def test_worker_pool_close_ends_its_subprocesses() -> None:
     plan = DrawPlan(np.full(7, 1 / 7), ("left", "straight", "right"))
     parts = pool.collect(5, plan, actor)
     assert [p.actions.shape for p in parts] == [(5,), (5,)]
+    with pytest.raises(RuntimeError, match=r"^no collection started; start\(\) first$"):
+        pool.finish()
+    pool.start(5, plan, actor)
+    with pytest.raises(RuntimeError, match=r"^the workers are collecting already; finish"):
+        pool.start(5, plan, actor)
+    # Closed mid-collection (an interrupted run): the workers end at once, parts unread.
     pool.close()
     assert not any(p.is_alive() for p in procs)
     assert mp.active_children() == []

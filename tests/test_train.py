@@ -163,7 +163,7 @@ def test_two_workers_are_reproducible_and_resume_to_the_uninterrupted_end(
     # The two workers run other episodes than one worker does (their own seeds).
     assert seed_columns(train(scenario, tmp_path / "one", episodes=40)) != seed_columns(rows)
 
-    collect = WorkerPool.collect
+    finish = WorkerPool.finish
     calls = 0
 
     def killed(self: WorkerPool, *args: object) -> object:
@@ -171,11 +171,11 @@ def test_two_workers_are_reproducible_and_resume_to_the_uninterrupted_end(
         calls += 1
         if calls > 3:
             raise KeyboardInterrupt
-        return collect(self, *args)  # type: ignore[arg-type]
+        return finish(self, *args)  # type: ignore[arg-type]
 
     config = TrainConfig("rd-acppo-exp", episodes=40, seed=5, envs=2, checkpoint_every=10)
     with monkeypatch.context() as patch:
-        patch.setattr(WorkerPool, "collect", killed)
+        patch.setattr(WorkerPool, "finish", killed)
         with pytest.raises(KeyboardInterrupt):
             Trainer(config, scenario, tmp_path / "cut", progress=False).run()
     state = torch.load(tmp_path / "cut" / "checkpoint.pt", weights_only=True)

@@ -299,15 +299,20 @@ class Trainer:
             if cfg.snapshot_every and last_snapshot < 0:
                 self._snapshot(ppo, 0, 0, 0.0)  # the untrained policy: where the curves start
                 last_snapshot = 0
-            while not finished:
-                # New episodes of this rollout draw from the curriculum as it stands now; it
-                # learns from the rollout's episodes below, in the order (step, env).
-                plan = DrawPlan(
+
+            def plan() -> DrawPlan:
+                # New episodes of the next rollout draw from the curriculum as it stands now; it
+                # learns from that rollout's episodes below, in the order (step, env).
+                return DrawPlan(
                     curriculum.probabilities(), tasks,
                     sampler.names if sampler is not None else (),
                     sampler.probabilities() if sampler is not None else None,
                 )  # fmt: skip
-                parts = pool.collect(rollout.capacity, plan, ppo.numpy_actor())
+
+            if not finished:
+                pool.start(rollout.capacity, plan(), ppo.numpy_actor())
+            while not finished:
+                parts = pool.finish()
                 for w, part in enumerate(parts):
                     rollout.put(
                         w, part.obs, part.actions, part.log_probs, part.rewards,
@@ -324,15 +329,14 @@ class Trainer:
                         order.append((e.t, w))
                 events = sorted(zip(order, ends, strict=True), key=lambda x: x[0])
                 kept = rollout.capacity
+                # What the learner reports of these episodes, written in order once the
+                # workers collect the next rollout: ("fault", worker, faults so far, message,
+                # episodes done) or ("episode", row, success, probabilities, steps/s).
+                reports: list[tuple[Any, ...]] = []
                 for (t, w), event in events:
                     if isinstance(event, Lost):
                         faults += 1
-                        print(
-                            f"sumo-acl: env {w}: simulator fault, episode discarded "
-                            f"({faults} so far): {event.message}",
-                            file=sys.stderr,
-                        )
-                        board.fault(done, faults)
+                        reports.append(("fault", w, faults, event.message, done))
                         continue
                     curriculum.update(event.n_sv, event.ret)
                     if sampler is not None and event.network is not None:
@@ -343,11 +347,10 @@ class Trainer:
                         done, w, event.n_sv, event.task, event.outcome, event.ret, event.length,
                         event.time, int(step_at[t]), wall, probs,
                     )  # fmt: skip
-                    metrics.write(row)
-                    board.episode(row)
                     outcomes.append(event.outcome == "success")
+                    rate = step_at[t] / max(wall, 1e-9)
+                    reports.append(("episode", row, outcomes[-1], probs, rate))
                     done += 1
-                    bar.episode(outcomes[-1], probs, step_at[t] / max(wall, 1e-9))
                     if done >= cfg.episodes:
                         finished = True
                         kept = t + 1  # the run ends here: later steps are not learned from
@@ -357,6 +360,22 @@ class Trainer:
                 workers = [p.state for p in parts]
                 stats = ppo.update(rollout)
                 rollout.clear()
+                if not finished:  # the workers go on while the learner writes
+                    pool.start(rollout.capacity, plan(), ppo.numpy_actor())
+                for kind, *report in reports:
+                    if kind == "fault":
+                        w, count, message, at = report
+                        print(
+                            f"sumo-acl: env {w}: simulator fault, episode discarded "
+                            f"({count} so far): {message}",
+                            file=sys.stderr,
+                        )
+                        board.fault(at, count)
+                        continue
+                    row, success, probs, rate = report
+                    metrics.write(row)
+                    board.episode(row)
+                    bar.episode(success, probs, rate)
                 wall = wall_before + time.perf_counter() - start
                 board.update(
                     done,

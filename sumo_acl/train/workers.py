@@ -78,6 +78,8 @@ class WorkerPool:
         self._local: RolloutWorker | None = None
         self._conns: list[Connection] = []
         self._procs: list[mp.process.BaseProcess] = []
+        # What start() began: the in-process part, [] while subprocesses collect, None: nothing.
+        self._pending: list[RolloutPart] | None = None
         if not self.subprocess:
             if n != 1:
                 raise ValueError("in-process pools hold one env (libsumo: one SUMO per process)")
@@ -113,19 +115,44 @@ class WorkerPool:
 
     def collect(self, steps: int, plan: DrawPlan, actor: NumpyActor) -> list[RolloutPart]:
         """Every worker's next ``steps`` env steps, collected in parallel; one part each."""
+        self.start(steps, plan, actor)
+        return self.finish()
+
+    def start(self, steps: int, plan: DrawPlan, actor: NumpyActor) -> None:
+        """Set every worker collecting its next ``steps`` steps; :meth:`finish` gets the parts.
+
+        Subprocess workers collect while the caller goes on; an in-process worker collects
+        here, at once.
+        """
+        if self._pending is not None:
+            raise RuntimeError("the workers are collecting already; finish() first")
         if self._local is not None:
-            return [self._local.collect(steps, plan, actor)]
+            self._pending = [self._local.collect(steps, plan, actor)]
+            return
         # Pickled once for all workers (Connection.recv unpickles what send_bytes sent).
         message = pickle.dumps(("collect", (steps, plan, actor)), pickle.HIGHEST_PROTOCOL)
         for conn in self._conns:
             conn.send_bytes(message)
-        return [self._receive(conn) for conn in self._conns]
+        self._pending = []
+
+    def finish(self) -> list[RolloutPart]:
+        """The parts of the collection :meth:`start` began, one per worker, in worker order."""
+        if self._pending is None:
+            raise RuntimeError("no collection started; start() first")
+        parts = self._pending or [self._receive(conn) for conn in self._conns]
+        self._pending = None
+        return parts
 
     def close(self) -> None:
         """Close every env and end the subprocesses; safe to call twice."""
         if self._local is not None:
             self._local.close()
             self._local = None
+        if self._pending == []:
+            # Interrupted mid-collection: a part nobody reads would block its worker's send.
+            for proc in self._procs:
+                proc.kill()
+        self._pending = None
         for conn in self._conns:
             with contextlib.suppress(BrokenPipeError, OSError):
                 conn.send(("close", None))
