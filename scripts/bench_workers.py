@@ -2,22 +2,24 @@
 projection to more cores from the measured costs.
 
     .venv/bin/python scripts/bench_workers.py [--episodes 3000] [--seed 5] [--workers 1 2]
-        [--method rd-acppo-exp] [--floor-episodes 100] [--repeat 2]
+        [--method rd-acppo-exp] [--floor-episodes 100] [--repeat 3]
 
 In one run: ``sumo-acl train`` (no evaluation) for each worker count on the same seed and
 episode count, as env steps/s including the PPO updates over the training loop (start-up is
-listed apart: the command's whole wall time);
-then the costs the projection is built from, measured in this process: an env step in a
-rollout worker (the actor's action included), the SUMO env step and the bare libsumo loop that
-replays the same episodes (``scripts/bench_env.py``'s floor), one PPO update on a full rollout,
-and one rollout part's round trip through a worker pipe (the plan and weights out, the arrays
-back). The projection for N cores is
+listed apart: the command's whole wall time), in ``--repeat`` rounds of all counts back to back,
+each round's ratios compared (the machine's speed drifts over minutes); then the costs the
+projection is built from, measured in this process: an env step in a rollout worker (the actor's
+action included), the SUMO env step and the bare libsumo loop that replays the same episodes
+(``scripts/bench_env.py``'s floor), one PPO update on a full rollout, and one rollout part's
+round trip through a worker pipe (the plan and weights out, the arrays back). The projection for
+N cores is
 
     steps/s(N) = R / (R / N * step + N * transfer(R / N) + update)
 
 with R the rollout's steps: collection in parallel, transfers received one after another, the
-update serial. It assumes a core per worker and no slowdown from sharing memory: a projection,
-not a measurement. Compare ratios within one run: machines are noisy.
+update serial (the learner writes its rows while the workers collect: left out). It assumes a
+core per worker and no slowdown from sharing memory: a projection, not a measurement. Compare
+ratios within one run: machines are noisy.
 """
 
 from __future__ import annotations
@@ -155,26 +157,31 @@ def main() -> None:
     parser.add_argument("--method", default="rd-acppo-exp")
     parser.add_argument("--workers", type=int, nargs="+", default=[1, 2], help="worker counts")
     parser.add_argument("--floor-episodes", type=int, default=100, help="episodes of the floor")
-    parser.add_argument("--repeat", type=int, default=2, help="runs of each worker count")
+    parser.add_argument("--repeat", type=int, default=3, help="rounds of all worker counts")
     args = parser.parse_args()
     torch.set_num_threads(1)
     print(f"machine: {machine()}")
-    runs: dict[int, tuple[int, float, float]] = {}
-    for _ in range(args.repeat):  # worker counts alternating; the fastest run of each counts
-        for w in args.workers:
-            run = train(w, args.episodes, args.seed, args.method)
-            if w not in runs or run[1] < runs[w][1]:
-                runs[w] = run
-    base_steps, base_wall, _ = runs[args.workers[0]]
-    base = base_steps / base_wall
+    # Rounds of every worker count back to back: this machine's speed drifts over minutes, so
+    # each round's ratios (to its first count) are compared, and their median reported.
+    rounds = [
+        {w: train(w, args.episodes, args.seed, args.method) for w in args.workers}
+        for _ in range(args.repeat)
+    ]
     print(f"\n`sumo-acl train` for {args.episodes} episodes of {args.method}, seed {args.seed}, "
-          "no evaluation; steps/s over the training loop, as train reports it; best of "
-          f"{args.repeat}, alternating")  # fmt: skip
-    print(f"{'workers':>7} {'env steps':>9} {'loop s':>7} {'steps/s':>8} {'vs first':>8} "
-          f"{'command s':>9}")  # fmt: skip
-    for w, (steps, wall, whole) in runs.items():
-        print(f"{w:>7} {steps:>9} {wall:>7.1f} {steps / wall:>8.0f} {steps / wall / base:>7.2f}x "
-              f"{whole:>9.1f}")  # fmt: skip
+          "no evaluation; env steps/s over the training loop, as train reports it (start-up "
+          "apart: the command's whole wall time in brackets)")  # fmt: skip
+    first = args.workers[0]
+    print(f"{'round':>5} " + " ".join(f"{f'{w} worker(s)':>22}" for w in args.workers))
+    for i, runs in enumerate(rounds, 1):
+        cells = []
+        for steps, wall, whole in runs.values():
+            ratio = (steps / wall) / (runs[first][0] / runs[first][1])
+            cells.append(f"{steps / wall:>6.0f} {ratio:>5.2f}x [{whole:>5.1f} s]")
+        print(f"{i:>5} " + " ".join(f"{c:>22}" for c in cells))
+    for w in args.workers[1:]:
+        ratios = [(r[w][0] / r[w][1]) / (r[first][0] / r[first][1]) for r in rounds]
+        print(f"median ratio, {w} to {first} worker(s): {statistics.median(ratios):.2f}x "
+              f"(rounds: {', '.join(f'{x:.2f}' for x in ratios)})")  # fmt: skip
 
     rollout = load_scenario().ppo.rollout_steps
     step = worker_step_seconds(4 * rollout, args.seed)
