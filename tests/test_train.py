@@ -348,3 +348,18 @@ def test_tensorboard_holds_every_episode_s_scalars_and_each_update_s(
                                    rtol=1e-6, atol=1e-6)  # fmt: skip
     success = [s.value for s in events.Scalars("episode/success")]
     assert success == [float(r["outcome"] == "success") for r in rows]
+
+
+def test_a_checkpoint_of_an_older_version_is_refused_in_one_line(
+    scenario: Scenario, tmp_path: Path
+) -> None:
+    config = TrainConfig("rd-acppo-exp", episodes=5, seed=1, checkpoint_every=1)
+    Trainer(config, scenario, tmp_path / "run", progress=False).run()
+    path = tmp_path / "run" / "checkpoint.pt"
+    state = torch.load(path, weights_only=True)
+    for version, message in ((1, r"version 1, from an older sumo-acl whose runs this one cannot "
+                              r"continue \(it reads version 2\); start the run again"),
+                             (99, r"version 99 unknown$")):  # fmt: skip
+        torch.save({**state, "version": version}, path)
+        with pytest.raises(ValueError, match=message):
+            Trainer(config, scenario, tmp_path / "run", resume=True, progress=False)

@@ -209,8 +209,15 @@ class Trainer:
             raise ValueError(
                 f"checkpoint {path}: unreadable, torn or not a checkpoint ({first_line(err)})"
             ) from None
-        if state.get("version") != CHECKPOINT_VERSION:
-            raise ValueError(f"checkpoint {path}: version {state.get('version')!r} unknown")
+        version = state.get("version")
+        if isinstance(version, int) and version < CHECKPOINT_VERSION:
+            raise ValueError(
+                f"checkpoint {path}: version {version}, from an older sumo-acl whose runs this "
+                f"one cannot continue (it reads version {CHECKPOINT_VERSION}); start the run "
+                "again with another --out"
+            )
+        if version != CHECKPOINT_VERSION:
+            raise ValueError(f"checkpoint {path}: version {version!r} unknown")
         return state
 
     def run(self) -> TrainSummary:
