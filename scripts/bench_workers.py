@@ -1,7 +1,7 @@
 """Training throughput with 1, 2, ... rollout workers, the env step against its floor, and a
 projection to more cores from the measured costs.
 
-    .venv/bin/python scripts/bench_workers.py [--episodes 3000] [--seed 5] [--workers 1 2]
+    .venv/bin/python scripts/bench_workers.py [--episodes 3000] [--seed 5] [--workers 1 2 ...]
         [--method rd-acppo-exp] [--floor-episodes 100] [--repeat 3]
 
 In one run: ``sumo-acl train`` (no evaluation) for each worker count on the same seed and
@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 import multiprocessing as mp
+import os
 import statistics
 import subprocess
 import sys
@@ -155,7 +156,12 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=3000, help="episodes of each run")
     parser.add_argument("--seed", type=int, default=5)
     parser.add_argument("--method", default="rd-acppo-exp")
-    parser.add_argument("--workers", type=int, nargs="+", default=[1, 2], help="worker counts")
+    cores = os.cpu_count() or 1
+    counts = sorted({1, *(w for w in (2, 4, 8, 16, 32, 64) if w <= cores), cores})
+    parser.add_argument(
+        "--workers", type=int, nargs="+", default=counts,
+        help="worker counts (default: 1, 2, 4, ... up to the machine's cores)",
+    )  # fmt: skip
     parser.add_argument("--floor-episodes", type=int, default=100, help="episodes of the floor")
     parser.add_argument("--repeat", type=int, default=3, help="rounds of all worker counts")
     args = parser.parse_args()
