@@ -1,6 +1,6 @@
-"""Training: the loop shared by the five methods, its env pool, records and checkpoints.
+"""Training: the loop shared by the five methods, its rollout workers, records and checkpoints.
 
-The names are loaded on first use, so that the env pool's subprocesses, which import
+The names are loaded on first use, so that the rollout workers' subprocesses, which import
 ``sumo_acl.train.workers`` and ``sumo_acl.train.collect``, do not load torch.
 """
 
