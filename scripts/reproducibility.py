@@ -5,10 +5,14 @@
 Retrains seeds of one method of ``results/sumo/`` twice with the committed run's settings
 (its ``run.toml`` is the scenario and train settings of ``scenarios/paper.toml``):
 
-* on this stack (torch as installed), to check that the run is the committed one bit for bit;
+* on this stack (torch and numpy as installed), to check that the run is the committed one
+  bit for bit (a run trained by an earlier sumo-acl differs from the start: the committed
+  runs predate the rollout workers and the numpy update of 2026-12-20);
 * on a second stack: torch's CPU kernels without vector instructions
-  (``ATEN_CPU_CAPABILITY=default``, what torch runs on a CPU without AVX2). Its floats differ
-  in the last bits, as on another machine, so the run drifts apart from the committed one.
+  (``ATEN_CPU_CAPABILITY=default``, what torch runs on a CPU without AVX2; torch makes the
+  initial weights) and OpenBLAS's pre-AVX kernels (``OPENBLAS_CORETYPE=Prescott``; numpy's
+  BLAS runs the PPO update). Its floats differ in the last bits, as on another machine, so
+  the run drifts apart from the committed one.
 
 Then tests every policy, the committed ones too, on the same SUMO test scenes
 (``sumo-acl evaluate``, ``--episodes`` per N_sv = 0..6) and prints, per seed, the first
@@ -36,8 +40,8 @@ from sumo_acl.ppo import load_policy  # noqa: E402
 from sumo_acl.train.records import COLUMNS, WALL_COLUMNS, metrics_path, read_metrics  # noqa: E402
 
 BIN = ROOT / ".venv" / "bin" / "sumo-acl"
-#: The second stack: torch's portable CPU kernels.
-SECOND_STACK = {"ATEN_CPU_CAPABILITY": "default"}
+#: The second stack: torch's portable CPU kernels, and OpenBLAS's pre-AVX ones.
+SECOND_STACK = {"ATEN_CPU_CAPABILITY": "default", "OPENBLAS_CORETYPE": "Prescott"}
 
 
 def run(cmd: list[str], env: dict[str, str], log: Path) -> None:
