@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -10,7 +11,7 @@ import pytest
 
 from sumo_acl.cli import main
 from sumo_acl.drivers import DRIVERS, ConstantDriver, GapAcceptanceDriver, GapSettings, make_driver
-from sumo_acl.drivers.gap import FASTER, SLOWER
+from sumo_acl.drivers.gap import FASTER, SLOWER, STEADY_TRAFFIC
 from sumo_acl.evaluation import eval_seeds
 from sumo_acl.evaluation.output import read_episodes, read_settings
 from sumo_acl.scenario import load_scenario
@@ -72,9 +73,40 @@ def test_blind_drivers_and_names() -> None:
     assert isinstance(gap, GapAcceptanceDriver)
     # The stop lines of the default network lie 11 m from the centre (netconvert's corners).
     assert gap.settings.box_half == pytest.approx(11.0, abs=0.5)
-    assert DRIVERS == ("keep", "faster", "gap")
-    with pytest.raises(ValueError, match="driver 'fast': allowed: keep, faster, gap"):
+    assert DRIVERS == ("keep", "faster", "gap", "gap-steady")
+    with pytest.raises(ValueError, match=r"driver 'fast': allowed: keep, faster, gap, gap-steady$"):
         make_driver("fast", scenario)
+    steady = make_driver("gap-steady", scenario)
+    assert isinstance(steady, GapAcceptanceDriver)
+    assert steady.settings == dataclasses.replace(gap.settings, **STEADY_TRAFFIC)
+
+
+def test_svs_beyond_the_horizon_are_not_waited_for() -> None:
+    # About 3 s from the box: waited for with no horizon, not with a 1.4 s one.
+    sv = (36.0 + 2.5, 1.75, 12.0, WEST)
+    assert GapAcceptanceDriver(S)(obs(EV_WAITING, sv)) == SLOWER
+    short = GapAcceptanceDriver(dataclasses.replace(S, horizon=1.4))
+    assert short(obs(EV_WAITING, sv)) == FASTER
+    # An SV inside the box, or about to enter it, is still waited for.
+    assert short(obs(EV_WAITING, (2.0, -1.75, 3.0, EAST))) == SLOWER
+    assert short(obs(EV_WAITING, (12.0 + 2.5, 1.75, 12.0, WEST))) == SLOWER
+
+
+def test_the_steady_traffic_rule_gets_through_traffic_that_never_clears() -> None:
+    """In steady traffic the default rule waits for a gap that never opens; the tuned one goes."""
+    from sumo_acl.envs import SUMO_ENV_ID
+    from sumo_acl.evaluation import evaluate
+
+    base = load_scenario()
+    scenario = dataclasses.replace(base, traffic=dataclasses.replace(base.traffic, mode="steady"))
+    outcomes = {}
+    for name in ("gap", "gap-steady"):
+        records = evaluate(make_driver(name, scenario), SUMO_ENV_ID, scenario, [5], 8, seed=3,
+                           split="validation")  # fmt: skip
+        outcomes[name] = [r.outcome for r in records]
+    assert outcomes["gap-steady"].count("success") >= 6
+    assert outcomes["gap"].count("success") <= 3
+    assert "collision" not in outcomes["gap"]
 
 
 def test_evaluate_a_driver_on_the_same_scenes_as_a_policy(tmp_path: Path) -> None:

@@ -1,22 +1,24 @@
 """Reference drivers that a learned EV is judged against, on the same test episodes.
 
 ``keep`` and ``faster`` press one action forever (blind drivers); ``gap`` is a rule-based
-gap-acceptance driver reading only the observation. Each is a callable obs -> action, as
+gap-acceptance driver reading only the observation, and ``gap-steady`` the same rule with its
+thresholds tuned for steady traffic (it accepts shorter gaps). Each is a callable obs -> action, as
 :func:`sumo_acl.evaluation.evaluate` takes.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 
 import numpy as np
 
 from sumo_acl.drivers.constant import ConstantDriver
-from sumo_acl.drivers.gap import GapAcceptanceDriver, GapSettings
+from sumo_acl.drivers.gap import STEADY_TRAFFIC, GapAcceptanceDriver, GapSettings
 from sumo_acl.scenario import Scenario
 
 #: The reference drivers by name.
-DRIVERS = ("keep", "faster", "gap")
+DRIVERS = ("keep", "faster", "gap", "gap-steady")
 
 __all__ = [
     "DRIVERS",
@@ -62,4 +64,6 @@ def make_driver(name: str, scenario: Scenario) -> Callable[[np.ndarray], int]:
         return ConstantDriver(4)
     if name == "gap":
         return GapAcceptanceDriver(gap_settings(scenario))
+    if name == "gap-steady":
+        return GapAcceptanceDriver(dataclasses.replace(gap_settings(scenario), **STEADY_TRAFFIC))
     raise ValueError(f"driver {name!r}: allowed: {', '.join(DRIVERS)}")

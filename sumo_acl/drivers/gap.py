@@ -53,6 +53,23 @@ class GapSettings:
     """Time gap kept before and after each SV's occupancy of the box, s."""
     commit_distance: float = 3.0
     """Closer than this to the box (m), the EV goes on rather than stop inside it."""
+    horizon: float = math.inf
+    """SVs predicted to reach the box later than this (s) are not waited for: they will find
+    the EV in the junction and brake for it (in steady traffic a gap free of every SV to come
+    never opens)."""
+
+
+#: The rule's thresholds tuned for steady traffic (``scripts/gap_search.py --traffic steady``,
+#: 40 trials on validation scenes, 2026-12-20; ``reports/2026-12-20-gap_search_steady.txt``):
+#: a short margin, and SVs more than 1.4 s from the box not waited for, since they brake for
+#: an EV in the junction and a gap free of all SVs to come never opens.
+STEADY_TRAFFIC = {
+    "margin": 0.17,  # s
+    "sv_accel": 2.78,  # m/s^2
+    "sv_cross_speed": 4.02,  # m/s
+    "commit_distance": 3.8,  # m
+    "horizon": 1.4,  # s
+}
 
 
 @dataclass(frozen=True)
@@ -86,7 +103,9 @@ class GapAcceptanceDriver:
             if not row.any():
                 continue  # an absent vehicle's zero row
             window = self._sv_window(row)
-            if window is not None and window[0] < leave + s.margin and window[1] > enter - s.margin:
+            if window is None or window[0] > s.horizon:
+                continue
+            if window[0] < leave + s.margin and window[1] > enter - s.margin:
                 return SLOWER
         return FASTER
 
