@@ -11,7 +11,7 @@
 #   3. test every policy on SUMO (200 episodes per N_sv, with SUMO's safety measures) and on
 #      highway-env (HIGHWAY_EPISODES, 200 by default, per N_sv): every cell of the
 #      cross-backend matrix from every training seed;
-#   4. test the reference drivers (keep, faster, gap) on both backends, the same scenes;
+#   4. test the reference drivers (keep, faster, gap, gap-steady) on both backends, the same scenes;
 #   5. test every run's policy snapshots on its own backend, SNAPSHOT_EPISODES (50) per N_sv on
 #      SUMO and HIGHWAY_SNAPSHOT_EPISODES (10) on highway-env (learning curves:
 #      results/BACKEND/METHOD/seedS/evals.csv; the snapshots are in runs/ or results/);
@@ -37,7 +37,7 @@ HIGHWAY_TRAIN_METHODS=${HIGHWAY_TRAIN_METHODS-"rd-acppo-exp rd-acppo-equal rando
 HIGHWAY_TRAIN_EPISODES=${HIGHWAY_TRAIN_EPISODES:-8000}
 SB3_METHODS=${SB3_METHODS-""}                    # trained with SB3's PPO too ("": none)
 SB3_SEEDS=${SB3_SEEDS:-"0 1 2"}
-DRIVERS=${DRIVERS-"keep faster gap"}             # reference drivers tested on both backends
+DRIVERS=${DRIVERS-"keep faster gap gap-steady"}  # reference drivers tested on both backends
 TEST_BACKENDS=${TEST_BACKENDS:-"sumo highway"}   # backends the policies and drivers are tested on
 SNAPSHOT_EPISODES=${SNAPSHOT_EPISODES:-50}       # >0: test every run's snapshots (learning curves); 0: none
 # A highway-env test episode costs about four times a SUMO one on the development machine (13
