@@ -23,6 +23,7 @@ from sumo_acl.ppo.gae import gae
 from sumo_acl.ppo.numpy_actor import NumpyActor
 from sumo_acl.ppo.policy import Actor, Critic, PolicyShape
 from sumo_acl.ppo.rollout import Rollout
+from sumo_acl.ppo.scaling import ReturnScaler
 from sumo_acl.scenario.schema import PpoSettings
 
 
@@ -68,6 +69,8 @@ class PPO:
         self.sample_rng = np.random.default_rng([seed, 1])
         self.shuffle_rng = np.random.default_rng([seed, 2])
         self.updates = 0
+        # settings.reward_scaling = "returns": made at the first update (it needs n_envs).
+        self.scaler: ReturnScaler | None = None
         self._sync_actor()
 
     def act(self, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -91,8 +94,13 @@ class PPO:
         """Critic values of a batch of observations."""
         return self._critic_mlp.forward(obs.reshape(len(obs), -1))[1][:, 0].astype(np.float64)
 
-    def advantages(self, rollout: Rollout) -> tuple[np.ndarray, np.ndarray]:
-        """GAE advantages and value targets of the filled part of ``rollout``, (T, n_envs)."""
+    def advantages(
+        self, rollout: Rollout, rewards: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """GAE advantages and value targets of the filled part of ``rollout``, (T, n_envs).
+
+        ``rewards`` replaces the rollout's own (the scaled rewards of an update).
+        """
         s = self.settings
         n = rollout.size
         obs_shape = rollout.obs.shape[2:]
@@ -101,7 +109,7 @@ class PPO:
         next_obs = rollout.next_obs[:n].reshape(flat, *obs_shape)
         next_values = self.values(next_obs).reshape(n, rollout.n_envs)
         return gae(
-            rollout.rewards[:n],
+            rollout.rewards[:n] if rewards is None else rewards,
             values,
             next_values,
             rollout.terminated[:n],
@@ -119,7 +127,15 @@ class PPO:
         n = rollout.size
         if n == 0 or not rollout.valid[:n].any():
             raise ValueError("update on a rollout without transitions")
-        adv, returns = self.advantages(rollout)
+        rewards = None
+        if s.reward_scaling == "returns":
+            if self.scaler is None:
+                self.scaler = ReturnScaler(s.gamma, rollout.n_envs)
+            rewards = self.scaler.scale(
+                rollout.rewards[:n], rollout.terminated[:n], rollout.truncated[:n],
+                rollout.valid[:n],
+            )  # fmt: skip
+        adv, returns = self.advantages(rollout, rewards)
         keep = rollout.valid[:n].ravel()
         b_obs = rollout.obs[:n].reshape(n * rollout.n_envs, -1)[keep]
         b_actions = rollout.actions[:n].ravel()[keep]
@@ -187,6 +203,7 @@ class PPO:
                 "sample_rng": self.sample_rng.bit_generator.state,
                 "shuffle_rng": self.shuffle_rng.bit_generator.state,
                 "updates": self.updates,
+                **({"scaler": self.scaler.state_dict()} if self.scaler is not None else {}),
             }
         )
 
@@ -200,6 +217,9 @@ class PPO:
         self.sample_rng.bit_generator.state = state["sample_rng"]
         self.shuffle_rng.bit_generator.state = state["shuffle_rng"]
         self.updates = int(state["updates"])
+        if "scaler" in state:
+            self.scaler = ReturnScaler(self.settings.gamma, len(state["scaler"]["returns"]))
+            self.scaler.load_state_dict(state["scaler"])
         self._sync_actor()
 
 

@@ -21,6 +21,7 @@ Activation = Literal["tanh", "relu"]
 Frame = Literal["world", "ego", "approach"]
 TrafficMode = Literal["fixed", "steady"]
 MemberDraw = Literal["uniform", "failures", "collisions"]
+RewardScaling = Literal["none", "returns"]
 
 
 def _ordered(name: str, pair: tuple[float, float]) -> None:
@@ -259,6 +260,9 @@ class PpoSettings:
     """Bootstrap the value at a time-out (it is a truncation, not a terminal state)."""
     normalize_advantages: bool = True
     """Normalise advantages per minibatch."""
+    reward_scaling: RewardScaling = "none"
+    """"returns": divide rewards by the running std of the discounted return (as SB3's
+    VecNormalize) before GAE; "none": the rewards as they are."""
     torch_threads: int = setting(1, ge=1, le=256)
     """torch threads per process."""
 
