@@ -1,0 +1,122 @@
+"""Ablate the learner's options in steady traffic, on validation scenes (never the test scenes).
+
+    .venv/bin/python scripts/learner_ablation.py [--episodes 10000] [--seeds 0 1]
+        [--workers 2] [--eval-episodes 100] [--variants baseline terminal scaled both]
+        [--out runs/ablation]
+
+Each variant is ``scenarios/paper.toml`` in steady traffic (``traffic.mode = "steady"``) with
+some ``[ppo]`` settings changed: ``terminal`` a time-out ends the episode for the critic
+(``bootstrap_timeouts = false``: the observation carries the clock, so a time-out is a real
+end), ``scaled`` rewards over the running spread of the discounted return (``reward_scaling =
+"returns"``), ``both`` the two. Each variant and seed trains with ``sumo-acl train`` (RD-ACPPO
+(Exp), ``--episodes``, no evaluation), then its greedy policy is tested with ``sumo-acl
+evaluate --split validation --traffic steady`` (``--eval-episodes`` per N_sv = 0..6, evaluation
+seed 0). A finished run or evaluation is kept and reused. Prints per variant and seed the
+success % at each N_sv and the mean, and the mean collision %; then each variant's mean over
+seeds.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import dataclasses
+import statistics
+import subprocess
+import sys
+from pathlib import Path
+
+import torch
+
+from sumo_acl.scenario import Scenario, load_scenario
+from sumo_acl.typedconfig import dumps
+
+#: The [ppo] settings each variant changes.
+VARIANTS: dict[str, dict[str, object]] = {
+    "baseline": {},
+    "terminal": {"bootstrap_timeouts": False},
+    "scaled": {"reward_scaling": "returns"},
+    "both": {"bootstrap_timeouts": False, "reward_scaling": "returns"},
+}
+
+
+def variant_scenario(name: str) -> Scenario:
+    """``scenarios/paper.toml`` in steady traffic, with the variant's [ppo] settings."""
+    base = load_scenario()
+    return dataclasses.replace(
+        base,
+        traffic=dataclasses.replace(base.traffic, mode="steady"),
+        ppo=dataclasses.replace(base.ppo, **VARIANTS[name]),  # type: ignore[arg-type]
+    )
+
+
+def cli(*args: str) -> None:
+    """Run ``sumo-acl ARGS`` in a fresh process (its output to this one's)."""
+    code = "import sys; from sumo_acl.cli import main; sys.exit(main(sys.argv[1:]))"
+    subprocess.run([sys.executable, "-c", code, *args], check=True)
+
+
+def finished(run: Path) -> bool:
+    """Whether the run in ``run`` trained to its end (its checkpoint says so)."""
+    try:
+        return bool(torch.load(run / "checkpoint.pt", weights_only=True)["complete"])
+    except FileNotFoundError:
+        return False
+
+
+def success_rates(folder: Path) -> tuple[list[float], list[float]]:
+    """Success and collision % per N_sv from an evaluation folder's summary.csv."""
+    with (folder / "summary.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    return [100 * float(r["success"]) for r in rows], [100 * float(r["collision"]) for r in rows]
+
+
+def main() -> None:
+    """Train, evaluate and print."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--episodes", type=int, default=10000)
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--eval-episodes", type=int, default=100)
+    parser.add_argument("--variants", nargs="+", choices=sorted(VARIANTS), default=list(VARIANTS))
+    parser.add_argument("--out", type=Path, default=Path("runs/ablation"))
+    args = parser.parse_args()
+    results: dict[str, list[tuple[list[float], list[float]]]] = {}
+    for name in args.variants:
+        scenario_file = args.out / name / "scenario.toml"
+        scenario_file.parent.mkdir(parents=True, exist_ok=True)
+        scenario_file.write_text(dumps(variant_scenario(name)))
+        for seed in args.seeds:
+            run = args.out / name / f"seed{seed}"
+            if not finished(run):
+                cli("train", "--scenario", str(scenario_file), "--seed", str(seed),
+                    "--episodes", str(args.episodes), "--workers", str(args.workers),
+                    "--eval-episodes", "0", "--no-progress", "--out", str(run),
+                    *(["--resume"] if run.exists() else []))  # fmt: skip
+            evaluation = args.out / name / f"eval-seed{seed}"
+            if not (evaluation / "summary.csv").exists():
+                cli("evaluate", "--policy", str(run / "policy.pt"), "--scenario",
+                    str(scenario_file), "--split", "validation", "--traffic", "steady",
+                    "--episodes", str(args.eval_episodes), "--jobs", str(args.workers),
+                    "--no-ssm", "--no-progress", "--out", str(evaluation))  # fmt: skip
+            results.setdefault(name, []).append(success_rates(evaluation))
+    print(f"\nsteady traffic, validation scenes, {args.eval_episodes} episodes per N_sv; "
+          f"{args.episodes} training episodes of RD-ACPPO (Exp)")  # fmt: skip
+    print(f"{'variant':<10} {'seed':>4}  " + " ".join(f"{n:>5}" for n in range(7))
+          + f"  {'mean':>5}  {'coll.':>5}")  # fmt: skip
+    for name, runs in results.items():
+        for seed, (success, collision) in zip(args.seeds, runs, strict=True):
+            cells = " ".join(f"{x:5.1f}" for x in success)
+            mean, coll = statistics.mean(success), statistics.mean(collision)
+            print(f"{name:<10} {seed:>4}  {cells}  {mean:5.1f}  {coll:5.1f}")
+    print()
+    for name, runs in results.items():
+        means = [statistics.mean(s) for s, _ in runs]
+        collisions = [statistics.mean(c) for _, c in runs]
+        print(f"{name:<10} mean success over seeds {statistics.mean(means):5.1f} "
+              f"(seeds {', '.join(f'{m:.1f}' for m in means)}), collisions "
+              f"{statistics.mean(collisions):.1f}")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
