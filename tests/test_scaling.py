@@ -104,3 +104,37 @@ def test_the_scaler_s_state_goes_into_the_learner_s_and_back() -> None:
     b.update(nxt)
     torch.testing.assert_close(a.actor.state_dict(), b.actor.state_dict(), rtol=0, atol=0)
     assert PPO(PpoSettings(), OBS, 5, seed=5).state_dict().get("scaler") is None
+
+
+def test_the_first_step_is_scaled_against_the_prior() -> None:
+    scaler = ReturnScaler(0.9, 1)
+    out = scaler.scale(np.array([[1e-3]]), flags(1, 1), flags(1, 1), np.ones((1, 1), bool))
+    # Pooled with a prior of mean 0, variance 1 and weight PRIOR_COUNT: one sample of 1e-3.
+    n = 1 + PRIOR_COUNT
+    mean = 1e-3 / n
+    var = (PRIOR_COUNT * (1.0 + mean**2) + (1e-3 - mean) ** 2) / n
+    assert out[0, 0] == pytest.approx(1e-3 / np.sqrt(var + EPSILON), rel=1e-9)
+
+
+def test_a_truncation_also_ends_the_discounted_return() -> None:
+    scaler = ReturnScaler(0.5, 2)
+    truncated = flags(2, 2, ((0, 0),))
+    scaler.scale(np.ones((2, 2)), flags(2, 2), truncated, np.ones((2, 2), bool))
+    assert scaler.returns == [1.0, 1.5]
+
+
+def test_a_lost_step_of_one_env_leaves_the_others_of_that_step_alone() -> None:
+    scaler = ReturnScaler(0.5, 2)
+    valid = np.array([[False, True]])
+    out = scaler.scale(np.array([[1.0, 2.0]]), flags(1, 2), flags(1, 2), valid)
+    assert out[0, 0] == 0.0 and out[0, 1] > 0.0 and scaler.returns == [0.0, 2.0]
+
+
+def test_a_constant_return_divides_by_about_1e4_not_by_zero() -> None:
+    scaler = ReturnScaler(0.9, 1)
+    n = 20000
+    rewards = np.zeros((n + 1, 1))
+    rewards[-1] = 1e-6
+    out = scaler.scale(rewards, flags(n + 1, 1), flags(n + 1, 1), np.ones((n + 1, 1), bool))
+    assert scaler.var < EPSILON
+    assert out[-1, 0] == pytest.approx(1e-6 / np.sqrt(scaler.var + EPSILON), rel=1e-9)
