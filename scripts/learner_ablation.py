@@ -2,18 +2,18 @@
 
     .venv/bin/python scripts/learner_ablation.py [--episodes 10000] [--seeds 0 1]
         [--workers 2] [--eval-episodes 100] [--variants baseline terminal scaled both]
-        [--out runs/ablation]
+        [--traffic steady] [--out runs/ablation]
 
-Each variant is ``scenarios/paper.toml`` in steady traffic (``traffic.mode = "steady"``) with
-some ``[ppo]`` settings changed: ``terminal`` a time-out ends the episode for the critic
-(``bootstrap_timeouts = false``: the observation carries the clock, so a time-out is a real
-end), ``scaled`` rewards over the running spread of the discounted return (``reward_scaling =
-"returns"``), ``both`` the two. Each variant and seed trains with ``sumo-acl train`` (RD-ACPPO
-(Exp), ``--episodes``, no evaluation), then its greedy policy is tested with ``sumo-acl
-evaluate --split validation --traffic steady`` (``--eval-episodes`` per N_sv = 0..6, evaluation
-seed 0). A finished run or evaluation is kept and reused. Prints per variant and seed the
-success % at each N_sv and the mean, and the mean collision %; then each variant's mean over
-seeds.
+Each variant is ``scenarios/paper.toml`` in steady traffic (``traffic.mode = "steady"``; or
+``--traffic fixed``) with some ``[ppo]`` settings changed: ``terminal`` a time-out ends the
+episode for the critic (``bootstrap_timeouts = false``: the observation carries the clock, so a
+time-out is a real end), ``scaled`` rewards over the running spread of the discounted return
+(``reward_scaling = "returns"``), ``both`` the two. Each variant and seed trains with ``sumo-acl
+train`` (RD-ACPPO (Exp), ``--episodes``, no evaluation), then its greedy policy is tested with
+``sumo-acl evaluate --split validation`` in the same traffic (``--eval-episodes`` per N_sv =
+0..6, evaluation seed 0). A finished run or evaluation is kept and reused. Prints per variant
+and seed the success % at each N_sv and the mean, and the mean collision %; then each variant's
+mean over seeds.
 """
 
 from __future__ import annotations
@@ -40,12 +40,12 @@ VARIANTS: dict[str, dict[str, object]] = {
 }
 
 
-def variant_scenario(name: str) -> Scenario:
-    """``scenarios/paper.toml`` in steady traffic, with the variant's [ppo] settings."""
+def variant_scenario(name: str, traffic: str = "steady") -> Scenario:
+    """``scenarios/paper.toml`` in ``traffic``, with the variant's [ppo] settings."""
     base = load_scenario()
     return dataclasses.replace(
         base,
-        traffic=dataclasses.replace(base.traffic, mode="steady"),
+        traffic=dataclasses.replace(base.traffic, mode=traffic),  # type: ignore[arg-type]
         ppo=dataclasses.replace(base.ppo, **VARIANTS[name]),  # type: ignore[arg-type]
     )
 
@@ -79,13 +79,14 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--eval-episodes", type=int, default=100)
     parser.add_argument("--variants", nargs="+", choices=sorted(VARIANTS), default=list(VARIANTS))
+    parser.add_argument("--traffic", choices=("steady", "fixed"), default="steady")
     parser.add_argument("--out", type=Path, default=Path("runs/ablation"))
     args = parser.parse_args()
     results: dict[str, list[tuple[list[float], list[float]]]] = {}
     for name in args.variants:
         scenario_file = args.out / name / "scenario.toml"
         scenario_file.parent.mkdir(parents=True, exist_ok=True)
-        scenario_file.write_text(dumps(variant_scenario(name)))
+        scenario_file.write_text(dumps(variant_scenario(name, args.traffic)))
         for seed in args.seeds:
             run = args.out / name / f"seed{seed}"
             if not finished(run):
@@ -96,11 +97,11 @@ def main() -> None:
             evaluation = args.out / name / f"eval-seed{seed}"
             if not (evaluation / "summary.csv").exists():
                 cli("evaluate", "--policy", str(run / "policy.pt"), "--scenario",
-                    str(scenario_file), "--split", "validation", "--traffic", "steady",
+                    str(scenario_file), "--split", "validation", "--traffic", args.traffic,
                     "--episodes", str(args.eval_episodes), "--jobs", str(args.workers),
                     "--no-ssm", "--no-progress", "--out", str(evaluation))  # fmt: skip
             results.setdefault(name, []).append(success_rates(evaluation))
-    print(f"\nsteady traffic, validation scenes, {args.eval_episodes} episodes per N_sv; "
+    print(f"\n{args.traffic} traffic, validation scenes, {args.eval_episodes} episodes per N_sv; "
           f"{args.episodes} training episodes of RD-ACPPO (Exp)")  # fmt: skip
     print(f"{'variant':<10} {'seed':>4}  " + " ".join(f"{n:>5}" for n in range(7))
           + f"  {'mean':>5}  {'coll.':>5}")  # fmt: skip
