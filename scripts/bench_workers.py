@@ -114,13 +114,7 @@ def _echo(conn: Connection, shape: tuple[int, ...]) -> None:
         if message is None:
             return
         steps = message[0]
-        part = RolloutPart(
-            obs=np.zeros((steps, *shape), np.float32), actions=np.zeros(steps, np.int64),
-            log_probs=np.zeros(steps, np.float32), rewards=np.zeros(steps),
-            terminated=np.zeros(steps), truncated=np.zeros(steps),
-            next_obs=np.zeros((steps, *shape), np.float32), valid=np.ones(steps, bool),
-            finished=[], lost=[], state={},
-        )  # fmt: skip
+        part = RolloutPart.empty(steps, shape)
         conn.send(part)
 
 

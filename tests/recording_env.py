@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import pytest
@@ -49,3 +50,26 @@ def record_envs(monkeypatch: pytest.MonkeyPatch) -> list[RecordingEnv]:
 
     monkeypatch.setattr("sumo_acl.train.workers.make_env", make)
     return made
+
+
+def run_interrupted(patch: pytest.MonkeyPatch, run: Callable[[], object], rollouts: int) -> None:
+    """Run ``run`` (a training run) and interrupt it as Ctrl-C would, after ``rollouts`` rollouts.
+
+    The interrupt comes where the learner waits for the workers' next parts.
+    """
+    from sumo_acl.train.workers import WorkerPool
+
+    finish = WorkerPool.finish
+    calls = 0
+
+    def interrupted(self: WorkerPool) -> object:
+        nonlocal calls
+        calls += 1
+        if calls > rollouts:
+            raise KeyboardInterrupt
+        return finish(self)
+
+    with patch.context() as p:
+        p.setattr(WorkerPool, "finish", interrupted)
+        with pytest.raises(KeyboardInterrupt):
+            run()

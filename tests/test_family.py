@@ -293,7 +293,7 @@ def test_training_draws_members_by_failures_and_resumes_the_draw(
     fresh sampler ends in the checkpoint's state, and a killed run resumes to it. One network
     is a clear error."""
     import torch
-    from recording_env import record_envs
+    from recording_env import record_envs, run_interrupted
     from small import small_ppo
 
     from sumo_acl.curriculum.members import MemberSampler
@@ -323,23 +323,8 @@ def test_training_draws_members_by_failures_and_resumes_the_draw(
     assert len(set(members)) > 1
     # Killed after its second checkpoint and resumed, the run ends as the whole one: the
     # sampler's scores come back from the checkpoint, the workers' draws with their state.
-    from sumo_acl.train.workers import WorkerPool
-
-    finish = WorkerPool.finish
-    calls = 0
-
-    def killed(self: WorkerPool, *args: object) -> object:
-        nonlocal calls
-        calls += 1
-        if calls > 3:
-            raise KeyboardInterrupt
-        return finish(self, *args)  # type: ignore[arg-type]
-
     cut = tmp_path / "cut"
-    with monkeypatch.context() as patch:
-        patch.setattr(WorkerPool, "finish", killed)
-        with pytest.raises(KeyboardInterrupt):
-            Trainer(config, scenario, cut, progress=False).run()
+    run_interrupted(monkeypatch, Trainer(config, scenario, cut, progress=False).run, 3)
     kept = torch.load(cut / "checkpoint.pt", weights_only=False)["episodes"]
     assert 10 <= kept < 30
     Trainer(config, scenario, cut, resume=True, progress=False).run()

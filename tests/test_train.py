@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
-from recording_env import record_envs
+from recording_env import record_envs, run_interrupted
 
 from sumo_acl.cli import main
 from sumo_acl.curriculum import make_curriculum
@@ -154,8 +154,6 @@ def test_subprocess_env_matches_the_in_process_env(scenario: Scenario, tmp_path:
 def test_two_workers_are_reproducible_and_resume_to_the_uninterrupted_end(
     scenario: Scenario, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    from sumo_acl.train.workers import WorkerPool
-
     rows = train(scenario, tmp_path / "a", envs=2, episodes=40, checkpoint_every=10)
     assert {r["env"] for r in rows} == {"0", "1"}
     assert [int(r["episode"]) for r in rows] == list(range(40))
@@ -163,21 +161,8 @@ def test_two_workers_are_reproducible_and_resume_to_the_uninterrupted_end(
     # The two workers run other episodes than one worker does (their own seeds).
     assert seed_columns(train(scenario, tmp_path / "one", episodes=40)) != seed_columns(rows)
 
-    finish = WorkerPool.finish
-    calls = 0
-
-    def killed(self: WorkerPool, *args: object) -> object:
-        nonlocal calls
-        calls += 1
-        if calls > 3:
-            raise KeyboardInterrupt
-        return finish(self, *args)  # type: ignore[arg-type]
-
     config = TrainConfig("rd-acppo-exp", episodes=40, seed=5, envs=2, checkpoint_every=10)
-    with monkeypatch.context() as patch:
-        patch.setattr(WorkerPool, "finish", killed)
-        with pytest.raises(KeyboardInterrupt):
-            Trainer(config, scenario, tmp_path / "cut", progress=False).run()
+    run_interrupted(monkeypatch, Trainer(config, scenario, tmp_path / "cut", progress=False).run, 3)
     state = torch.load(tmp_path / "cut" / "checkpoint.pt", weights_only=True)
     assert 0 < state["episodes"] < 40
     # A worker was mid-episode: the resume replays its running episode.

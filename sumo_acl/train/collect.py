@@ -111,6 +111,27 @@ class RolloutPart:
     state: dict[str, Any]
     """The worker's :meth:`RolloutWorker.state_dict` at the end of the part."""
 
+    def ends(self) -> list[Finished | Lost]:
+        """Every end in the part: the episodes finished and the steps lost."""
+        return [*self.finished, *self.lost]
+
+    @classmethod
+    def empty(cls, steps: int, obs_shape: tuple[int, ...]) -> RolloutPart:
+        """A part of ``steps`` zeroed steps (every one valid), to be filled."""
+        return cls(
+            obs=np.zeros((steps, *obs_shape), dtype=np.float32),
+            actions=np.zeros(steps, dtype=np.int64),
+            log_probs=np.zeros(steps, dtype=np.float32),
+            rewards=np.zeros(steps),
+            terminated=np.zeros(steps),
+            truncated=np.zeros(steps),
+            next_obs=np.zeros((steps, *obs_shape), dtype=np.float32),
+            valid=np.ones(steps, dtype=bool),
+            finished=[],
+            lost=[],
+            state={},
+        )
+
 
 class RolloutWorker:
     """Collects rollout parts on ``env``; every draw from generators seeded by the two seeds.
@@ -183,20 +204,7 @@ class RolloutWorker:
             self._start(plan)
         assert self.obs is not None
         obs = self.obs
-        shape = obs.shape
-        part = RolloutPart(
-            obs=np.zeros((steps, *shape), dtype=np.float32),
-            actions=np.zeros(steps, dtype=np.int64),
-            log_probs=np.zeros(steps, dtype=np.float32),
-            rewards=np.zeros(steps),
-            terminated=np.zeros(steps),
-            truncated=np.zeros(steps),
-            next_obs=np.zeros((steps, *shape), dtype=np.float32),
-            valid=np.ones(steps, dtype=bool),
-            finished=[],
-            lost=[],
-            state={},
-        )
+        part = RolloutPart.empty(steps, obs.shape)
         uniforms = self.act_rng.random(steps)
         for t in range(steps):
             if self.episode is None:

@@ -123,7 +123,9 @@ class TensorBoard:
             *((f"curriculum/prob_{i}", row[f"prob_{i}"]) for i in range(N_ARMS)),
         ]
         summary = Summary(value=[Summary.Value(tag=t, simple_value=float(v)) for t, v in scalars])
-        self._writer.file_writer.add_summary(summary, row["episode"])
+        writer = self._writer.file_writer
+        assert writer is not None  # SummaryWriter makes it at once
+        writer.add_summary(summary, row["episode"])
 
     def fault(self, episode: int, faults: int) -> None:
         """A simulator fault cost an episode; ``faults`` so far."""

@@ -34,7 +34,7 @@ from sumo_acl.envs.observation import observation_shape
 from sumo_acl.ppo import PPO, Actor, Rollout, save_policy
 from sumo_acl.ppo.policy import atomic_torch_save, first_line
 from sumo_acl.scenario import Scenario
-from sumo_acl.train.collect import DrawPlan, Finished, Lost
+from sumo_acl.train.collect import DrawPlan, Lost
 from sumo_acl.train.lock import LOCK_FILE, RunLock, holds_run_files
 from sumo_acl.train.records import (
     METRICS_FILE,
@@ -327,14 +327,8 @@ class Trainer:
                     )  # fmt: skip
                 # Env steps run by the end of each step index, counted over all envs.
                 step_at = steps + np.cumsum(rollout.valid.sum(axis=1))
-                ends: list[Finished | Lost] = []
-                order: list[tuple[int, int]] = []
-                for w, part in enumerate(parts):
-                    part_ends: list[Finished | Lost] = [*part.finished, *part.lost]
-                    for e in part_ends:
-                        ends.append(e)
-                        order.append((e.t, w))
-                events = sorted(zip(order, ends, strict=True), key=lambda x: x[0])
+                ends = [((e.t, w), e) for w, part in enumerate(parts) for e in part.ends()]
+                events = sorted(ends, key=lambda x: x[0])
                 kept = rollout.capacity
                 # What the learner reports of these episodes, written in order once the
                 # workers collect the next rollout: ("fault", worker, faults so far, message,
