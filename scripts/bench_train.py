@@ -1,6 +1,6 @@
 """Our PPO against stable-baselines3's PPO, both driven by the same curriculum, on the SUMO env.
 
-Both learners get the scenario's PPO settings (SB3's through ``sb3_ppo_kwargs``, see the README
+Both learners get the scenario's PPO settings (SB3's through ``sb3_ppo_kwargs``, see docs/use.md
 for the three it cannot express), one env, one torch thread, and the method's curriculum (by
 default RD-ACPPO (Exp)'s bandit; ``CurriculumCallback`` for SB3). Ours trains ``--episodes``
 episodes; SB3 then trains for the same number of env steps (rounded up to whole rollouts, as

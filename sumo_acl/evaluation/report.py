@@ -760,7 +760,7 @@ REPRODUCIBILITY = [
     "within its first thousands of episodes, and only its distribution is the same: judge a "
     "method by its spread over seeds. `scripts/reproducibility.py` retrains committed seeds on "
     "this stack (bit-equal) and on a second one (torch's portable CPU kernels) and compares "
-    "the two spreads; the README's Reproducibility section has its figures.",
+    "the two spreads; docs/development.md (Reproducibility) has its figures.",
     "",
 ]
 
