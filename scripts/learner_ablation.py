@@ -31,23 +31,30 @@ import torch
 from sumo_acl.scenario import Scenario, load_scenario
 from sumo_acl.typedconfig import dumps
 
-#: The [ppo] settings each variant changes.
-VARIANTS: dict[str, dict[str, object]] = {
+#: The settings each variant changes, by scenario section.
+VARIANTS: dict[str, dict[str, dict[str, object]]] = {
     "baseline": {},
-    "terminal": {"bootstrap_timeouts": False},
-    "scaled": {"reward_scaling": "returns"},
-    "both": {"bootstrap_timeouts": False, "reward_scaling": "returns"},
+    "terminal": {"ppo": {"bootstrap_timeouts": False}},
+    "scaled": {"ppo": {"reward_scaling": "returns"}},
+    "both": {"ppo": {"bootstrap_timeouts": False, "reward_scaling": "returns"}},
+    "arrival": {"observation": {"arrival": True}},
+    "ego-frame": {"observation": {"frame": "ego"}},
+    "gamma95": {"ppo": {"gamma": 0.95}},
+    "entropy01": {"ppo": {"entropy_coef": 0.01}},
+    "literal": {"curriculum": {"exp_reading": "literal"}},
+    "goal25": {"ego": {"goal": "exit_road"}},
+    "masked": {"observation": {"lanes": True}, "ppo": {"mask_actions": True}},
 }
 
 
 def variant_scenario(name: str, traffic: str = "steady") -> Scenario:
-    """``scenarios/paper.toml`` in ``traffic``, with the variant's [ppo] settings."""
-    base = load_scenario()
-    return dataclasses.replace(
-        base,
-        traffic=dataclasses.replace(base.traffic, mode=traffic),  # type: ignore[arg-type]
-        ppo=dataclasses.replace(base.ppo, **VARIANTS[name]),  # type: ignore[arg-type]
-    )
+    """``scenarios/paper.toml`` in ``traffic``, with the variant's settings."""
+    scenario = load_scenario()
+    changes: dict[str, dict[str, object]] = {"traffic": {"mode": traffic}, **VARIANTS[name]}
+    for section, settings in changes.items():
+        value = dataclasses.replace(getattr(scenario, section), **settings)
+        scenario = dataclasses.replace(scenario, **{section: value})
+    return scenario
 
 
 def cli(*args: str) -> None:

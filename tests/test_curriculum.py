@@ -170,6 +170,31 @@ def test_make_curriculum_passes_every_setting_on() -> None:
     assert isinstance(lp, ProgressCurriculum) and lp.window == 9
     assert (lp.eta, lp.n_mab, lp.alpha, lp.k0, lp.k1) == (0.3, 7, 0.01, 0.5, 2.0)
     np.testing.assert_array_equal(lp.weights, initial_weights("exp"))
+    log = dataclasses.replace(settings, exp_reading="log")
+    for method in ("rd-acppo-exp", "rd-acppo-lp"):
+        b = make_curriculum(method, log, 0)
+        assert isinstance(b, BanditCurriculum)
+        np.testing.assert_array_equal(b.weights, initial_weights("exp-log"))
+    equal = make_curriculum("rd-acppo-equal", log, 0)
+    assert isinstance(equal, BanditCurriculum)
+    np.testing.assert_array_equal(equal.weights, initial_weights("equal"))
+
+
+def test_the_two_readings_of_exp() -> None:
+    """Literal: e^{-2i} inside the softmax; log: softmax proportional to e^{-2i} (Fig. 3)."""
+    np.testing.assert_array_equal(initial_weights("exp-log"), [0, -2, -4, -6, -8, -10, -12])
+    np.testing.assert_allclose(initial_weights("exp"), np.exp([0, -2, -4, -6, -8, -10, -12]))
+    log = mixed_softmax(initial_weights("exp-log"), 0.2)
+    literal = mixed_softmax(initial_weights("exp"), 0.2)
+    assert log[0] == pytest.approx(0.8 * (1 - np.exp(-2)) / (1 - np.exp(-14)) + 0.2 / 7)
+    assert log[0] == pytest.approx(0.720, abs=5e-4) and literal[0] == pytest.approx(0.273, abs=5e-4)
+    np.testing.assert_allclose(log[1:] / log[:-1], _ratio(log), rtol=1e-12)
+
+
+def _ratio(p: np.ndarray) -> np.ndarray:
+    """Successive ratios (p_{i+1} - c) / (p_i - c) = e^{-2} of the softmax part, back to p."""
+    c = 0.2 / 7
+    return (c + (p[:-1] - c) * np.exp(-2.0)) / p[:-1]
 
 
 def test_bandit_defaults_are_the_scenario_defaults() -> None:
@@ -194,7 +219,7 @@ def test_mixed_softmax_survives_large_weights() -> None:
         (lambda: BanditCurriculum(0, eta=1.01), "eta = 1.01: must be in \\[0, 1\\]"),
         (lambda: BanditCurriculum(0, eta=-0.1), "eta = -0.1: must be in \\[0, 1\\]"),
         (lambda: BanditCurriculum(0, n_mab=0), "n_mab = 0: must be >= 1"),
-        (lambda: initial_weights("flat"), "initial weights 'flat': allowed: 'exp', 'equal'"),
+        (lambda: initial_weights("flat"), "'flat': allowed: 'exp', 'exp-log', 'equal'"),
         (lambda: FixedCurriculum(0, 7), "n_sv = 7: must be in 0..6"),
         (lambda: FixedCurriculum(0, -1), "n_sv = -1: must be in 0..6"),
         (lambda: ManualCurriculum(0, ((0, 7),)), "N_sv must be in 0..6"),

@@ -23,6 +23,7 @@ import sumo_acl
 from sumo_acl.envs.observation import N_ROWS
 from sumo_acl.scenario import Scenario, load_scenario
 from sumo_acl.sim.physics import LANE_CHANGE_DURATION_S
+from sumo_acl.typedconfig import ConfigError
 
 BACKENDS = {"sumo": sumo_acl.SUMO_ENV_ID, "highway": sumo_acl.HIGHWAY_ENV_ID}
 LEFT, KEEP, RIGHT, SLOWER, FASTER = 0, 1, 2, 3, 4
@@ -227,6 +228,68 @@ def test_success_step_observes_the_ev_at_its_goal(backend: str) -> None:
 #: Seeds at which the code before issue 13 reported a lane change that SUMO never made
 #: (requested at the stop line, or on the exit just before arrival).
 SPURIOUS_LANE_CHANGE_SEEDS = [158, 201, 223, 235]
+
+
+@pytest.mark.parametrize("backend", sorted(BACKENDS))
+def test_exit_road_goal_lies_exit_distance_along_the_exit_arm(backend: str) -> None:
+    """``ego.goal = "exit_road"``: the EV arrives ``exit_distance`` m past the junction."""
+    base = load_scenario()
+    fronts, times = [], []
+    for distance in (20.0, 45.0):
+        ego = dataclasses.replace(base.ego, goal="exit_road", exit_distance=distance)
+        env = gym.make(BACKENDS[backend], scenario=dataclasses.replace(base, ego=ego))
+        try:
+            steps = run_episode(env, lambda obs: FASTER, seed=3,
+                        options={"n_sv": 0, "task": "straight"})  # fmt: skip
+        finally:
+            env.close()
+        obs, _, _, _, info = steps[-1]
+        assert info["outcome"] == "success"
+        fronts.append(obs[0, 1] * base.observation.position_scale + 0.5 * base.ego.length)
+        times.append(info["time"])
+    # 25 m further on; each arrival may overshoot by one simulation step's travel (1.4 m).
+    assert abs(fronts[1] - fronts[0] - 25.0) <= 1.4 + 0.2
+    assert fronts[0] < 40.0  # arrived near the junction, not at the end of the 100 m arm
+    assert times[0] < times[1]
+
+
+def test_goal_off_the_exit_arm_is_refused() -> None:
+    ego = load_scenario().ego
+    assert ego.goal_position(100.0) == 95.0
+    assert dataclasses.replace(ego, goal="exit_road").goal_position(100.0) == 25.0
+    with pytest.raises(ConfigError, match="exit_distance: the goal falls at 120 m"):
+        dataclasses.replace(ego, goal="exit_road", exit_distance=120.0).goal_position(100.0)
+    with pytest.raises(ConfigError, match="goal_margin"):
+        dataclasses.replace(ego, goal_margin=50.0).goal_position(40.0)
+
+
+@pytest.mark.parametrize("backend", sorted(BACKENDS))
+def test_lanes_row_says_which_lane_changes_start(backend: str) -> None:
+    """A lane change the lanes row calls a no-op never starts; one it allows starts."""
+    base = load_scenario()
+    scenario = dataclasses.replace(
+        base, observation=dataclasses.replace(base.observation, lanes=True)
+    )
+    env = gym.make(BACKENDS[backend], scenario=scenario)
+    row = N_ROWS + 1  # after the clock row
+    rng = np.random.default_rng(5)
+    allowed: dict[bool, list[bool]] = {True: [], False: []}
+    try:
+        for seed in range(12):
+            obs, _ = env.reset(seed=seed, options={"n_sv": 2})
+            done = False
+            while not done:
+                action = int(rng.choice([0, 2, 1, 3, 4], p=[0.3, 0.3, 0.2, 0.1, 0.1]))
+                flag = bool(obs[row, 0 if action == 0 else 1]) if action in (0, 2) else None
+                obs, _, terminated, truncated, info = env.step(action)
+                done = terminated or truncated
+                if flag is not None:
+                    allowed[flag].append(bool(info["lane_changed"]))
+    finally:
+        env.close()
+    assert len(allowed[False]) > 20 and not any(allowed[False])
+    # SUMO may still decline an allowed change (near the stop line): nearly all start.
+    assert len(allowed[True]) > 20 and np.mean(allowed[True]) >= 0.9
 
 
 def test_lane_changed_only_for_a_change_that_happened() -> None:

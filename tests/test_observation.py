@@ -16,6 +16,7 @@ from sumo_acl.envs.observation import (
     arrival_row,
     arrival_value,
     build_observation,
+    lanes_row,
     observation_shape,
     right_of_way_row,
 )
@@ -225,3 +226,19 @@ def test_the_arrival_row_follows_the_sv_rows_and_reads_1_for_absent_svs() -> Non
         build_observation(ego, svs, settings, None, 0.5, [0.0, 0.0, 1.0], [0.1])
     alone = dataclasses.replace(settings, right_of_way=False)
     assert arrival_row(alone) == 8 and arrival_row(base) is None
+
+
+def test_the_lanes_row_is_last_and_holds_the_two_flags() -> None:
+    settings = ObservationSettings(clock=True, arrival=True, lanes=True)
+    assert observation_shape(settings) == (10, 6) and lanes_row(settings) == 9
+    ego = np.array([0.0, -30.0, 5.0, np.pi / 2])
+    svs = np.array([[40.0, 2.0, 5.0, np.pi]])
+    for lanes in ((True, False), (False, True), (False, False), (True, True)):
+        obs = build_observation(ego, svs, settings, None, 0.5, None, [0.3], lanes)
+        np.testing.assert_array_equal(obs[9], [*map(float, lanes), 0, 0, 0, 0])
+        np.testing.assert_allclose(obs[8, :2], [0.3, 1.0], rtol=1e-6)  # the arrival row before it
+    with pytest.raises(ValueError, match=r"^lanes = true needs the EV's lane-change options"):
+        build_observation(ego, svs, settings, None, 0.5, None, [0.3])
+    assert lanes_row(ObservationSettings(lanes=True)) == 7
+    assert observation_shape(ObservationSettings(lanes=True)) == (8, 6)
+    assert lanes_row(ObservationSettings(clock=True, right_of_way=True)) is None

@@ -733,7 +733,7 @@ class HighwayBackend:
         self._rng = rng
         self._entered = 0
         self._n_sv = n_sv
-        self._goal_pos = self.layout.edge_length[ego.movement.edges[1]] - ego_cfg.goal_margin
+        self._goal_pos = ego_cfg.goal_position(self.layout.edge_length[ego.movement.edges[1]])
         self._steps = 0
 
     def _add_sv(self, p: Placement) -> None:
@@ -784,27 +784,39 @@ class HighwayBackend:
 
     # -- step -----------------------------------------------------------------------------
 
-    def _lane_change(self, direction: int) -> bool:
-        """Steer the EV one lane over; False (a no-op) where the rule forbids it."""
+    def _lane_target(self, direction: int) -> int | None:
+        """The lane a change one lane over would go to, or None where the rule forbids it."""
         ev, move = self.ego, self._ego_move
         assert ev is not None and move is not None
         _from, _to, lane = ev.lane_index
         if _from.endswith(":stop"):
-            return False  # inside the junction: no lane change
+            return None  # inside the junction: no lane change
         if ev.speed < self._min_lc_speed:
-            return False  # too slow to move sideways by a lane in the manoeuvre's time
+            return None  # too slow to move sideways by a lane in the manoeuvre's time
         if ev.lane_change_offset is not None:
-            return False  # a change is still under way
+            return None  # a change is still under way
         if ev.target_lane_index[:2] != (_from, _to):
-            return False  # already steering onto the junction path: committed
+            return None  # already steering onto the junction path: committed
         target = lane + direction
-        on_approach = _from == _node_src(move.origin)
-        if on_approach:
+        if _from == _node_src(move.origin):
             allowed = self._lanes_to[move.edges]  # only lanes that lead to the EV's exit
         else:
             allowed = tuple(range(len(self.network.graph[_from][_to])))
-        if target not in allowed:
+        return target if target in allowed else None
+
+    def lane_options(self) -> tuple[bool, bool]:
+        """Whether a lane change to the left and to the right would start now (not no-ops)."""
+        return self._lane_target(+1) is not None, self._lane_target(-1) is not None
+
+    def _lane_change(self, direction: int) -> bool:
+        """Steer the EV one lane over; False (a no-op) where the rule forbids it."""
+        ev, move = self.ego, self._ego_move
+        assert ev is not None and move is not None
+        target = self._lane_target(direction)
+        if target is None:
             return False
+        _from, _to, _ = ev.lane_index
+        on_approach = _from == _node_src(move.origin)
         ev.route = self._route(move, target) if on_approach else [(_from, _to, target)]
         ev.begin_lane_change((_from, _to, target))
         return True

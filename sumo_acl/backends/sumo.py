@@ -495,7 +495,7 @@ class SumoBackend:
         placed = [ego]
         pending: list[str] = [f"sv{i}" for i in range(n_sv)]
         # SUMO itself ends the EV's trip at the goal: arrival is then one cheap check a step.
-        self._goal_pos = self._edge_length[ego.movement.edges[1]] - ego_cfg.goal_margin
+        self._goal_pos = ego_cfg.goal_position(self._edge_length[ego.movement.edges[1]])
         self._add(ego, EGO_TYPE, arrival_pos=f"{self._goal_pos:.6f}")
         for _ in range(MAX_INSERTION_ROUNDS):
             for vehicle in pending:
@@ -559,8 +559,10 @@ class SumoBackend:
         with _Faults("a step"):
             return self._step(action)
 
-    def _lane_change(self, direction: int) -> int | None:
-        """Request a change one lane over; the target lane index, or None for a no-op."""
+    def _lane_target(self, direction: int) -> int | None:
+        """The lane a change one lane over would go to, or None where it is a no-op."""
+        if self._ego_gone:
+            return None
         ego = self._ego_now
         lane = str(ego[VAR_LANE_ID])
         road, index = lane.rsplit("_", 1)
@@ -568,17 +570,26 @@ class SumoBackend:
             return None  # inside the junction: no lane change
         if float(ego[VAR_SPEED]) < self._min_lc_speed:
             return None  # too slow to move sideways by a lane in the manoeuvre's time
-        if abs(libsumo.vehicle.getLateralLanePosition(EGO_ID)) > LATERAL_EPS_M:
-            return None  # a change is still under way
+        with _Faults("reading the EV's lateral position"):
+            if abs(libsumo.vehicle.getLateralLanePosition(EGO_ID)) > LATERAL_EPS_M:
+                return None  # a change is still under way
         target = int(index) + direction
         assert self._ego_move is not None
         if road == self._ego_move.edges[0]:
             allowed = self._lanes_to[self._ego_move.edges]
         else:
             allowed = tuple(range(self._lane_count[road]))
-        if target not in allowed:
-            return None
-        libsumo.vehicle.changeLane(EGO_ID, target, self.scenario.episode.action_period)
+        return target if target in allowed else None
+
+    def lane_options(self) -> tuple[bool, bool]:
+        """Whether a lane change to the left and to the right would start now (not no-ops)."""
+        return self._lane_target(+1) is not None, self._lane_target(-1) is not None
+
+    def _lane_change(self, direction: int) -> int | None:
+        """Request a change one lane over; the target lane index, or None for a no-op."""
+        target = self._lane_target(direction)
+        if target is not None:
+            libsumo.vehicle.changeLane(EGO_ID, target, self.scenario.episode.action_period)
         return target
 
     def _lane_change_started(self, start_lane: str) -> bool:

@@ -2,7 +2,12 @@
 
 from __future__ import annotations
 
-from sumo_acl.curriculum.bandit import BanditCurriculum, initial_weights, mixed_softmax
+from sumo_acl.curriculum.bandit import (
+    BanditCurriculum,
+    InitialWeights,
+    initial_weights,
+    mixed_softmax,
+)
 from sumo_acl.curriculum.base import N_ARMS, Curriculum
 from sumo_acl.curriculum.progress import ProgressCurriculum
 from sumo_acl.curriculum.schedules import FixedCurriculum, ManualCurriculum, RandomCurriculum
@@ -28,15 +33,20 @@ __all__ = [
 ]
 
 
+#: The initial weights of each reading of the paper's "Exp" (``[curriculum] exp_reading``).
+EXP_READINGS: dict[str, InitialWeights] = {"literal": "exp", "log": "exp-log"}
+
+
 def make_curriculum(method: str, settings: CurriculumSettings, seed: int) -> Curriculum:
     """The curriculum of a training method, from the scenario's curriculum settings."""
     bandit = {"eta": settings.eta, "n_mab": settings.n_mab, "alpha": settings.alpha,
               "k0": settings.k0, "k1": settings.k1}  # fmt: skip
     if method in ("rd-acppo-exp", "rd-acppo-equal"):
-        init = "exp" if method == "rd-acppo-exp" else "equal"
+        init = "equal" if method == "rd-acppo-equal" else EXP_READINGS[settings.exp_reading]
         return BanditCurriculum(seed, init=init, **bandit)  # type: ignore[arg-type]
     if method == "rd-acppo-lp":
-        return ProgressCurriculum(seed, window=settings.lp_window, **bandit)  # type: ignore[arg-type]
+        init = EXP_READINGS[settings.exp_reading]
+        return ProgressCurriculum(seed, init=init, window=settings.lp_window, **bandit)  # type: ignore[arg-type]
     if method == "random-cppo":
         return RandomCurriculum(seed)
     if method == "manual-cppo":

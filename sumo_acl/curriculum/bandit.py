@@ -8,16 +8,23 @@ import numpy as np
 
 from sumo_acl.curriculum.base import N_ARMS, Curriculum
 
-InitialWeights = Literal["exp", "equal"]
+InitialWeights = Literal["exp", "exp-log", "equal"]
 
 
 def initial_weights(kind: InitialWeights) -> np.ndarray:
-    """Paper Eq. (10)-(11): w_i(0) = e^{-2i} ("exp") or 1 ("equal")."""
+    """Paper Eq. (10)-(11): w_i(0) = e^{-2i} ("exp"), -2i ("exp-log") or 1 ("equal").
+
+    The paper's "Exp" w_i = e^{-2i} put literally inside Eq. (2)'s softmax gives nearly equal
+    probabilities (0.27, 0.13, 0.12, ...); read as log-weights (softmax(w) proportional to
+    e^{-2i}), N_sv = 0 starts at p = 0.72, as the paper's Fig. 3 shows.
+    """
     if kind == "exp":
         return np.exp(-2.0 * np.arange(N_ARMS))
+    if kind == "exp-log":
+        return -2.0 * np.arange(N_ARMS)
     if kind == "equal":
         return np.ones(N_ARMS)
-    raise ValueError(f"initial weights {kind!r}: allowed: 'exp', 'equal'")
+    raise ValueError(f"initial weights {kind!r}: allowed: 'exp', 'exp-log', 'equal'")
 
 
 def mixed_softmax(weights: np.ndarray, eta: float) -> np.ndarray:

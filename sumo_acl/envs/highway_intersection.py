@@ -94,9 +94,10 @@ class HighwayIntersectionEnv(IntersectionEnv):
     the episode; an SV leaves only at the end of its exit arm.
 
     ## Episode End
-    Terminated on ``"success"`` (the EV's front within ``ego.goal_margin`` m of the end of
-    its exit arm), ``"collision"`` (the EV's rectangle overlaps another vehicle's, tested
-    after every simulation step by the rule the SUMO backend uses; highway-env's own test,
+    Terminated on ``"success"`` (the EV's front at its goal, ``ego.goal``: ``ego.goal_margin``
+    m before the end of its exit arm, or ``ego.exit_distance`` m along it), ``"collision"``
+    (the EV's rectangle overlaps another vehicle's, tested after every simulation step by the
+    rule the SUMO backend uses; highway-env's own test,
     which also flagged the overlap it predicted for the next step, is off: before issue 13 it
     ended 77 of 1,000 random-policy episodes without any contact) or ``"offroad"`` (the EV's
     centre off every lane). Truncated on ``"timeout"`` at ``episode.t_max``.

@@ -170,6 +170,9 @@ class Backend(Protocol):
         A vehicle on its exit arm has crossed the junction.
         """
 
+    def lane_options(self) -> tuple[bool, bool]:
+        """Whether a lane change left, right would start now (False: the action is a no-op)."""
+
     def restart(self) -> None:
         """Start the simulator afresh after a fault."""
 
@@ -196,7 +199,8 @@ def observation_space(scenario: Scenario, junction: JunctionSpec) -> gym.spaces.
     if obs.clock:  # the share of the episode left, then zeros: all within [0, 1]
         low = np.vstack([low, np.zeros((1, N_COLS), dtype=np.float32)])
         high = np.vstack([high, np.ones((1, N_COLS), dtype=np.float32)])
-    for extra in (obs.right_of_way, obs.arrival):  # yield values 0, 0.5 or 1; arrivals in [0, 1]
+    # Yield values 0, 0.5 or 1; arrivals in [0, 1]; lane flags 0 or 1.
+    for extra in (obs.right_of_way, obs.arrival, obs.lanes):
         if extra:
             low = np.vstack([low, np.zeros((1, N_COLS), dtype=np.float32)])
             high = np.vstack([high, np.ones((1, N_COLS), dtype=np.float32)])
@@ -364,8 +368,9 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
                 arrival_value(self._to_stop_line(sv, m), float(sv[2]))
                 for sv, m in zip(svs, others, strict=True)
             ]
+        lanes = backend.lane_options() if settings.lanes else None
         return build_observation(
-            backend.ego_state(), svs, settings, self._approach, left, yields, arrivals
+            backend.ego_state(), svs, settings, self._approach, left, yields, arrivals, lanes
         )
 
     def _to_stop_line(self, sv: np.ndarray, move: Movement | None) -> float | None:

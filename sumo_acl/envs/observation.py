@@ -7,7 +7,9 @@ when the EV's movement must yield to that SV's (1: the SV's link never yields; 0
 absent SVs, and once either vehicle has crossed the junction); the SV rows then come in groups
 by that value, highest first, each group nearest first. With the [ours] option
 ``arrival = true`` a last row holds, for each SV row, the time it needs to reach its stop line
-over :data:`ARRIVAL_HORIZON` (1 for absent SVs and SVs that have crossed).
+over :data:`ARRIVAL_HORIZON` (1 for absent SVs and SVs that have crossed). With the [ours] option
+``lanes = true`` a last row holds 1 in column 0 (1) when a lane change to the left (right) would
+start now, 0 when that action is a no-op.
 Columns: x, y, vx, vy, sin(psi), cos(psi) in the world frame (origin at the junction centre,
 x east, y north, psi counter-clockwise from east), positions divided by the position scale and
 velocities by the velocity scale. With the [ours] option ``frame = "ego"``, the SV rows' x, y,
@@ -43,8 +45,11 @@ ARRIVAL_MIN_SPEED = 1.0
 
 
 def observation_shape(settings: ObservationSettings) -> tuple[int, int]:
-    """(rows, columns): 7 x 6, plus a row each for the clock, the right of way, the arrival."""
-    extra = int(settings.clock) + int(settings.right_of_way) + int(settings.arrival)
+    """(rows, columns): 7 x 6, plus a row each for the clock, right of way, arrival, lanes."""
+    extra = (
+        int(settings.clock) + int(settings.right_of_way) + int(settings.arrival)
+        + int(settings.lanes)
+    )  # fmt: skip
     return (N_ROWS + extra, N_COLS)
 
 
@@ -58,6 +63,13 @@ def arrival_row(settings: ObservationSettings) -> int | None:
     if not settings.arrival:
         return None
     return N_ROWS + int(settings.clock) + int(settings.right_of_way)
+
+
+def lanes_row(settings: ObservationSettings) -> int | None:
+    """Index of the lanes row, or None without it (the last row)."""
+    if not settings.lanes:
+        return None
+    return observation_shape(settings)[0] - 1
 
 
 def arrival_value(distance: float | None, speed: float) -> float:
@@ -98,6 +110,7 @@ def build_observation(
     time_left: float | None = None,
     yields: list[float] | None = None,
     arrivals: list[float] | None = None,
+    lanes: tuple[bool, bool] | None = None,
 ) -> np.ndarray:
     """The float32 (7, 6) observation from the EV's and the SVs' (x, y, speed, psi) states.
 
@@ -107,7 +120,8 @@ def build_observation(
     (per SV, in ``svs`` order: above 0 when the EV must yield to it) with ``right_of_way``,
     the values of the right-of-way row, each in the column of its SV's row; the SV rows then
     come in groups by that value, highest first, each group nearest first; ``arrivals`` (per
-    SV, in ``svs`` order, :func:`arrival_value`) with ``arrival``, likewise. Built row
+    SV, in ``svs`` order, :func:`arrival_value`) with ``arrival``, likewise; ``lanes``
+    (whether a lane change left, right would start) with ``lanes``. Built row
     by row in plain Python: at 7 x 6, numpy's per-call cost outweighs its arithmetic
     (measured: about 30 us a call with array operations, a third of that this way).
     """
@@ -160,4 +174,9 @@ def build_observation(
             raise ValueError("arrival = true needs one arrival value per SV (arrivals)")
         obs[row] = 1.0  # absent SVs never arrive
         obs[row, : len(order)] = [arrivals[i] for i in order]
+    row = lanes_row(settings)
+    if row is not None:
+        if lanes is None:
+            raise ValueError("lanes = true needs the EV's lane-change options (lanes)")
+        obs[row, :2] = lanes
     return obs

@@ -103,8 +103,9 @@ class SumoIntersectionEnv(IntersectionEnv):
     before: 31 of 81, 38%). SVs do not react to an EV that is still on its approach.
 
     ## Episode End
-    Terminated on ``"success"`` (the EV within ``ego.goal_margin`` m of the end of its exit arm;
-    the final observation shows it there) or ``"collision"``: the EV's rectangle (``ego.length``
+    Terminated on ``"success"`` (the EV at its goal, ``ego.goal``: ``ego.goal_margin`` m
+    before the end of its exit arm, or ``ego.exit_distance`` m along it; the final observation
+    shows it there) or ``"collision"``: the EV's rectangle (``ego.length``
     x ``ego.width`` about its centre, at its heading) overlaps another vehicle's, inside the
     junction included. The backend tests this after every 0.1 s SUMO step from SUMO's positions
     and angles, the same rule as on highway-env (SUMO's own check, with its smaller

@@ -20,6 +20,7 @@ from torch import nn
 from sumo_acl.ppo.adam import Adam, clip_grad_norm
 from sumo_acl.ppo.backprop import Mlp, actor_loss_grad, critic_loss_grad
 from sumo_acl.ppo.gae import gae
+from sumo_acl.ppo.masking import lane_mask
 from sumo_acl.ppo.numpy_actor import NumpyActor
 from sumo_acl.ppo.policy import Actor, Critic, PolicyShape
 from sumo_acl.ppo.rollout import Rollout
@@ -55,10 +56,17 @@ class PPO:
         threadpool_limits(settings.torch_threads, user_api="blas")
         self.settings = settings
         init = torch.Generator().manual_seed(seed)
-        self.actor = Actor(
-            PolicyShape(tuple(obs_shape), n_actions, settings.actor_hidden, settings.activation),
-            init,
+        # The lanes row is the observation's last (sumo_acl.envs.observation.lanes_row).
+        self.lanes_at = (
+            (obs_shape[0] - 1) * int(np.prod(obs_shape[1:])) if settings.mask_actions else None
         )
+        self.actor = Actor(
+            PolicyShape(
+                tuple(obs_shape), n_actions, settings.actor_hidden, settings.activation,
+                self.lanes_at,
+            ),
+            init,
+        )  # fmt: skip
         self.critic = Critic(obs_shape, settings.critic_hidden, settings.activation, init)
         n_in = int(np.prod(obs_shape))
         self._actor_mlp = _bind(self.actor.net, n_in, settings.actor_hidden, n_actions, settings)
@@ -88,7 +96,7 @@ class PPO:
     def _sync_actor(self) -> None:
         m = self._actor_mlp
         w1, b1, w2, b2 = (x.astype(np.float64) for x in (m.w1, m.b1, m.w2, m.b2))
-        self._actor_np = NumpyActor(w1, b1, w2, b2, self.settings.activation)
+        self._actor_np = NumpyActor(w1, b1, w2, b2, self.settings.activation, self.lanes_at)
 
     def values(self, obs: np.ndarray) -> np.ndarray:
         """Critic values of a batch of observations."""
@@ -179,6 +187,8 @@ class PPO:
             adv = (adv - adv.mean()) / (adv.std(ddof=1) + 1e-8)
         actor, critic = self._actor_mlp, self._critic_mlp
         hidden, logits = actor.forward(obs)
+        if self.lanes_at is not None:
+            logits = logits + lane_mask(obs, self.lanes_at, logits.shape[1])
         d_logits, terms = actor_loss_grad(logits, actions, old_logp, adv, s.clip, s.entropy_coef)
         actor.backward(obs, hidden, d_logits)
         clip_grad_norm(actor.grad, s.max_grad_norm)

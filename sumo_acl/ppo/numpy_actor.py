@@ -11,6 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sumo_acl.ppo.masking import lane_mask
+
 #: The hidden activations a policy may use (the names of :mod:`sumo_acl.ppo.policy`).
 ACTIVATIONS = ("tanh", "relu")
 
@@ -24,6 +26,9 @@ class NumpyActor:
     w2: np.ndarray
     b2: np.ndarray
     activation: str
+    lanes_at: int | None = None
+    """Flat index of the observation's lanes row with ``mask_actions``: no-op lane changes
+    masked (:mod:`sumo_acl.ppo.masking`); None: no mask."""
 
     def __post_init__(self) -> None:
         if self.activation not in ACTIVATIONS:
@@ -31,9 +36,12 @@ class NumpyActor:
 
     def log_probs(self, obs: np.ndarray) -> np.ndarray:
         """Log-probabilities of the actions, (batch, n_actions), for a batch of observations."""
-        hidden = obs.reshape(len(obs), self.w1.shape[1]) @ self.w1.T + self.b1
+        flat = obs.reshape(len(obs), self.w1.shape[1])
+        hidden = flat @ self.w1.T + self.b1
         hidden = np.tanh(hidden) if self.activation == "tanh" else np.maximum(hidden, 0)
         logits = hidden @ self.w2.T + self.b2
+        if self.lanes_at is not None:
+            logits = logits + lane_mask(flat, self.lanes_at, logits.shape[1])
         shifted = logits - logits.max(axis=1, keepdims=True)
         return shifted - np.log(np.exp(shifted).sum(axis=1, keepdims=True))
 

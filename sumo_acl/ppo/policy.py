@@ -12,6 +12,7 @@ import torch
 from torch import nn
 
 from sumo_acl.atomic import atomic_write
+from sumo_acl.ppo.masking import lane_mask
 
 #: Written into every policy file; a file of another format or version is refused.
 POLICY_FORMAT = "sumo-acl-policy"
@@ -42,6 +43,9 @@ class PolicyShape:
     n_actions: int
     hidden: int
     activation: str
+    lanes_at: int | None = None
+    """Flat index of the observation's lanes row when no-op lane changes are masked
+    (``[ppo] mask_actions``, :mod:`sumo_acl.ppo.masking`); None: every action may be picked."""
 
 
 class Actor(nn.Module):
@@ -61,8 +65,16 @@ class Actor(nn.Module):
         )
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
-        """Logits of shape (batch, n_actions) for observations of shape (batch, *obs_shape)."""
-        return self.net(obs.flatten(1))
+        """Logits of shape (batch, n_actions) for observations of shape (batch, *obs_shape).
+
+        With :attr:`PolicyShape.lanes_at`, no-op lane changes' logits are masked.
+        """
+        flat = obs.flatten(1)
+        logits = self.net(flat)
+        if self.shape.lanes_at is None:
+            return logits
+        offsets = lane_mask(flat.detach().numpy(), self.shape.lanes_at, self.shape.n_actions)
+        return logits + torch.from_numpy(offsets)
 
     @torch.no_grad()
     def greedy(self, obs: np.ndarray) -> np.ndarray:
@@ -95,6 +107,7 @@ def save_policy(actor: Actor, path: str | Path) -> None:
         "n_actions": actor.shape.n_actions,
         "hidden": actor.shape.hidden,
         "activation": actor.shape.activation,
+        "lanes_at": actor.shape.lanes_at,
         "state_dict": actor.state_dict(),
     }
     atomic_torch_save(payload, path)
@@ -130,8 +143,9 @@ def load_policy(path: str | Path, expect: PolicyShape | None = None) -> Actor:
             f"version {POLICY_VERSION}"
         )
     shape = PolicyShape(
-        tuple(payload["obs_shape"]), payload["n_actions"], payload["hidden"], payload["activation"]
-    )
+        tuple(payload["obs_shape"]), payload["n_actions"], payload["hidden"], payload["activation"],
+        payload.get("lanes_at"),  # absent from files written before masking existed
+    )  # fmt: skip
     if expect is not None and (shape.obs_shape, shape.n_actions) != (
         expect.obs_shape,
         expect.n_actions,

@@ -20,6 +20,7 @@ Efficiency = Literal["remaining", "elapsed"]
 Activation = Literal["tanh", "relu"]
 Frame = Literal["world", "ego", "approach"]
 TrafficMode = Literal["fixed", "steady"]
+ExpReading = Literal["literal", "log"]
 MemberDraw = Literal["uniform", "failures", "collisions"]
 RewardScaling = Literal["none", "returns"]
 
@@ -117,8 +118,14 @@ class EgoSettings:
     """EV length, m."""
     width: float = setting(2.0, gt=0.0, le=4.0)
     """EV width, m."""
+    goal: Literal["exit_end", "exit_road"] = "exit_end"
+    """Where the EV arrives: ``goal_margin`` m before the end of its exit arm ("exit_end"), or
+    ``exit_distance`` m along its exit arm past the junction ("exit_road", highway-env's
+    ``has_arrived``)."""
     goal_margin: float = setting(5.0, ge=0.0, le=50.0)
-    """The EV has arrived this many m before the end of its exit arm."""
+    """"exit_end": the EV has arrived this many m before the end of its exit arm."""
+    exit_distance: float = setting(25.0, gt=0.0, le=500.0)
+    """"exit_road": the EV has arrived when its front is this many m along its exit arm."""
 
     def __post_init__(self) -> None:
         _ordered("start_distance", self.start_distance)
@@ -131,6 +138,20 @@ class EgoSettings:
                 f"start_speed_index = {self.start_speed_index}: must be < "
                 f"{len(self.target_speeds)} (the number of target speeds)"
             )
+
+    def goal_position(self, exit_length: float) -> float:
+        """Where on an exit arm of ``exit_length`` m the EV's front arrives, m from its start."""
+        if self.goal == "exit_road":
+            position = self.exit_distance
+        else:
+            position = exit_length - self.goal_margin
+        if not 0.0 < position <= exit_length:
+            raise ConfigError(
+                f"ego.{'exit_distance' if self.goal == 'exit_road' else 'goal_margin'}: the goal "
+                f"falls at {position:g} m of an exit arm {exit_length:g} m long; it must lie on "
+                "the arm"
+            )
+        return position
 
 
 @dataclass(frozen=True)
@@ -200,6 +221,11 @@ class ObservationSettings:
     and clipped to [0, 1]; 1 for absent SVs and for SVs on their exit arm. Positions and
     speeds hold it only as a quotient, of a distance to a stop line the observation does not
     show by a speed."""
+    lanes: bool = False
+    """[ours] A last row ``[left, right, 0, 0, 0, 0]``: 1 where a lane change to that side
+    would start now, 0 where the action is a no-op (inside the junction, too slow, a change
+    under way, no lane there that leads to the EV's exit). With ``[ppo] mask_actions`` the
+    actor never picks a no-op lane change."""
 
 
 @dataclass(frozen=True)
@@ -263,6 +289,10 @@ class PpoSettings:
     reward_scaling: RewardScaling = "none"
     """"returns": divide rewards by the running std of the discounted return (as SB3's
     VecNormalize) before GAE; "none": the rewards as they are."""
+    mask_actions: bool = False
+    """[ours] No-op lane changes get probability 0 (their logits masked, in training and in
+    greedy evaluation), read from the observation's lanes row: a bad "faster" then moves
+    probability onto the actions that change something, not onto free aliases of "keep"."""
     torch_threads: int = setting(1, ge=1, le=256)
     """torch threads per process."""
 
@@ -281,6 +311,9 @@ class CurriculumSettings:
     """Rescaling constant applied to R_min."""
     k1: float = setting(1.0, gt=0.0)
     """Rescaling constant applied to R_max."""
+    exp_reading: ExpReading = "literal"
+    """The paper's "Exp" initial weights (rd-acppo-exp, rd-acppo-lp): w_i = e^{-2i} inside the
+    softmax ("literal") or w_i = -2i, so that p_i is proportional to e^{-2i} ("log")."""
     lp_window: int = setting(100, ge=1)
     """rd-acppo-lp: returns per window of an arm's learning progress (two windows compared)."""
     manual_schedule: tuple[tuple[int, int], ...] = (
@@ -328,3 +361,10 @@ class Scenario:
     reward: RewardSettings = RewardSettings()
     ppo: PpoSettings = PpoSettings()
     curriculum: CurriculumSettings = CurriculumSettings()
+
+    def __post_init__(self) -> None:
+        if self.ppo.mask_actions and not self.observation.lanes:
+            raise ConfigError(
+                "ppo.mask_actions = true needs observation.lanes = true: the actor reads which "
+                "lane changes are possible from that row"
+            )
