@@ -1,14 +1,16 @@
 """Ablate the learner's options in steady traffic, on validation scenes (never the test scenes).
 
     .venv/bin/python scripts/learner_ablation.py [--episodes 10000] [--seeds 0 1]
-        [--workers 2] [--eval-episodes 100] [--variants baseline terminal scaled both]
+        [--workers 2] [--eval-episodes 100] [--variants baseline masked arrival+masked]
         [--traffic steady] [--out runs/ablation]
 
 Each variant is ``scenarios/paper.toml`` in steady traffic (``traffic.mode = "steady"``; or
-``--traffic fixed``) with some ``[ppo]`` settings changed: ``terminal`` a time-out ends the
-episode for the critic (``bootstrap_timeouts = false``: the observation carries the clock, so a
-time-out is a real end), ``scaled`` rewards over the running spread of the discounted return
-(``reward_scaling = "returns"``), ``both`` the two. Each variant and seed trains with ``sumo-acl
+``--traffic fixed``) with some settings changed (:data:`VARIANTS`; ``a+b`` is the union of
+both): e.g. ``terminal`` a time-out ends the episode for the critic (``bootstrap_timeouts =
+false``: the observation carries the clock, so a time-out is a real end), ``scaled`` rewards
+over the running spread of the discounted return (``reward_scaling = "returns"``), ``masked``
+the lanes row and no-op lane changes masked, ``goal25`` the goal 25 m along the exit arm,
+``literal`` the literal reading of the paper's "Exp". Each variant and seed trains with ``sumo-acl
 train`` (RD-ACPPO (Exp), ``--episodes``, no evaluation), then its greedy policy is tested with
 ``sumo-acl evaluate --split validation`` in the same traffic (``--eval-episodes`` per N_sv =
 0..6, evaluation seed 0). A finished run or evaluation is kept and reused. Prints per variant
@@ -44,17 +46,35 @@ VARIANTS: dict[str, dict[str, dict[str, object]]] = {
     "literal": {"curriculum": {"exp_reading": "literal"}},
     "goal25": {"ego": {"goal": "exit_road"}},
     "masked": {"observation": {"lanes": True}, "ppo": {"mask_actions": True}},
+    "coll2x": {"reward": {"alpha3": -3.6, "alpha4": -582.0, "offroad": -582.0}},
+    "alpha02": {"curriculum": {"alpha": 0.02}},
+    "alpha01": {"curriculum": {"alpha": 0.01}},
+    "noclock": {"observation": {"clock": False}},
+    "long": {},  # a name for runs of another --episodes count
 }
 
 
 def variant_scenario(name: str, traffic: str = "steady") -> Scenario:
     """``scenarios/paper.toml`` in ``traffic``, with the variant's settings."""
     scenario = load_scenario()
-    changes: dict[str, dict[str, object]] = {"traffic": {"mode": traffic}, **VARIANTS[name]}
+    changes: dict[str, dict[str, object]] = {"traffic": {"mode": traffic}}
+    for part in name.split("+"):  # "a+b": the changes of both
+        for section, settings in VARIANTS[part].items():
+            changes[section] = {**changes.get(section, {}), **settings}
     for section, settings in changes.items():
         value = dataclasses.replace(getattr(scenario, section), **settings)
         scenario = dataclasses.replace(scenario, **{section: value})
     return scenario
+
+
+def variant_name(name: str) -> str:
+    """An argparse type: a variant, or variants joined by "+"."""
+    unknown = [part for part in name.split("+") if part not in VARIANTS]
+    if unknown:
+        raise argparse.ArgumentTypeError(
+            f"{', '.join(unknown)}: not a variant; allowed: {', '.join(VARIANTS)}"
+        )
+    return name
 
 
 def cli(*args: str) -> None:
@@ -85,7 +105,13 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--eval-episodes", type=int, default=100)
-    parser.add_argument("--variants", nargs="+", choices=sorted(VARIANTS), default=list(VARIANTS))
+    parser.add_argument(
+        "--variants",
+        nargs="+",
+        type=variant_name,
+        default=list(VARIANTS),
+        help=f"of {', '.join(VARIANTS)}, or several joined by + (their union)",
+    )
     parser.add_argument("--traffic", choices=("steady", "fixed"), default="steady")
     parser.add_argument("--out", type=Path, default=Path("runs/ablation"))
     args = parser.parse_args()

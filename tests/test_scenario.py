@@ -25,11 +25,20 @@ def test_paper_scenario_loads_with_paper_values(repo: Path) -> None:
         s.ppo.gamma = 0.5  # type: ignore[misc]
 
 
-def test_paper_file_states_every_setting(repo: Path) -> None:
-    """paper.toml spells out every value (none is left to a code default), each with a comment."""
+def test_fixed_track_is_the_paper_scenario_in_fixed_traffic(repo: Path) -> None:
+    """scenarios/fixed.toml: the committed fixed-traffic results' scenario."""
+    fixed = load_scenario(repo / "scenarios" / "fixed.toml")
+    assert fixed.traffic.mode == "fixed" and fixed.curriculum.exp_reading == "literal"
+    assert fixed.ego.goal == "exit_end" and not fixed.ppo.mask_actions
+    assert not fixed.observation.lanes and not fixed.observation.arrival
+
+
+@pytest.mark.parametrize("name", ["paper.toml", "fixed.toml"])
+def test_scenario_file_states_every_setting(repo: Path, name: str) -> None:
+    """The file spells out every value (none is left to a code default), each with a comment."""
     import tomllib
 
-    text = (repo / "scenarios" / "paper.toml").read_text()
+    text = (repo / "scenarios" / name).read_text()
     data = tomllib.loads(text)
 
     def keys(cls: type, prefix: str = "") -> set[str]:
