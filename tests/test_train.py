@@ -270,7 +270,7 @@ def test_cli_train_smoke(
     assert main(argv) == 0
     text = capsys.readouterr().out
     assert "trained 6 episodes" in text
-    table = text.split("t_success/s\n")[1].strip().splitlines()
+    table = text.split("hard_brakes\n")[1].strip().splitlines()
     assert [line.split()[0] for line in table] == [str(k) for k in range(7)]
     assert all(line.split()[1] == "2" for line in table)
     assert len(read_metrics(out / "metrics.csv")) == 6

@@ -55,6 +55,7 @@ from sumo_acl.netgen import JunctionSpec, Movement, movements, network_files
 from sumo_acl.netgen.layout import NetLayout, read_layout
 from sumo_acl.netgen.spec import arm_direction, in_edge, out_edge
 from sumo_acl.scenario.schema import Scenario
+from sumo_acl.sim.braking import hard_braking_limit, hard_braking_radius
 from sumo_acl.sim.contact import Outline, rectangles_overlap
 from sumo_acl.sim.events import StepEvents
 from sumo_acl.sim.physics import (
@@ -669,6 +670,10 @@ class HighwayBackend:
         self._entered = 0
         """SVs that entered during this episode (steady traffic)."""
         self._n_sv = 0
+        self._hard_limit = hard_braking_limit(scenario)
+        self._hard_radius = hard_braking_radius(scenario, junction.speed_limit)
+        self._hard_braked: set[IDMVehicle] = set()
+        """SVs that braked harder than comfortable near the EV this episode."""
 
     # -- reset ----------------------------------------------------------------------------
 
@@ -733,6 +738,7 @@ class HighwayBackend:
         self._rng = rng
         self._entered = 0
         self._n_sv = n_sv
+        self._hard_braked = set()
         self._goal_pos = ego_cfg.goal_position(self.layout.edge_length[ego.movement.edges[1]])
         self._steps = 0
 
@@ -858,8 +864,10 @@ class HighwayBackend:
         outcome = None
         # The last period is cut at t_max, so that an episode never runs past it.
         steps = min(self.scenario.episode.steps_per_action, self._max_steps - self._steps)
+        counted = len(self._hard_braked)
         for _ in range(steps):
             self.road.act()
+            self._note_hard_braking()
             self.road.step(self.dt)
             self._steps += 1
             if self._touches():
@@ -879,7 +887,25 @@ class HighwayBackend:
             lane_changed=lane_changed,
             ego_speed=float(ev.speed),
             elapsed=round(self._steps * self.dt, 9),
+            hard_braking=len(self._hard_braked) - counted,
         )
+
+    def _note_hard_braking(self) -> None:
+        """After ``road.act``: count the SVs near the EV that brake harder than comfortable.
+
+        A car can lose no more than its speed in a step (:meth:`SurroundingVehicle.step` stops
+        it at 0 m/s), so a stopped SV whose IDM asks for more braking brakes at 0 m/s^2.
+        """
+        ev, limit, dt = self.ego, self._hard_limit, self.dt
+        assert ev is not None
+        for v in self.road.vehicles:
+            if (
+                v is not ev
+                and max(v.action["acceleration"], -v.speed / dt) < limit
+                and v not in self._hard_braked
+                and math.dist(v.position, ev.position) <= self._hard_radius  # centres
+            ):
+                self._hard_braked.add(v)
 
     def _remove_arrived_svs(self) -> None:
         """SVs leave at the end of their exit arm, as SUMO ends their route there."""

@@ -24,7 +24,10 @@ Contacts are the backend's own: after every simulation step it reads the EV and 
 near it (one context subscription) and tests their rectangles
 (:func:`~sumo_acl.sim.contact.rectangles_overlap`); SUMO's collision check is off. SVs keep
 SUMO's IDM and junction model, and the backend adds what that model leaves out: an SV whose
-path the EV blocks inside the junction brakes (:meth:`SumoBackend._react`).
+path the EV blocks inside the junction brakes (:meth:`SumoBackend._react`). Each SV's
+acceleration is subscribed to when it is in the scene and read once a simulation step for
+the hard-braking count (:mod:`~sumo_acl.sim.braking`); only an SV braking hard is looked up
+further.
 
 SUMO draws nothing at random here: the vehicle types have no driver imperfection (sigma 0) and
 no speed deviation, and every vehicle is inserted at an explicit lane, position and speed drawn
@@ -53,6 +56,7 @@ from sumo_acl.netgen import JunctionSpec, Movement, movements, network_files
 from sumo_acl.netgen.layout import read_layout
 from sumo_acl.netgen.spec import in_edge, out_edge
 from sumo_acl.scenario.schema import Scenario
+from sumo_acl.sim.braking import hard_braking_limit, hard_braking_radius
 from sumo_acl.sim.contact import (
     Frame,
     Segment,
@@ -91,6 +95,10 @@ NEAR_VARS = (libsumo.VAR_POSITION, libsumo.VAR_ANGLE, libsumo.VAR_SPEED, libsumo
              libsumo.VAR_LANEPOSITION)  # fmt: skip
 # The same ids as module globals: the step loop reads them every simulation step.
 VAR_POSITION, VAR_ANGLE, VAR_SPEED, VAR_LANE_ID, VAR_LANEPOSITION = NEAR_VARS
+#: What the backend reads of each SV after every simulation step, for the hard-braking count
+#: (one variable subscription per SV; the near vehicles' context reaches only a few metres).
+SV_VARS = (libsumo.VAR_ACCELERATION,)
+(VAR_ACCELERATION,) = SV_VARS
 #: Margin, m, added to the front-to-front distance within which two vehicles can touch.
 NEAR_MARGIN_M = 1.0
 #: Lateral offset, m, from the lane centre beyond which the EV is mid-way through a change.
@@ -391,6 +399,10 @@ class SumoBackend:
         self.ssm = ssm
         self._min_ttc = math.inf
         self._min_pet = math.inf
+        self._hard_limit = hard_braking_limit(scenario)
+        self._hard_radius = hard_braking_radius(scenario, junction.speed_limit)
+        self._hard_braked: set[str] = set()
+        """SVs that braked harder than comfortable near the EV this episode."""
 
     # -- set-up ---------------------------------------------------------------------------
 
@@ -487,6 +499,8 @@ class SumoBackend:
 
     def _reset(self, rng: np.random.Generator, n_sv: int, task: str) -> None:
         for vehicle in libsumo.vehicle.getIDList():
+            # libsumo fails the next step on a removed vehicle's variable subscription.
+            libsumo.vehicle.unsubscribe(vehicle)
             libsumo.vehicle.remove(vehicle)
         for vehicle in libsumo.simulation.getPendingVehicles():
             libsumo.vehicle.remove(vehicle)
@@ -540,6 +554,8 @@ class SumoBackend:
         libsumo.vehicle.setLaneChangeMode(EGO_ID, EGO_LANE_CHANGE_MODE)
         for sv in self._svs:
             libsumo.vehicle.setLaneChangeMode(sv, SV_LANE_CHANGE_MODE)
+            libsumo.vehicle.subscribe(sv, SV_VARS)
+        self._hard_braked = set()
         self._speed_index = ego_cfg.start_speed_index
         self._commanded = ego_cfg.target_speeds[self._speed_index]
         libsumo.vehicle.setSpeed(EGO_ID, self._commanded)
@@ -686,6 +702,9 @@ class SumoBackend:
         # Looked up per call, not once: a recorder may wrap them (tests, scripts/bench_env.py).
         simulation, step = libsumo.simulation, libsumo.simulationStep
         near_of = libsumo.vehicle.getContextSubscriptionResults
+        sv_values = libsumo.vehicle.getAllSubscriptionResults
+        hard_limit = self._hard_limit
+        counted = len(self._hard_braked)
         arrived_number, arrived_ids = simulation.getArrivedNumber, simulation.getArrivedIDList
         outcome = None
         # The last period is cut at t_max, so that an episode never runs past it.
@@ -705,12 +724,18 @@ class SumoBackend:
                 self._keep_traffic_steady()
             step()
             self._sim_steps += 1
+            braking = [sv for sv, values in sv_values().items()
+                       if values[VAR_ACCELERATION] < hard_limit]  # fmt: skip
             if arrived_number() and EGO_ID in arrived_ids():
                 outcome = "success"
+                if braking:
+                    self._note_hard_braking(braking)  # by the EV's last position
                 self._arrive()
                 break
             near = near_of(EGO_ID)
             ego_now = self._ego_now = near[EGO_ID]
+            if braking:
+                self._note_hard_braking(braking)
             if k == 0 and target_lane is not None:
                 lane_changed = self._lane_change_started(start_lane)
             if len(near) > 1 and self._touches(near):
@@ -734,7 +759,22 @@ class SumoBackend:
             lane_changed=lane_changed,
             ego_speed=float(self._ego_now[VAR_SPEED]),
             elapsed=self._sim_steps * self.scenario.episode.step_length,
+            hard_braking=len(self._hard_braked) - counted,
         )
+
+    def _note_hard_braking(self, svs: list[str]) -> None:
+        """Count the SVs braking hard in this step whose centre is near the EV's."""
+        ex, ey = self._state_of(self._ego_now, self.scenario.ego.length)[:2]
+        half = 0.5 * self.scenario.traffic.length
+        for sv in svs:
+            if sv in self._hard_braked:
+                continue
+            x, y = libsumo.vehicle.getPosition(sv)
+            # SUMO: front bumper, degrees clockwise from north -> centre.
+            psi = math.radians(90.0 - libsumo.vehicle.getAngle(sv))
+            cx, cy = x - half * math.cos(psi), y - half * math.sin(psi)
+            if math.hypot(cx - ex, cy - ey) <= self._hard_radius:
+                self._hard_braked.add(sv)
 
     def _keep_traffic_steady(self) -> None:
         """Before a simulation step: replace the SVs that could leave the scene during it.
@@ -747,6 +787,9 @@ class SumoBackend:
         present = set(libsumo.vehicle.getIDList())
         for sv in [v for v in self._entering if v in present]:
             libsumo.vehicle.setLaneChangeMode(sv, SV_LANE_CHANGE_MODE)  # as at reset
+            # Only once inserted: a pending vehicle's subscribed values are SUMO's invalid
+            # value, -2^30.
+            libsumo.vehicle.subscribe(sv, SV_VARS)
             self._entering.remove(sv)
         dt, accel = self.scenario.episode.step_length, self.scenario.traffic.idm.accel
         here = [v for v in self._steady_svs if v in present]
@@ -756,6 +799,7 @@ class SumoBackend:
                 continue
             travel = 2.0 * (libsumo.vehicle.getSpeed(sv) * dt + accel * dt * dt)
             if libsumo.vehicle.getLanePosition(sv) + travel >= self._edge_length[road]:
+                libsumo.vehicle.unsubscribe(sv)  # as at reset
                 libsumo.vehicle.remove(sv)
                 here.remove(sv)
         owed = self._n_sv - len(here) - len(self._entering)

@@ -77,6 +77,8 @@ class HighwayIntersectionEnv(IntersectionEnv):
     f(t_c) = 1 - t_c/t_max by default (``reward.efficiency``); collision
     ``alpha3 v_EV N_sv^2 + alpha4``; constants for time-out, off-road and each lane change
     begun; ``living`` for every step that does not end in a collision or off the road.
+    Not a reward: ``info["hard_braking"]``, the SVs the EV has made brake harder than
+    comfortable so far in the episode (:mod:`sumo_acl.sim.braking`).
 
     ## Starting State
     As on SUMO, from the same draws of the same seed (so the same scene, vehicle for vehicle):

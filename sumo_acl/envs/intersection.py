@@ -273,6 +273,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         self._task: str = self.tasks[0]
         self._done = True
         self._return = 0.0
+        self._hard_braking = 0
         self._needs_restart = False
         self.faults = 0
         """Simulator faults met over the env's life (each lost one episode)."""
@@ -414,6 +415,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
             self.backend.reset(self.np_random, self._n_sv, self._task)
         self._done = False
         self._return = 0.0
+        self._hard_braking = 0
         obs = self._observe()
         if self.render_mode == "human":
             self.render()
@@ -443,6 +445,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         terms = reward_terms(events, self._n_sv, episode.t_max, self.scenario.reward)
         reward = float(sum(terms.values()))
         self._return += reward
+        self._hard_braking += events.hard_braking
         terminated = events.outcome in ("success", "collision", "offroad")
         truncated = events.outcome == "timeout"
         info: dict[str, Any] = {
@@ -451,6 +454,9 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
             "n_sv": self._n_sv,
             "task": self._task,
             "lane_changed": events.lane_changed,
+            # SVs braked harder than comfortable so far (sumo_acl.sim.braking): the final
+            # step's is the episode's.
+            "hard_braking": self._hard_braking,
         }
         if terminated or truncated:
             self._done = True

@@ -89,6 +89,20 @@ def mean_success_time(evals: Sequence[EvalResult], n_sv: int) -> float | None:
     return float(np.mean(per_seed)) if per_seed else None
 
 
+def mean_hard_braking(evals: Sequence[EvalResult], n_sv: int) -> float | None:
+    """SVs per episode the EV made brake hard at ``n_sv``: the mean over the evaluations.
+
+    Each evaluation (training seed) weighs the same; None if none measured it (older files).
+    """
+    per_seed = []
+    for e in evals:
+        counts = [r.hard_braking for r in e.records if r.n_sv == n_sv]
+        measured = [c for c in counts if c is not None]
+        if measured:
+            per_seed.append(float(np.mean(measured)))
+    return float(np.mean(per_seed)) if per_seed else None
+
+
 @dataclass
 class Group:
     """The evaluations of one method trained on one backend and tested on another."""

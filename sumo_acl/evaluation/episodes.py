@@ -52,6 +52,9 @@ class EpisodeRecord:
     """The EV's minimum post-encroachment time in the episode, s (SUMO's SSM device)."""
     discounted: float = math.nan
     """sum_t gamma^t r_t from the start state, when :func:`evaluate` was given ``gamma``."""
+    hard_braking: int | None = None
+    """SVs the EV made brake harder than comfortable (:mod:`sumo_acl.sim.braking`); None in
+    an episodes file from before the measure."""
 
 
 def check_eval_seeds(seeds: Iterable[int]) -> None:
@@ -184,6 +187,7 @@ def run_episode(
         min_ttc=measures.min_ttc if measures else math.nan,
         min_pet=measures.min_pet if measures else math.nan,
         discounted=discounted if gamma is not None else math.nan,
+        hard_braking=int(info["hard_braking"]),
     )  # fmt: skip
 
 
@@ -266,6 +270,9 @@ class Summary:
     """Minimum time-to-collision (threshold :data:`TTC_CONFLICT_S`); None without SSM."""
     pet: SafetySummary | None = None
     """Minimum post-encroachment time (threshold :data:`PET_CONFLICT_S`); None without SSM."""
+    hard_braking: float | None = None
+    """Mean SVs per episode the EV made brake hard, over the episodes that measured it (None:
+    none did)."""
 
 
 def _safety(values: Sequence[float], threshold: float) -> SafetySummary:
@@ -277,7 +284,7 @@ def _safety(values: Sequence[float], threshold: float) -> SafetySummary:
 
 
 def summarize(records: Sequence[EpisodeRecord], ssm: bool = False) -> list[Summary]:
-    """Per-N_sv outcome rates (Wilson 95%) and the mean time of the successful episodes.
+    """Per-N_sv outcome rates (Wilson 95%), mean success time and mean hard-braking SVs.
 
     With ``ssm`` also the safety-measure aggregates (records from an evaluation with SSM).
     """
@@ -291,19 +298,22 @@ def summarize(records: Sequence[EpisodeRecord], ssm: bool = False) -> list[Summa
         ttc = _safety([r.min_ttc for r in group], TTC_CONFLICT_S) if ssm else None
         pet = _safety([r.min_pet for r in group], PET_CONFLICT_S) if ssm else None
         mean_time = float(np.mean(times)) if times else None
-        out.append(Summary(n_sv, len(group), rates, mean_time, ttc, pet))
+        braked = [r.hard_braking for r in group if r.hard_braking is not None]
+        hard = float(np.mean(braked)) if braked else None
+        out.append(Summary(n_sv, len(group), rates, mean_time, ttc, pet, hard))
     return out
 
 
 def format_table(summaries: Sequence[Summary]) -> str:
     """A plain-text table: one row per N_sv, rates in percent with their intervals.
 
-    Summaries with safety measures get four more columns: the share of episodes with a TTC
-    and a PET conflict, and the median minimum TTC and PET.
+    ``hard_brakes`` is the mean number of SVs per episode the EV made brake harder than
+    comfortable ("-": not measured). Summaries with safety measures get four more columns: the
+    share of episodes with a TTC and a PET conflict, and the median minimum TTC and PET.
     """
     with_ssm = any(s.ttc is not None for s in summaries)
     head = f"{'N_sv':>4} {'episodes':>8}  " + "  ".join(f"{o:>18}" for o in OUTCOMES)
-    head += f"  {'t_success/s':>11}"
+    head += f"  {'t_success/s':>11}  {'hard_brakes':>11}"
     if with_ssm:
         head += (f"  {f'TTC<{TTC_CONFLICT_S:g}s %':>10} {'med TTC/s':>9}"
                  f"  {f'PET<{PET_CONFLICT_S:g}s %':>10} {'med PET/s':>9}")  # fmt: skip
@@ -314,7 +324,8 @@ def format_table(summaries: Sequence[Summary]) -> str:
             for r in (s.rates[o] for o in OUTCOMES)
         )
         t = f"{s.mean_success_time:11.1f}" if s.mean_success_time is not None else f"{'-':>11}"
-        line = f"{s.n_sv:>4} {s.episodes:>8}  {cells}  {t}"
+        hard = f"{s.hard_braking:11.2f}" if s.hard_braking is not None else f"{'-':>11}"
+        line = f"{s.n_sv:>4} {s.episodes:>8}  {cells}  {t}  {hard}"
         if with_ssm:
             for m in (s.ttc, s.pet):
                 share = f"{100 * m.conflicts.value:10.1f}" if m else f"{'-':>10}"

@@ -33,7 +33,10 @@ else:  # pragma: no cover
 EPISODES_FILE = "episodes.csv"
 SUMMARY_FILE = "summary.csv"
 SETTINGS_FILE = "eval.toml"
-EPISODE_COLUMNS = ("n_sv", "task", "seed", "outcome", "time", "return", "min_ttc", "min_pet")
+EPISODE_COLUMNS = ("n_sv", "task", "seed", "outcome", "time", "return", "min_ttc", "min_pet",
+                   "hard_braking")  # fmt: skip
+#: The columns of an episodes file written before the hard-braking measure: it still loads.
+OLD_EPISODE_COLUMNS = EPISODE_COLUMNS[:-1]
 #: The training run's settings file (see ``sumo_acl.train``).
 RUN_CONFIG_FILE = "run.toml"
 
@@ -91,18 +94,19 @@ def _float(text: str) -> float:
 
 
 def write_episodes(path: Path, records: Sequence[EpisodeRecord]) -> None:
-    """One row per episode; empty safety-measure cells where none was measured."""
+    """One row per episode; empty cells where a measure was not taken."""
     rows = [
-        (r.n_sv, r.task, r.seed, r.outcome, r.time, r.ret, r.min_ttc, r.min_pet) for r in records
+        (r.n_sv, r.task, r.seed, r.outcome, r.time, r.ret, r.min_ttc, r.min_pet, r.hard_braking)
+        for r in records
     ]
     atomic_write_text(path, _csv_text(EPISODE_COLUMNS, rows))
 
 
 def read_episodes(path: Path) -> list[EpisodeRecord]:
-    """The records of an ``episodes.csv``."""
+    """The records of an ``episodes.csv`` (one without ``hard_braking``: None there)."""
     with open(path, newline="") as f:
         reader = csv.DictReader(f)
-        if tuple(reader.fieldnames or ()) != EPISODE_COLUMNS:
+        if tuple(reader.fieldnames or ()) not in (EPISODE_COLUMNS, OLD_EPISODE_COLUMNS):
             raise ValueError(f"{path}: not an episodes file (columns {reader.fieldnames})")
         return [_record(r) for r in reader]
 
@@ -111,11 +115,15 @@ def _record(r: dict[str, str]) -> EpisodeRecord:
     return EpisodeRecord(
         int(r["n_sv"]), r["task"], int(r["seed"]), r["outcome"], float(r["time"]),
         float(r["return"]), _float(r["min_ttc"]), _float(r["min_pet"]),
+        hard_braking=int(r["hard_braking"]) if r.get("hard_braking") else None,
     )  # fmt: skip
 
 
 def summary_columns() -> tuple[str, ...]:
-    """Columns of ``summary.csv``: rates as fractions with Wilson 95% bounds."""
+    """Columns of ``summary.csv``: rates as fractions with Wilson 95% bounds.
+
+    ``hard_brakes``: the mean number of SVs per episode the EV made brake hard.
+    """
     cols = ["n_sv", "episodes"]
     for o in OUTCOMES:
         cols += [f"{o}_k", o, f"{o}_low", f"{o}_high"]
@@ -123,6 +131,7 @@ def summary_columns() -> tuple[str, ...]:
     for m in ("ttc", "pet"):
         cols += [f"{m}_measured", f"{m}_median", f"{m}_conflict", f"{m}_conflict_low",
                  f"{m}_conflict_high"]  # fmt: skip
+    cols.append("hard_brakes")
     return tuple(cols)
 
 
@@ -134,7 +143,7 @@ def _safety_cells(m: SafetySummary | None) -> list[Any]:
 
 
 def write_summary(path: Path, summaries: Sequence[Summary]) -> None:
-    """One row per N_sv (empty safety-measure cells without SSM)."""
+    """One row per N_sv (empty cells where a measure was not taken)."""
     rows = []
     for s in summaries:
         row: list[Any] = [s.n_sv, s.episodes]
@@ -143,6 +152,7 @@ def write_summary(path: Path, summaries: Sequence[Summary]) -> None:
             row += [r.k, r.value, r.low, r.high]
         row.append(s.mean_success_time)
         row += _safety_cells(s.ttc) + _safety_cells(s.pet)
+        row.append(s.hard_braking)
         rows.append(row)
     atomic_write_text(path, _csv_text(summary_columns(), rows))
 

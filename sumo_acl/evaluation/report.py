@@ -32,6 +32,7 @@ from sumo_acl.evaluation.cells import (
     cell,
     driver_rank,
     group,
+    mean_hard_braking,
     mean_success_time,
     method_order,
     rate_of,
@@ -242,6 +243,36 @@ def time_table(groups: Sequence[Group]) -> str:
             row.append(f"{t:.1f}" if t is not None else "–")
         rows.append(row)
     return _markdown(["method"] + [f"N_sv={n}" for n in n_svs], rows)
+
+
+def hard_braking_table(groups: Sequence[Group]) -> str | None:
+    """SVs per episode the EV made brake hard, per N_sv (mean over seeds); None if unmeasured."""
+    n_svs = sorted({n for g in groups for n in g.n_sv})
+    rows, measured = [], False
+    for g in groups:
+        row = [f"{_name(g.method)} ({_seeds_label(g)})"]
+        for n in n_svs:
+            m = mean_hard_braking(g.evals, n)
+            measured |= m is not None
+            row.append(f"{m:.2f}" if m is not None else "–")
+        rows.append(row)
+    return _markdown(["method"] + [f"N_sv={n}" for n in n_svs], rows) if measured else None
+
+
+def _hard_braking(groups: Sequence[Group], name: str) -> list[str]:
+    """The hard-braking section, if the evaluations measured it."""
+    table = hard_braking_table(groups)
+    if table is None:
+        return []
+    return [
+        f"## SVs forced to brake hard per episode, {name}",
+        "",
+        "SVs that braked harder than their comfortable deceleration (`[traffic.idm] decel`) "
+        "with the EV near (`sumo_acl/sim/braking.py`), per episode: mean over seeds.",
+        "",
+        table,
+        "",
+    ]
 
 
 def safety_table(groups: Sequence[Group]) -> str:
@@ -511,6 +542,7 @@ def build_report(paths: Sequence[Path], out: Path, options: CompareOptions) -> P
             "",
             collision_timeout_table(groups[main_combo], with_paper=True),
             "",
+            *_hard_braking(groups[main_combo], name),
             f"## Success rate (%), all seeds' episodes pooled, {name}",
             "",
             "With the Wilson 95% interval and the number of episodes.",
@@ -559,6 +591,7 @@ def build_report(paths: Sequence[Path], out: Path, options: CompareOptions) -> P
                 "",
                 collision_timeout_table(groups[combo], with_paper=sb == "highway"),
                 "",
+                *_hard_braking(groups[combo], other),
             ]
             # Each (trained on, tested on) pair gets its own aggregates: the paper's claim is
             # asked of every backend, and highway-env is the paper's own.

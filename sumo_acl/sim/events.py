@@ -21,6 +21,9 @@ class StepEvents:
     """EV speed at the end of the step (at the collision, if one happened), m/s."""
     elapsed: float
     """Episode time at the end of the step, s (t_c on success)."""
+    hard_braking: int = 0
+    """SVs that braked harder than comfortable for the first time this episode, in this step
+    (:mod:`~sumo_acl.sim.braking`)."""
 
 
 class SimulatorFault(RuntimeError):
