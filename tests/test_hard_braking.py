@@ -47,7 +47,7 @@ CUT_OFF = {"sumo": (2, "E_S"), "highway": (4, "W_S")}
 @pytest.mark.parametrize("backend", list(BACKENDS))
 def test_an_sv_cut_off_by_the_ev_counts_and_not_when_the_ev_stays_back(backend: str) -> None:
     seed, route = CUT_OFF[backend]
-    env = gym.make(BACKENDS[backend], scenario=scene(36.7, 15.0, 7.6))
+    env = gym.make(BACKENDS[backend], scenario=scene(36.7, 15.0, 7.6), hard_braking=True)
     try:
         counts = {}
         for action in (FASTER, SLOWER):
@@ -134,7 +134,7 @@ def highway_recount(env: gym.Env, braked: set[int]) -> Iterator[None]:
 def test_the_count_equals_a_recount_from_the_simulator(backend: str) -> None:
     s = load_scenario()
     steady = dataclasses.replace(s, traffic=dataclasses.replace(s.traffic, mode="steady"))
-    env = gym.make(BACKENDS[backend], scenario=steady)
+    env = gym.make(BACKENDS[backend], scenario=steady, hard_braking=True)
     rng = np.random.default_rng(5)
     braked: set[Any] = set()
     recount: Callable[[], Any] = (
@@ -198,3 +198,16 @@ def test_the_report_table_has_the_mean_over_seeds() -> None:
     rows = [line.split("|")[1:-1] for line in table.splitlines()[2:]]
     assert [cells[-1].strip() for cells in rows] == ["2.00", "–"]
     assert hard_braking_table([old]) is None  # no section for files from before the measure
+
+
+@pytest.mark.parametrize("backend", sorted(BACKENDS))
+def test_hard_braking_is_counted_only_when_asked(backend: str) -> None:
+    """Training envs skip the count (it costs time); info then has no such key."""
+    env = gym.make(BACKENDS[backend], scenario=scene(36.7, 15.0, 7.6))
+    try:
+        env.reset(seed=0, options={"n_sv": 1, "task": "straight"})
+        info = env.step(4)[4]
+        assert env.unwrapped.backend.braking is False
+    finally:
+        env.close()
+    assert "hard_braking" not in info

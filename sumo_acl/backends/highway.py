@@ -619,7 +619,12 @@ class HighwayBackend:
     """A highway-env road of the junction, driven one action period at a time."""
 
     def __init__(
-        self, scenario: Scenario, junction: JunctionSpec, human: bool = False, fast: bool = True
+        self,
+        scenario: Scenario,
+        junction: JunctionSpec,
+        human: bool = False,
+        fast: bool = True,
+        braking: bool = False,
     ) -> None:
         self.scenario = scenario
         # Our exact caches of highway-env's hot paths, or its own road (for the benchmark and
@@ -673,6 +678,8 @@ class HighwayBackend:
         self._hard_limit = hard_braking_limit(scenario)
         self._hard_radius = hard_braking_radius(scenario, junction.speed_limit)
         self._hard_braked: set[IDMVehicle] = set()
+        self.braking = braking
+        """Count the SVs braking hard near the EV (evaluation only: it costs time)."""
         """SVs that braked harder than comfortable near the EV this episode."""
 
     # -- reset ----------------------------------------------------------------------------
@@ -867,7 +874,8 @@ class HighwayBackend:
         counted = len(self._hard_braked)
         for _ in range(steps):
             self.road.act()
-            self._note_hard_braking()
+            if self.braking:
+                self._note_hard_braking()
             self.road.step(self.dt)
             self._steps += 1
             if self._touches():

@@ -295,7 +295,12 @@ class SumoBackend:
     """
 
     def __init__(
-        self, scenario: Scenario, junction: JunctionSpec, gui: bool = False, ssm: bool = False
+        self,
+        scenario: Scenario,
+        junction: JunctionSpec,
+        gui: bool = False,
+        ssm: bool = False,
+        braking: bool = False,
     ) -> None:
         global _owner
         if _owner is not None:
@@ -403,6 +408,8 @@ class SumoBackend:
         self._hard_radius = hard_braking_radius(scenario, junction.speed_limit)
         self._hard_braked: set[str] = set()
         """SVs that braked harder than comfortable near the EV this episode."""
+        self.braking = braking
+        """Count them (the subscriptions cost about 15% of a step: evaluation only)."""
 
     # -- set-up ---------------------------------------------------------------------------
 
@@ -554,7 +561,8 @@ class SumoBackend:
         libsumo.vehicle.setLaneChangeMode(EGO_ID, EGO_LANE_CHANGE_MODE)
         for sv in self._svs:
             libsumo.vehicle.setLaneChangeMode(sv, SV_LANE_CHANGE_MODE)
-            libsumo.vehicle.subscribe(sv, SV_VARS)
+            if self.braking:
+                libsumo.vehicle.subscribe(sv, SV_VARS)
         self._hard_braked = set()
         self._speed_index = ego_cfg.start_speed_index
         self._commanded = ego_cfg.target_speeds[self._speed_index]
@@ -703,7 +711,7 @@ class SumoBackend:
         simulation, step = libsumo.simulation, libsumo.simulationStep
         near_of = libsumo.vehicle.getContextSubscriptionResults
         sv_values = libsumo.vehicle.getAllSubscriptionResults
-        hard_limit = self._hard_limit
+        hard_limit, measure = self._hard_limit, self.braking
         counted = len(self._hard_braked)
         arrived_number, arrived_ids = simulation.getArrivedNumber, simulation.getArrivedIDList
         outcome = None
@@ -725,7 +733,7 @@ class SumoBackend:
             step()
             self._sim_steps += 1
             braking = [sv for sv, values in sv_values().items()
-                       if values[VAR_ACCELERATION] < hard_limit]  # fmt: skip
+                       if values[VAR_ACCELERATION] < hard_limit] if measure else ()  # fmt: skip
             if arrived_number() and EGO_ID in arrived_ids():
                 outcome = "success"
                 if braking:
@@ -789,7 +797,8 @@ class SumoBackend:
             libsumo.vehicle.setLaneChangeMode(sv, SV_LANE_CHANGE_MODE)  # as at reset
             # Only once inserted: a pending vehicle's subscribed values are SUMO's invalid
             # value, -2^30.
-            libsumo.vehicle.subscribe(sv, SV_VARS)
+            if self.braking:
+                libsumo.vehicle.subscribe(sv, SV_VARS)
             self._entering.remove(sv)
         dt, accel = self.scenario.episode.step_length, self.scenario.traffic.idm.accel
         here = [v for v in self._steady_svs if v in present]

@@ -77,8 +77,9 @@ class HighwayIntersectionEnv(IntersectionEnv):
     f(t_c) = 1 - t_c/t_max by default (``reward.efficiency``); collision
     ``alpha3 v_EV N_sv^2 + alpha4``; constants for time-out, off-road and each lane change
     begun; ``living`` for every step that does not end in a collision or off the road.
-    Not a reward: ``info["hard_braking"]``, the SVs the EV has made brake harder than
-    comfortable so far in the episode (:mod:`sumo_acl.sim.braking`).
+    Not a reward: with ``hard_braking=True`` (every evaluation), ``info["hard_braking"]``,
+    the SVs the EV has made brake harder than comfortable so far in the episode
+    (:mod:`sumo_acl.sim.braking`).
 
     ## Starting State
     As on SUMO, from the same draws of the same seed (so the same scene, vehicle for vehicle):
@@ -125,8 +126,11 @@ class HighwayIntersectionEnv(IntersectionEnv):
         scenario: Scenario | str | Path | None = None,
         render_mode: str | None = None,
         fast: bool = True,
+        hard_braking: bool = False,
     ) -> None:
         self._renderer: TopDownRenderer | None = None
+        self.hard_braking = hard_braking
+        """Count the SVs the EV makes brake hard (``info["hard_braking"]``; costs time)."""
         self._fast = fast
         super().__init__(scenario, render_mode)
 
@@ -139,7 +143,11 @@ class HighwayIntersectionEnv(IntersectionEnv):
         # highway_env is imported only there, and only now.
         backend = import_backend("sumo_acl.backends.highway", "highway-env", "highway-env>=1.10")
         return backend.HighwayBackend(
-            self.scenario, self.junction, human=self.render_mode == "human", fast=self._fast
+            self.scenario,
+            self.junction,
+            human=self.render_mode == "human",
+            fast=self._fast,
+            braking=self.hard_braking,
         )
 
     def render(self) -> np.ndarray | None:

@@ -217,6 +217,9 @@ def resolve_scenario(scenario: Scenario | str | Path | None) -> Scenario:
 class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
     """Shared part of the intersection envs; subclasses create the backend."""
 
+    hard_braking = False
+    """Whether the backend counts the SVs the EV makes brake hard (``info["hard_braking"]``)."""
+
     # Gymnasium declares metadata an instance variable, hence no ClassVar.
     metadata: dict[str, Any] = {"render_modes": ["rgb_array", "human"], "render_fps": 1}  # noqa: RUF012
 
@@ -454,10 +457,11 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
             "n_sv": self._n_sv,
             "task": self._task,
             "lane_changed": events.lane_changed,
+        }
+        if self.hard_braking:
             # SVs braked harder than comfortable so far (sumo_acl.sim.braking): the final
             # step's is the episode's.
-            "hard_braking": self._hard_braking,
-        }
+            info["hard_braking"] = self._hard_braking
         if terminated or truncated:
             self._done = True
             info["outcome"] = events.outcome

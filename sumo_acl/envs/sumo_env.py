@@ -75,8 +75,9 @@ class SumoIntersectionEnv(IntersectionEnv):
     f(t_c) = 1 - t_c/t_max by default (``reward.efficiency``); collision
     ``alpha3 v_EV N_sv^2 + alpha4``; constants for time-out, off-road and each lane change
     begun; ``living`` for every step that does not end in a collision.
-    Not a reward: ``info["hard_braking"]``, the SVs the EV has made brake harder than
-    comfortable so far in the episode (:mod:`sumo_acl.sim.braking`).
+    Not a reward: with ``hard_braking=True`` (every evaluation), ``info["hard_braking"]``,
+    the SVs the EV has made brake harder than comfortable so far in the episode
+    (:mod:`sumo_acl.sim.braking`).
 
     ## Starting State
     The EV on the ``network.ego_arm`` approach (south), heading north, its front bumper
@@ -139,8 +140,11 @@ class SumoIntersectionEnv(IntersectionEnv):
         scenario: Scenario | str | Path | None = None,
         render_mode: str | None = None,
         ssm: bool = False,
+        hard_braking: bool = False,
     ) -> None:
         self._renderer: TopDownRenderer | None = None
+        self.hard_braking = hard_braking
+        """Count the SVs the EV makes brake hard (``info["hard_braking"]``; costs time)."""
         self._ssm = ssm
         super().__init__(scenario, render_mode)
 
@@ -151,7 +155,11 @@ class SumoIntersectionEnv(IntersectionEnv):
         # libsumo is imported only there, and only now.
         backend = import_backend("sumo_acl.backends.sumo", "libsumo", "libsumo~=1.28.0")
         return backend.SumoBackend(
-            self.scenario, self.junction, gui=self.render_mode == "human", ssm=self._ssm
+            self.scenario,
+            self.junction,
+            gui=self.render_mode == "human",
+            ssm=self._ssm,
+            braking=self.hard_braking,
         )
 
     def step(self, action: Any) -> tuple[np.ndarray, SupportsFloat, bool, bool, dict[str, Any]]:

@@ -102,7 +102,10 @@ def make_eval_env(
     """The test env, without Gymnasium's wrappers; ``ssm`` (SUMO only) adds safety measures."""
     register_envs()
     check_ssm(env_id, ssm)
-    kwargs: dict[str, Any] = {"scenario": scenario, "disable_env_checker": True}
+    # Every evaluation counts the SVs the EV makes brake hard (a column of every table).
+    kwargs: dict[str, Any] = {
+        "scenario": scenario, "disable_env_checker": True, "hard_braking": True,
+    }  # fmt: skip
     if ssm:
         kwargs["ssm"] = True
     if render_mode is not None:
@@ -187,7 +190,7 @@ def run_episode(
         min_ttc=measures.min_ttc if measures else math.nan,
         min_pet=measures.min_pet if measures else math.nan,
         discounted=discounted if gamma is not None else math.nan,
-        hard_braking=int(info["hard_braking"]),
+        hard_braking=info.get("hard_braking"),
     )  # fmt: skip
 
 
