@@ -173,6 +173,13 @@ def test_without_ray_sweep_says_how_to_install(tmp_path: Path) -> None:
         ),
         (("episodes = 3", "episodes = 0"), "evaluate.episodes = 0"),
         (("retries = 2", "retry = 2"), "retry"),
+        (
+            (
+                "checkpoint_every = 6",
+                'checkpoint_every = 6\nhighway_methods = ["fixed-ppo", "manual-cppo"]',
+            ),
+            "train.highway_methods: manual-cppo not in train.methods; allowed: fixed-ppo",
+        ),
     ],
 )
 def test_bad_sweep_files_get_one_line(
@@ -185,3 +192,23 @@ def test_bad_sweep_files_get_one_line(
     assert main(["sweep", "--config", str(sweep_file)]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("sumo-acl: error: ") and expected in err and "\n" not in err
+
+
+def test_highway_methods_train_a_subset_on_highway(sweep_file: Path) -> None:
+    from sumo_acl.sweep.plan import plan
+
+    text = SWEEP.replace(
+        'backends = ["sumo"]\nepisodes = 12', 'backends = ["sumo", "highway"]\nepisodes = 12'
+    )
+    sweep_file.write_text(
+        text.replace(
+            "checkpoint_every = 6", 'checkpoint_every = 6\nhighway_methods = ["random-cppo"]'
+        )
+    )
+    runs, evals = plan(load_sweep(sweep_file))
+    assert [(r.backend, r.method) for r in runs] == [
+        ("sumo", "fixed-ppo"), ("sumo", "random-cppo"), ("highway", "random-cppo"),
+    ]  # fmt: skip
+    assert len(evals) == 3  # one evaluation backend per run
+    sweep_file.write_text(text)  # empty: every method on every backend
+    assert len(plan(load_sweep(sweep_file))[0]) == 4

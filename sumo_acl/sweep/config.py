@@ -25,6 +25,15 @@ class TrainSweep:
     backends: tuple[BackendName, ...] = ("sumo",)
     episodes: int = setting(20000, ge=1)
     checkpoint_every: int = setting(500, ge=1)
+    highway_methods: tuple[Method, ...] = ()
+    """The methods trained on highway-env (when ``backends`` has it), a subset of ``methods``;
+    empty: all of them. highway-env steps about 10x slower than SUMO."""
+
+    def methods_on(self, backend: str) -> tuple[str, ...]:
+        """The methods trained on ``backend``."""
+        if backend == "highway" and self.highway_methods:
+            return tuple(m for m in self.methods if m in self.highway_methods)
+        return tuple(self.methods)
 
 
 @dataclass(frozen=True)
@@ -63,6 +72,12 @@ class SweepConfig:
         ):
             if not values:
                 raise ConfigError(f"{name}: empty; name at least one")
+        extra = [m for m in self.train.highway_methods if m not in self.train.methods]
+        if extra:
+            raise ConfigError(
+                f"train.highway_methods: {', '.join(extra)} not in train.methods; allowed: "
+                + ", ".join(self.train.methods)
+            )
         stems = [Path(s).stem for s in self.scenarios]
         if len(set(stems)) != len(stems):
             raise ConfigError(f"scenarios {list(self.scenarios)}: file names must differ")

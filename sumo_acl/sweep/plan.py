@@ -70,7 +70,7 @@ def plan(config: SweepConfig) -> tuple[list[TrainJob], list[EvalJob]]:
     for scenario in config.scenarios:
         stem = Path(scenario).stem
         for backend in t.backends:
-            for method in t.methods:
+            for method in t.methods_on(backend):
                 for seed in t.seeds:
                     folder = root / stem / backend / method / f"seed{seed}"
                     run = TrainJob(
