@@ -29,10 +29,10 @@ evaluations() {  # one line each: policy, network, traffic, output folder, scena
       [[ "$traffic" == steady ]] && sub="$name-steady"
       for s in $SEEDS; do
         echo "results/sumo-family/rd-acppo-exp/seed$s/policy.pt $net $traffic $OUT/family/$sub/rd-acppo-exp/seed$s scenarios/family.toml"
-        echo "results/sumo/rd-acppo-exp/seed$s/policy.pt $net $traffic $OUT/cross4/$sub/rd-acppo-exp/seed$s scenarios/paper.toml"
+        echo "results/sumo/rd-acppo-exp/seed$s/policy.pt $net $traffic $OUT/cross4/$sub/rd-acppo-exp/seed$s scenarios/fixed.toml"
       done
       for d in $DRIVERS; do
-        echo "driver:$d $net $traffic $OUT/drivers/$sub/$d/ref scenarios/paper.toml"
+        echo "driver:$d $net $traffic $OUT/drivers/$sub/$d/ref scenarios/fixed.toml"
       done
     done
   done

@@ -27,6 +27,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=${BIN:-.venv/bin/sumo-acl}
+# The committed results are the fixed-traffic track; SCENARIO=scenarios/paper.toml: steady traffic.
+SCENARIO=${SCENARIO:-scenarios/fixed.toml}
 SEEDS=${SEEDS:-"0 1 2"}
 JOBS=${JOBS:-2}
 SKIP_TRAIN=${SKIP_TRAIN:-0}
@@ -54,7 +56,7 @@ TRAIN_DIRS=${TRAIN_DIRS:-"sumo highway"}
 GENERALIZATION=${GENERALIZATION:-results/generalization}
 EVALS=${EVALS:-runs/eval}
 OUT=${OUT:-reports}
-export OMP_NUM_THREADS=1 BIN EPISODES HIGHWAY_EPISODES EVALS
+export OMP_NUM_THREADS=1 SCENARIO BIN EPISODES HIGHWAY_EPISODES EVALS
 
 mkdir -p "$OUT"
 TIMINGS="$OUT/timings.txt"
@@ -91,7 +93,7 @@ one_eval() {
   mkdir -p "$out"
   who=(--policy "$policy")
   [[ "$policy" == driver:* ]] && who=(--driver "${policy#driver:}")
-  "$BIN" evaluate "${who[@]}" --backend "$test" --episodes "$episodes" --no-progress \
+  "$BIN" evaluate --scenario "$SCENARIO" "${who[@]}" --backend "$test" --episodes "$episodes" --no-progress \
     --out "$out" > "$out.log" 2>&1 || { echo "FAILED: evaluate $policy on $test (see $out.log)"; return 1; }
 }
 export -f one_eval
@@ -140,7 +142,7 @@ if [[ "$SNAPSHOT_EPISODES" -gt 0 ]]; then  # RUN/evals.csv of each run, resumabl
           [[ -d "$from/snapshots" ]] \
             || { echo "FAILED: the snapshots of $run are in neither $run nor $from"; return 1; }
         fi
-        "$BIN" evaluate --snapshots "$from" --backend "$backend" --episodes "$episodes" \
+        "$BIN" evaluate --scenario "$SCENARIO" --snapshots "$from" --backend "$backend" --episodes "$episodes" \
           --jobs "$JOBS" --no-progress >> "$EVALS/snapshots.log" 2>&1 \
           || { echo "FAILED: snapshots of $from"; return 1; }
         if [[ "$from" != "$run" ]]; then
@@ -152,6 +154,6 @@ if [[ "$SNAPSHOT_EPISODES" -gt 0 ]]; then  # RUN/evals.csv of each run, resumabl
   timed "snapshot evaluations (SUMO $SNAPSHOT_EPISODES, highway-env $HIGHWAY_SNAPSHOT_EPISODES episodes per N_sv and snapshot)" snapshots
 fi
 timed "report (sumo-acl compare)" \
-  "$BIN" compare $(for d in $TRAIN_DIRS; do [[ -d "$RESULTS/$d" ]] && echo "$RESULTS/$d"; done) \
+  "$BIN" compare --scenario "$SCENARIO" $(for d in $TRAIN_DIRS; do [[ -d "$RESULTS/$d" ]] && echo "$RESULTS/$d"; done) \
     $([[ -d "$GENERALIZATION" ]] && echo "$GENERALIZATION") "$EVALS" --out "$OUT" --timings "$TIMINGS"
 echo "report: $OUT/report.md"

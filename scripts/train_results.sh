@@ -19,6 +19,8 @@ JOBS=${JOBS:-2}
 EPISODES=${EPISODES:-20000}
 METHODS=${METHODS:-"rd-acppo-exp rd-acppo-equal random-cppo manual-cppo fixed-ppo rd-acppo-lp"}
 BIN=${BIN:-.venv/bin/sumo-acl}
+# The committed results are the fixed-traffic track; SCENARIO=scenarios/paper.toml: steady traffic.
+SCENARIO=${SCENARIO:-scenarios/fixed.toml}
 LEARNER=${LEARNER:-ours}
 KEEP_SNAPSHOTS=${KEEP_SNAPSHOTS:-0}  # 1: copy the snapshots too (else they stay in runs/)
 FOLDER=$BACKEND
@@ -32,7 +34,7 @@ one() {
     rm -rf "$run"  # no checkpoints: a stopped run starts over
     extra=("$run/run.toml" "$run/model.zip")
   fi
-  "$BIN" train --learner "$LEARNER" --backend "$BACKEND" --method "$method" --seed "$seed" \
+  "$BIN" train --scenario "$SCENARIO" --learner "$LEARNER" --backend "$BACKEND" --method "$method" --seed "$seed" \
     --episodes "$EPISODES" --eval-episodes 0 --no-progress --out "$run" "${resume[@]}" \
     > "$run.log" 2>&1 || { echo "FAILED: $method seed $seed (see $run.log)"; return 1; }
   mkdir -p "$keep"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+from pathlib import Path
 
 import pytest
 
@@ -57,13 +58,13 @@ def test_reward_audit_bad_backend(capsys: pytest.CaptureFixture[str]) -> None:
     assert "--backend 'carla': give one or more of highway, sumo" in capsys.readouterr().err
 
 
-def test_the_paper_scenario_ranks_safety_first_and_pays_dense_arms_on_sumo() -> None:
-    """Issue 14's acceptance: the reference drivers on SUMO under scenarios/paper.toml."""
+def test_the_fixed_track_ranks_safety_first_and_pays_dense_arms_on_sumo(repo: Path) -> None:
+    """The reference drivers on SUMO under scenarios/fixed.toml (the reward's own search)."""
     from sumo_acl.drivers import DRIVERS, make_driver
     from sumo_acl.evaluation.audit import run_audit
     from sumo_acl.scenario import load_scenario
 
-    scenario = load_scenario()
+    scenario = load_scenario(repo / "scenarios" / "fixed.toml")
     drivers = {name: make_driver(name, scenario) for name in DRIVERS}
     rows = run_audit(scenario, drivers, ["sumo"], range(7), 30, seed=0)
     safest = safest_driver(rows)
@@ -81,3 +82,29 @@ def test_the_paper_scenario_ranks_safety_first_and_pays_dense_arms_on_sumo() -> 
     curve = [r.mean_return for r in sorted(rows, key=lambda r: r.n_sv) if r.driver == safest]
     assert all(b > a for a, b in itertools.pairwise(curve)), curve
     assert audit_flags(rows) == []
+
+
+def test_in_steady_traffic_the_reward_never_pays_a_collision_for_nothing(repo: Path) -> None:
+    """scenarios/paper.toml (steady traffic): where a driver collides more and arrives no more
+    often than another, it earns less (return and discounted return). Waiting out the traffic
+    is no longer safe and free: ``gap`` times out where ``gap-steady`` arrives, and the reward
+    may prefer the latter despite a few collisions (the audit's "safety" flag then fires)."""
+    from sumo_acl.drivers import DRIVERS, make_driver
+    from sumo_acl.evaluation.audit import run_audit
+    from sumo_acl.scenario import load_scenario
+
+    scenario = load_scenario(repo / "scenarios" / "paper.toml")
+    assert scenario.traffic.mode == "steady"
+    drivers = {name: make_driver(name, scenario) for name in DRIVERS}
+    rows = run_audit(scenario, drivers, ["sumo"], (0, 3, 6), 20, seed=0)
+    compared = 0
+    for n_sv in (0, 3, 6):
+        at = {r.driver: r for r in rows if r.n_sv == n_sv}
+        for a in at.values():
+            for b in at.values():
+                worse = a.rates["collision"] > b.rates["collision"]
+                if worse and a.rates["success"] <= b.rates["success"]:
+                    compared += 1
+                    assert a.mean_return < b.mean_return, (n_sv, a.driver, b.driver)
+                    assert a.mean_discounted < b.mean_discounted, (n_sv, a.driver, b.driver)
+    assert compared >= 3  # faster and keep collide without arriving more often

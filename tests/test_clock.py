@@ -11,6 +11,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from small import small_ppo
+from tracks import load_fixed
 
 from sumo_acl.cli import main
 from sumo_acl.drivers import make_driver
@@ -21,7 +22,7 @@ from sumo_acl.typedconfig import dumps
 
 
 def with_clock(on: bool) -> Scenario:
-    base = load_scenario()
+    base = load_fixed()  # the vehicle rows and the clock only
     return dataclasses.replace(base, observation=dataclasses.replace(base.observation, clock=on))
 
 

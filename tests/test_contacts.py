@@ -19,6 +19,7 @@ from contact_recorder import (
     recording_sumo,
     run_checked,
 )
+from tracks import load_fixed
 
 import sumo_acl
 from sumo_acl.sim.contact import Outline, path_entry, rectangles_overlap
@@ -43,7 +44,7 @@ def recorder_for(backend: str, env: gym.Env) -> AbstractContextManager[Recorder]
 
 @pytest.fixture(params=list(BACKENDS))
 def backend_env(request: pytest.FixtureRequest) -> Iterator[tuple[str, gym.Env]]:
-    env = gym.make(BACKENDS[request.param])
+    env = gym.make(BACKENDS[request.param], scenario=load_fixed())
     yield request.param, env
     env.close()
 

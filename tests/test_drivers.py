@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from tracks import FIXED_TOML, load_fixed
 
 from sumo_acl.cli import main
 from sumo_acl.drivers import DRIVERS, ConstantDriver, GapAcceptanceDriver, GapSettings, make_driver
@@ -111,7 +112,8 @@ def test_the_steady_traffic_rule_gets_through_traffic_that_never_clears() -> Non
 
 def test_evaluate_a_driver_on_the_same_scenes_as_a_policy(tmp_path: Path) -> None:
     out = tmp_path / "gap"
-    argv = ["evaluate", "--driver", "gap", "--episodes", "3", "--n-sv", "0,4", "--seed", "7"]
+    argv = ["evaluate", "--driver", "gap", "--episodes", "3", "--n-sv", "0,4", "--seed", "7",
+            "--scenario", str(FIXED_TOML)]  # fmt: skip
     assert main([*argv, "--out", str(out), "--no-progress", "--no-ssm"]) == 0
     records = read_episodes(out / "episodes.csv")
     assert [r.seed for r in records] == [*eval_seeds(7, 0, 3), *eval_seeds(7, 4, 3)]
@@ -140,7 +142,7 @@ def test_the_gap_rule_drives_the_same_in_either_observation_frame() -> None:
     from sumo_acl.envs import SUMO_ENV_ID
     from sumo_acl.evaluation import evaluate
 
-    scenario = load_scenario()
+    scenario = load_fixed()  # fixed traffic: the rule succeeds in every episode
     ego = dataclasses.replace(
         scenario, observation=dataclasses.replace(scenario.observation, frame="ego")
     )

@@ -171,9 +171,9 @@ def test_evaluate_tests_on_another_network(
     # The same test on the scenario's own network has all three tasks and no network entry.
     assert main([*argv, "--out", str(tmp_path / "own")]) == 0
     own = read_settings(tmp_path / "own" / "eval.toml")
-    assert own.network is None and own.traffic == "fixed"
-    assert main([*argv, "--traffic", "steady", "--out", str(tmp_path / "steady")]) == 0
-    assert read_settings(tmp_path / "steady" / "eval.toml").traffic == "steady"
+    assert own.network is None and own.traffic == "steady"  # the scenario's own traffic
+    assert main([*argv, "--traffic", "fixed", "--out", str(tmp_path / "fixed")]) == 0
+    assert read_settings(tmp_path / "fixed" / "eval.toml").traffic == "fixed"
     capsys.readouterr()
     assert main([*argv, "--network", str(tmp_path), "--out", str(tmp_path / "bad")]) == 2
     err = capsys.readouterr().err

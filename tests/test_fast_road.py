@@ -10,9 +10,9 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 import pytest
+from tracks import load_fixed
 
 import sumo_acl
-from sumo_acl.scenario import load_scenario
 
 
 def trajectory(env: gym.Env, seed: int, n_sv: int) -> list:
@@ -46,7 +46,7 @@ SKEWED = REPO / "networks" / "families" / "default" / "default-000"
 
 @pytest.mark.parametrize("junction", ["default", "right_before_left", "skewed"])
 def test_fast_road_gives_the_same_trajectories_bit_for_bit(junction: str, tmp_path: Path) -> None:
-    scenario = load_scenario()
+    scenario = load_fixed()
     if junction == "skewed":
         scenario = dataclasses.replace(
             scenario, network=dataclasses.replace(scenario.network, dir=str(SKEWED))
@@ -89,7 +89,7 @@ def test_neighbour_vehicles_match_highway_env_on_every_lane() -> None:
     finds the same leader and follower as highway-env's."""
     from highway_env.road.regulation import RegulatedRoad
 
-    env = gym.make(sumo_acl.HIGHWAY_ENV_ID)
+    env = gym.make(sumo_acl.HIGHWAY_ENV_ID, scenario=load_fixed())  # 12 steps in one episode
     try:
         backend = env.unwrapped.backend
         env.reset(seed=3, options={"n_sv": 6})
@@ -147,7 +147,7 @@ def test_lane_boxes_hold_every_point_on_the_lane() -> None:
 
 def fast_scenes(seed: int, steps: int, folder: Path | None = None) -> Iterator[Any]:
     """The fast backend after each of ``steps`` random actions (a new episode when one ends)."""
-    scenario = load_scenario()
+    scenario = load_fixed()
     if folder is not None:
         scenario = dataclasses.replace(
             scenario, network=dataclasses.replace(scenario.network, dir=str(folder))

@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 from contact_recorder import after_each_step
 from episode_runner import run_episode
+from tracks import load_fixed
 
 import sumo_acl
 from sumo_acl.envs.observation import N_ROWS
@@ -203,7 +204,7 @@ def test_no_lane_change_from_standstill(backend: str) -> None:
 
 @pytest.mark.parametrize("backend", list(BACKENDS))
 def test_success_step_observes_the_ev_at_its_goal(backend: str) -> None:
-    env = gym.make(BACKENDS[backend])
+    env = gym.make(BACKENDS[backend], scenario=load_fixed())  # goal near the arm's end
     s = env.unwrapped.scenario
     try:
         for seed in range(4):
@@ -254,7 +255,7 @@ def test_exit_road_goal_lies_exit_distance_along_the_exit_arm(backend: str) -> N
 
 
 def test_goal_off_the_exit_arm_is_refused() -> None:
-    ego = load_scenario().ego
+    ego = load_fixed().ego  # goal = "exit_end"
     assert ego.goal_position(100.0) == 95.0
     assert dataclasses.replace(ego, goal="exit_road").goal_position(100.0) == 25.0
     with pytest.raises(ConfigError, match="exit_distance: the goal falls at 120 m"):
@@ -266,7 +267,7 @@ def test_goal_off_the_exit_arm_is_refused() -> None:
 @pytest.mark.parametrize("backend", sorted(BACKENDS))
 def test_lanes_row_says_which_lane_changes_start(backend: str) -> None:
     """A lane change the lanes row calls a no-op never starts; one it allows starts."""
-    base = load_scenario()
+    base = load_fixed()  # long episodes: many lane-change requests
     scenario = dataclasses.replace(
         base, observation=dataclasses.replace(base.observation, lanes=True)
     )
@@ -295,7 +296,7 @@ def test_lanes_row_says_which_lane_changes_start(backend: str) -> None:
 def test_lane_changed_only_for_a_change_that_happened() -> None:
     import libsumo
 
-    env = gym.make(BACKENDS["sumo"])
+    env = gym.make(BACKENDS["sumo"], scenario=load_fixed())  # every action, no mask
     moved: list[bool] = []
 
     def watch() -> None:

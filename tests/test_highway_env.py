@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from episode_runner import run_episode
 from gymnasium.utils.env_checker import check_env
+from tracks import load_fixed
 
 import sumo_acl
 from sumo_acl.envs.observation import N_ROWS
@@ -114,7 +115,8 @@ def test_exactly_k_svs_after_reset(env: gym.Env) -> None:
             np.testing.assert_allclose((obs[: k + 1, 4:6] ** 2).sum(axis=1), 1.0, atol=1e-5)
 
 
-def test_no_spawning_and_svs_leave_only_at_the_end_of_their_exit(env: gym.Env) -> None:
+def test_no_spawning_and_svs_leave_only_at_the_end_of_their_exit() -> None:
+    env = gym.make(ENV_ID, scenario=load_fixed())  # fixed traffic: nobody follows
     s = env.unwrapped.scenario
     for seed in range(3):
         env.reset(seed=seed, options={"n_sv": 6, "task": "left"})
@@ -134,6 +136,7 @@ def test_no_spawning_and_svs_leave_only_at_the_end_of_their_exit(env: gym.Env) -
             if te or tr:
                 break
         assert len(backend.sv_states()) <= seen
+    env.close()
 
 
 def test_nearest_sv_first(env: gym.Env) -> None:
@@ -143,9 +146,11 @@ def test_nearest_sv_first(env: gym.Env) -> None:
 
 
 @pytest.mark.parametrize("task", ["left", "straight", "right"])
-def test_alone_the_ev_completes_each_task_on_both_backends(env: gym.Env, task: str) -> None:
+def test_alone_the_ev_completes_each_task_on_both_backends(task: str) -> None:
+    """At the end of its exit arm (the fixed track's goal): heading out of the junction."""
     results = {}
-    sumo = gym.make(sumo_acl.SUMO_ENV_ID)  # libsumo: one at a time, closed at once
+    env = gym.make(ENV_ID, scenario=load_fixed())
+    sumo = gym.make(sumo_acl.SUMO_ENV_ID, scenario=load_fixed())  # libsumo: one at a time
     try:
         for name, e in (("highway", env), ("sumo", sumo)):
             steps = run_episode(e, lambda obs: KEEP, seed=11, options={"n_sv": 0, "task": task})
@@ -153,6 +158,7 @@ def test_alone_the_ev_completes_each_task_on_both_backends(env: gym.Env, task: s
             assert all(not st[2] and not st[3] for st in steps[:-1])
     finally:
         sumo.close()
+        env.close()
     exit_xy = {"left": (-1, 0), "straight": (0, 1), "right": (1, 0)}[task]
     for obs, _reward, terminated, truncated, info in results.values():
         assert info["outcome"] == "success" and terminated and not truncated

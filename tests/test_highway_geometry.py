@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from highway_env.road.lane import CircularLane, StraightLane
 from highway_env.vehicle.kinematics import Vehicle
+from tracks import load_fixed
 
 import sumo_acl
 from sumo_acl.backends.highway import build_network
@@ -102,12 +103,11 @@ def test_a_symmetric_y_junction_joins_its_lanes_and_runs_on_both_backends(tmp_pa
     from sumo_acl.drivers import make_driver
     from sumo_acl.netgen import generate
     from sumo_acl.netgen.spec import load_spec as load
-    from sumo_acl.scenario import load_scenario
 
     (tmp_path / "spec.toml").write_text(Y_SPEC)
     folder = generate(load(tmp_path / "spec.toml"), tmp_path / "y").folder
     test_every_junction_path_joins_its_approach_and_exit_lanes(Path(folder))
-    base = load_scenario()
+    base = load_fixed()
     scenario = dataclasses.replace(base, network=dataclasses.replace(base.network, dir=str(folder)))
     outcomes = {}
     for env_id in (sumo_acl.SUMO_ENV_ID, sumo_acl.HIGHWAY_ENV_ID):

@@ -9,10 +9,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PIL import Image
+from tracks import FIXED_TOML, load_fixed
 
 from sumo_acl.cli import main
 from sumo_acl.evaluation import trace
-from sumo_acl.scenario import load_scenario
 from sumo_acl.train import TrainConfig, Trainer
 
 METHODS = ("rd-acppo-exp", "fixed-ppo")
@@ -24,7 +24,7 @@ N_SV = "0,3"
 def fixture_dirs(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
     """results/sumo/METHOD/seedS training runs and evals/BACKEND/METHOD/seedS evaluations."""
     root = tmp_path_factory.mktemp("fixture")
-    base = load_scenario()
+    base = load_fixed()
     scenario = dataclasses.replace(
         base, ppo=dataclasses.replace(base.ppo, rollout_steps=64, minibatch_size=32, epochs=1)
     )
@@ -38,6 +38,7 @@ def fixture_dirs(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
                 out = root / "evals" / backend / method / f"seed{seed}"
                 argv = ["evaluate", "--policy", str(run / "policy.pt"), "--backend", backend]
                 argv += ["--episodes", "2", "--n-sv", N_SV, "--out", str(out), "--no-progress"]
+                argv += ["--scenario", str(FIXED_TOML)]
                 assert main(argv) == 0
     return root / "results", root / "evals"
 
@@ -49,7 +50,8 @@ def report(fixture_dirs: tuple[Path, Path], tmp_path_factory: pytest.TempPathFac
     timings.write_text("training: 12 s\n")
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(trace, "MAX_TRIES", 2)  # an untrained policy: do not hunt long for a success
-        argv = ["compare", *map(str, fixture_dirs), "--out", str(out), "--timings", str(timings)]
+        argv = ["compare", *map(str, fixture_dirs), "--out", str(out), "--timings", str(timings),
+                "--scenario", str(FIXED_TOML)]  # fmt: skip
         assert main(argv) == 0
     return out
 

@@ -186,6 +186,9 @@ def test_the_paper_scenario_has_no_right_of_way_row() -> None:
     env = gym.make(sumo_acl.SUMO_ENV_ID)
     try:
         obs, _ = env.reset(seed=0, options={"n_sv": 3})
-        assert obs.shape == observation_shape(load_scenario().observation) == (8, 6)
+        # The vehicles, the clock, the arrival and the lanes rows: no right-of-way row.
+        settings = load_scenario().observation
+        assert obs.shape == observation_shape(settings) == (10, 6)
+        assert not settings.right_of_way and right_of_way_row(settings) is None
     finally:
         env.close()

@@ -217,8 +217,6 @@ def test_ppo_settings_map_onto_sb3(scenario: Scenario) -> None:
         assert model.policy.optimizer.defaults["eps"] == 1e-8
     finally:
         env.close()
-    with pytest.raises(ValueError, match="bootstrap_timeouts = false"):
-        sb3_ppo_kwargs(dataclasses.replace(s, bootstrap_timeouts=False), 1)
     with pytest.raises(ValueError, match="libsumo runs one simulation per process"):
         make_sb3_env("sumo", n_envs=2, subprocess=False)
 
@@ -297,3 +295,25 @@ def test_a_second_learn_continues_the_metrics(tmp_path: Path) -> None:
     rows = read_metrics(tmp_path / "metrics.csv")
     assert callback.episodes > first > 0
     assert [int(r["episode"]) for r in rows] == list(range(callback.episodes))
+
+
+@pytest.mark.parametrize("bootstrap", [True, False])
+def test_a_terminal_time_out_is_not_bootstrapped_by_sb3(bootstrap: bool) -> None:
+    """bootstrap_timeouts = false: the time-out reaches SB3 as terminated, so SB3's PPO (which
+    bootstraps what its infos mark "TimeLimit.truncated") does not bootstrap it."""
+    base = load_scenario()
+    scenario = dataclasses.replace(
+        base,
+        episode=dataclasses.replace(base.episode, t_max=3.0),
+        ppo=dataclasses.replace(base.ppo, bootstrap_timeouts=bootstrap),
+    )
+    env = make_sb3_env("highway", scenario, n_envs=1)
+    try:
+        env.reset()
+        for _ in range(3):  # slower from the start: a time-out at 3 s
+            _, _, dones, infos = env.step(np.array([3]))
+        assert dones[0] and infos[0]["outcome"] == "timeout"
+        assert infos[0]["TimeLimit.truncated"] is bootstrap
+        assert "terminal_observation" in infos[0]
+    finally:
+        env.close()

@@ -7,14 +7,14 @@ import dataclasses
 import gymnasium as gym
 import numpy as np
 import pytest
+from tracks import load_fixed
 
 import sumo_acl
-from sumo_acl.scenario import load_scenario
 
 
 @pytest.fixture(scope="module", params=[sumo_acl.SUMO_ENV_ID, sumo_acl.HIGHWAY_ENV_ID])
 def env(request: pytest.FixtureRequest) -> gym.Env:
-    base = load_scenario()
+    base = load_fixed()
     steady = dataclasses.replace(base, traffic=dataclasses.replace(base.traffic, mode="steady"))
     e = gym.make(request.param, scenario=steady)
     yield e
@@ -51,16 +51,3 @@ def test_steady_traffic_is_seeded(env: gym.Env) -> None:
     a, b = episode(env, 5, 6), episode(env, 5, 6)
     assert a[1] == b[1] and a[2] == b[2] > 0
     assert episode(env, 6, 6)[1] != a[1]
-
-
-def test_fixed_traffic_lets_the_scene_empty() -> None:
-    """The default ("fixed"): no SV follows, so a waiting EV sees the scene empty out."""
-    env = gym.make(sumo_acl.SUMO_ENV_ID)
-    try:
-        assert env.unwrapped.scenario.traffic.mode == "fixed"
-        env.reset(seed=1, options={"n_sv": 6})
-        for _ in range(29):
-            env.step(3)
-        assert len(env.unwrapped.backend.sv_states()) < 6
-    finally:
-        env.close()

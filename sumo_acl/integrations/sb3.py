@@ -50,6 +50,10 @@ UNMAPPED = {
     "critic_lr": "SB3 has one Adam optimiser for actor and critic: both learn at actor_lr",
     "max_grad_norm": "SB3 clips the gradient norm of actor and critic together, not each's",
     "torch_threads": "not an SB3 argument: set with torch.set_num_threads before training",
+    "mask_actions": "SB3's PPO cannot mask actions (sb3-contrib's MaskablePPO can): no-op "
+    "lane changes stay possible, the lanes row is one more input",
+    "bootstrap_timeouts": "not an SB3 argument: make_sb3_env reports a time-out as terminated "
+    "when it is false",
 }
 #: Finished episodes the success rate of :attr:`CurriculumCallback.success_rate` counts.
 TAIL_EPISODES = 500
@@ -69,11 +73,14 @@ class CurriculumOptions(gym.Wrapper[np.ndarray, np.int64, np.ndarray, np.int64])
 
     It also ends an episode that a simulator fault cut short as truncated, with the message in
     ``info["fault"]`` (SB3 would otherwise stop training on the exception), and counts the
-    episodes that ended, faults included, in :attr:`episodes_finished`.
+    episodes that ended, faults included, in :attr:`episodes_finished`. With
+    ``terminal_timeouts`` a time-out is reported as terminated, so that SB3 does not bootstrap
+    its value (``[ppo] bootstrap_timeouts = false``: the observed clock makes it a real end).
     """
 
-    def __init__(self, env: gym.Env[np.ndarray, np.int64]) -> None:
+    def __init__(self, env: gym.Env[np.ndarray, np.int64], terminal_timeouts: bool = False) -> None:
         super().__init__(env)
+        self.terminal_timeouts = terminal_timeouts
         self.pending: dict[str, Any] | None = None
         """The options of the next reset called without options (used once)."""
         self.episodes_finished = 0
@@ -108,6 +115,8 @@ class CurriculumOptions(gym.Wrapper[np.ndarray, np.int64, np.ndarray, np.int64])
             return self._obs, 0.0, False, True, fault
         if terminated or truncated:
             self.episodes_finished += 1
+        if truncated and self.terminal_timeouts:
+            terminated, truncated = True, False  # SB3 bootstraps only what is truncated
         self._obs = obs
         return obs, reward, terminated, truncated, info
 
@@ -152,6 +161,7 @@ def make_sb3_env(
         seed=seed,
         vec_env_cls=SubprocVecEnv if subprocess else DummyVecEnv,
         wrapper_class=CurriculumOptions,
+        wrapper_kwargs={"terminal_timeouts": not scenario.ppo.bootstrap_timeouts},
     )
 
 
@@ -163,11 +173,6 @@ def sb3_ppo_kwargs(settings: PpoSettings, n_envs: int) -> dict[str, Any]:
     default epsilon (SB3's own default for PPO is 1e-5). ``vf_coef`` 0.5 makes SB3's value
     loss our critic loss (half the mean squared error).
     """
-    if not settings.bootstrap_timeouts:
-        raise ValueError(
-            "ppo.bootstrap_timeouts = false: SB3's PPO always bootstraps the value at a "
-            "time-out; use our learner for this setting"
-        )
     activation = {"tanh": nn.Tanh, "relu": nn.ReLU}[settings.activation]
     return {
         "n_steps": math.ceil(settings.rollout_steps / n_envs),
