@@ -17,14 +17,15 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import astuple
 from pathlib import Path
 
-from sumo_acl.scenario import default_scenario_path
 from sumo_acl.sweep.plan import EvalJob, EvalShard, TrainJob
 from sumo_acl.sweep.tasks import eval_task
 
 
 def shards(policy: Path, episodes: int) -> list[EvalShard]:
     """One shard per N_sv of an evaluation of ``policy`` (as a sweep would cut it)."""
-    run = TrainJob(str(default_scenario_path()), "sumo", "?", 0, 0, 0, str(policy.parent))
+    # The committed policy is the fixed-traffic track's: its scenario, its observation.
+    fixed = Path(__file__).resolve().parent.parent / "scenarios" / "fixed.toml"
+    run = TrainJob(str(fixed), "sumo", "?", 0, 0, 0, str(policy.parent))
     job = EvalJob(run, "sumo", tuple(range(7)), episodes, 0, False, "")
     return [EvalShard(job, n) for n in job.n_sv]
 

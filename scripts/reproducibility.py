@@ -40,6 +40,8 @@ from sumo_acl.ppo import load_policy  # noqa: E402
 from sumo_acl.train.records import COLUMNS, WALL_COLUMNS, metrics_path, read_metrics  # noqa: E402
 
 BIN = ROOT / ".venv" / "bin" / "sumo-acl"
+#: The committed results/sumo runs are the fixed-traffic track's.
+SCENARIO = ROOT / "scenarios" / "fixed.toml"
 #: The second stack: torch's portable CPU kernels, and OpenBLAS's pre-AVX ones.
 SECOND_STACK = {"ATEN_CPU_CAPABILITY": "default", "OPENBLAS_CORETYPE": "Prescott"}
 
@@ -53,7 +55,8 @@ def run(cmd: list[str], env: dict[str, str], log: Path) -> None:
 
 def train(method: str, seed: int, episodes: int, out: Path, env: dict[str, str]) -> None:
     """Train (``--resume``: finish or skip an earlier attempt) one run into ``out``."""
-    cmd = [str(BIN), "train", "--backend", "sumo", "--method", method, "--seed", str(seed),
+    cmd = [str(BIN), "train", "--scenario", str(SCENARIO), "--backend", "sumo", "--method", method,
+           "--seed", str(seed),
            "--episodes", str(episodes), "--eval-episodes", "0", "--snapshot-every", "0",
            "--no-progress", "--out", str(out), "--resume"]  # fmt: skip
     run(cmd, env, out.parent / f"{out.name}.log")
@@ -62,7 +65,8 @@ def train(method: str, seed: int, episodes: int, out: Path, env: dict[str, str])
 def evaluate(policy: Path, episodes: int, out: Path) -> list[float]:
     """Test success % at N_sv = 0..6 (the summary rows of ``evaluate``)."""
     if not (out / "summary.csv").exists():
-        run([str(BIN), "evaluate", "--policy", str(policy), "--backend", "sumo",
+        run([str(BIN), "evaluate", "--policy", str(policy), "--scenario", str(SCENARIO),
+             "--backend", "sumo",
              "--episodes", str(episodes), "--no-progress", "--out", str(out)], {},
             out.parent / f"{out.name}.log")  # fmt: skip
     with (out / "summary.csv").open() as f:

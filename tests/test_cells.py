@@ -9,7 +9,9 @@ from pathlib import Path
 
 import pytest
 
-from sumo_acl.evaluation.cells import cell, group, rate_of
+from sumo_acl.evaluation.cells import EvalResult, cell, group, mean_hard_braking, rate_of
+from sumo_acl.evaluation.episodes import EpisodeRecord
+from sumo_acl.evaluation.output import EvalSettings
 from sumo_acl.evaluation.report import CompareOptions, build_report, discover
 
 #: (seed, n_sv): outcomes of its test episodes. Seed 1 ran fewer at N_sv = 3, so the pooled
@@ -260,3 +262,17 @@ def test_generalization_table_by_hand_and_other_networks_stay_out_of_the_main_ta
         rows = {(r["n_sv"], r["outcome"]): r for r in csv.DictReader(f)}
     assert rows[("3", "collision")]["pooled_n"] == "15"
     assert ("6", "collision") not in rows
+
+
+def test_mean_hard_braking_weighs_each_seed_the_same_at_its_n_sv() -> None:
+    def rec(n_sv: int, hard: int | None) -> EpisodeRecord:
+        return EpisodeRecord(n_sv, "left", 1, "success", 10.0, 1.0, hard_braking=hard)
+
+    settings = EvalSettings("p.pt", "sumo", 2, (2, 4), 0, False, "s.toml", method="m")
+    a = EvalResult(Path("a"), settings, [rec(2, 0), rec(2, 2), rec(4, 9), rec(2, None)])
+    b = EvalResult(Path("b"), settings, [rec(2, 4), rec(4, None)])
+    assert mean_hard_braking([a, b], 2) == 2.5  # (1 + 4) / 2: seeds, not episodes, weigh
+    assert mean_hard_braking([a, b], 4) == 9.0  # b measured nothing at N_sv = 4
+    assert mean_hard_braking([a], 2) == 1.0
+    assert mean_hard_braking([b], 4) is None and mean_hard_braking([], 2) is None
+    assert mean_hard_braking([a, b], 3) is None  # nobody ran N_sv = 3

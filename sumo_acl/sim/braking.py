@@ -6,8 +6,9 @@ no more braking than the speed a car has left). An SV counts once per episode, a
 step in which it brakes harder than comfortable (below :func:`hard_braking_limit`) with the EV
 near: their centres within :func:`hard_braking_radius`.
 
-Why "near": SVs brake hard for each other too. At N_sv = 6 in steady traffic (the default
-scenario, 50 episodes, seeds 1000-1049), SVs braking hard per episode, SUMO / highway-env:
+Why "near": SVs brake hard for each other too. At N_sv = 6 in steady traffic (measured
+2026-12-22 on the scenario of commit d807fef, goal at the exit arm's end; 50 episodes, seeds
+1000-1049), SVs braking hard per episode, SUMO / highway-env:
 
 =============================================  ============  =================
 EV                                             every SV      near the EV
