@@ -338,3 +338,37 @@ def test_training_draws_members_by_failures_and_resumes_the_draw(
     with pytest.raises(ValueError, match=r"curriculum\.members = 'failures': needs a junction"):
         Trainer(config, one, tmp_path / "one", progress=False).run()
     assert not (tmp_path / "one" / "metrics.csv").exists()
+
+
+def test_an_ego_arm_the_network_lacks_is_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The scenario's ego_arm ("N") on a T junction of arms E, W, S: no StopIteration."""
+    import gymnasium as gym
+
+    from sumo_acl.cli import main
+    from sumo_acl.typedconfig import ConfigError, dumps
+
+    tee = Path(__file__).resolve().parents[1] / "networks" / "families" / "heldout" / "heldout-000"
+    base = load_scenario()
+    scenario = dataclasses.replace(
+        base, network=dataclasses.replace(base.network, dir=str(tee), ego_arm="N")
+    )
+    message = "network.ego_arm = 'N': the network"
+    with pytest.raises(ConfigError, match=message) as err:
+        gym.make("sumo_acl/HighwayIntersection-v0", scenario=scenario)
+    assert "its arms: E, W, S" in str(err.value)
+    path = tmp_path / "north.toml"
+    path.write_text(dumps(scenario))
+    for argv in (
+        ["train", "--episodes", "2", "--out", str(tmp_path / "run")],
+        ["evaluate", "--driver", "keep", "--episodes", "1", "--out", str(tmp_path / "e")],
+    ):
+        assert main([*argv, "--scenario", str(path), "--no-progress"]) == 2
+        err_line = capsys.readouterr().err.strip()
+        assert (
+            err_line.startswith("sumo-acl: error: ")
+            and message in err_line
+            and "\n" not in err_line
+        )
+    assert not (tmp_path / "run").exists() and not (tmp_path / "e").exists()

@@ -24,9 +24,10 @@ from sumo_acl.envs.reward import reward_terms
 from sumo_acl.netgen import JunctionSpec, check_network_files, load_spec, network_files
 from sumo_acl.netgen.family import FAMILY_FILE, members
 from sumo_acl.netgen.layout import read_layout
-from sumo_acl.netgen.spec import KINDS, Movement, arm_tasks
+from sumo_acl.netgen.spec import KINDS, ArmSpec, Movement, arm_tasks
 from sumo_acl.scenario import MAX_SV, Scenario, load_scenario
 from sumo_acl.sim.events import SimulatorFault, StepEvents
+from sumo_acl.typedconfig import ConfigError
 
 TASKS: tuple[str, ...] = KINDS
 ACTIONS = ("lane_left", "keep", "lane_right", "slower", "faster")
@@ -66,8 +67,22 @@ def network_tasks(scenario: Scenario) -> tuple[str, ...]:
     """
     if is_family(scenario):
         return ()
-    spec = load_spec(network_files(scenario.network.dir).spec)
+    files = network_files(scenario.network.dir)
+    spec = load_spec(files.spec)
+    ego_arm(spec, scenario, files.folder)
     return arm_tasks(spec, scenario.network.ego_arm)
+
+
+def ego_arm(junction: JunctionSpec, scenario: Scenario, folder: Path) -> ArmSpec:
+    """The arm the scenario's EV starts on; a one-line error if the network has none such."""
+    name = scenario.network.ego_arm
+    for arm in junction.arms:
+        if arm.name == name:
+            return arm
+    raise ConfigError(
+        f"network.ego_arm = {name!r}: the network {folder} has no such arm; its arms: "
+        f"{', '.join(a.name for a in junction.arms)} (set [network] ego_arm in the scenario)"
+    )
 
 
 def network_members(scenario: Scenario) -> tuple[str, ...]:
@@ -123,8 +138,8 @@ def _network(scenario: Scenario) -> _Network:
     junction = load_spec(files.spec)
     check_network_files(files, junction)
     _check_start_speeds(scenario, junction)
-    tasks = arm_tasks(junction, scenario.network.ego_arm)
-    arm = next(a for a in junction.arms if a.name == scenario.network.ego_arm)
+    arm = ego_arm(junction, scenario, files.folder)
+    tasks = arm_tasks(junction, arm.name)
     yields_to, major, stop_radius = {}, frozenset(), {}
     if scenario.observation.right_of_way or scenario.observation.arrival:
         layout = read_layout(files.net)
