@@ -124,7 +124,7 @@ def _train(args: argparse.Namespace) -> int:
     from sumo_acl.train import TrainConfig, Trainer
     from sumo_acl.train.trainer import POLICY_FILE
 
-    scenario = load_scenario(args.scenario)
+    scenario = overridden(load_scenario(args.scenario), args.network, args.traffic)
     config = TrainConfig(
         method=args.method,
         backend=args.backend,
@@ -223,6 +223,17 @@ def _evaluate_snapshots(args: argparse.Namespace) -> int:
     return 0
 
 
+def overridden(scenario: Scenario, network: Path | None, traffic: str | None) -> Scenario:
+    """``scenario`` on the network folder ``network`` and in ``traffic`` (None: its own)."""
+    scenario = on_network(scenario, network)
+    if traffic is not None:
+        scenario = dataclasses.replace(
+            scenario,
+            traffic=dataclasses.replace(scenario.traffic, mode=traffic),  # type: ignore[arg-type]
+        )
+    return scenario
+
+
 def on_network(scenario: Scenario, network: Path | None) -> Scenario:
     """``scenario`` on the generated network folder ``network`` (None: unchanged)."""
     from sumo_acl.netgen import network_files
@@ -257,11 +268,7 @@ def _evaluate(args: argparse.Namespace) -> int:
     from sumo_acl.scenario import load_scenario
 
     n_sv = parse_n_sv(args.n_sv)
-    scenario = on_network(load_scenario(args.scenario), args.network)
-    if args.traffic is not None:
-        scenario = dataclasses.replace(
-            scenario, traffic=dataclasses.replace(scenario.traffic, mode=args.traffic)
-        )
+    scenario = overridden(load_scenario(args.scenario), args.network, args.traffic)
     if args.driver is not None:
         policy: Policy = make_driver(args.driver, scenario)
         info = output.RunInfo(None, None, None)
@@ -417,6 +424,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     train = sub.add_parser("train", help="train a policy with one of the five methods")
     train.add_argument("--scenario", type=Path, help="scenario TOML (default scenarios/paper.toml)")
+    train.add_argument("--network", type=Path, metavar="DIR",
+                       help="train on this network folder instead of the scenario's")  # fmt: skip
+    train.add_argument("--traffic", choices=("fixed", "steady"),
+                       help="traffic mode instead of the scenario's")  # fmt: skip
     train.add_argument("--backend", choices=sorted(ENV_IDS), default="sumo", help="simulator")
     train.add_argument("--method", choices=METHODS, default="rd-acppo-exp", help="method")
     train.add_argument("--learner", choices=("ours", "sb3"), default="ours",

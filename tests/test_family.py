@@ -372,3 +372,28 @@ def test_an_ego_arm_the_network_lacks_is_one_line(
             and "\n" not in err_line
         )
     assert not (tmp_path / "run").exists() and not (tmp_path / "e").exists()
+
+
+def test_train_takes_a_network_folder_and_a_traffic_mode(tmp_path: Path) -> None:
+    """``train --network DIR --traffic fixed``: the run trains on that junction, in that
+    traffic, and its run.toml says so; episodes only get the T's tasks (no straight on)."""
+    import tomllib
+    from small import small_ppo
+
+    from sumo_acl.cli import main
+    from sumo_acl.train.records import read_metrics
+    from sumo_acl.typedconfig import dumps
+
+    tee = Path(__file__).resolve().parents[1] / "networks" / "families" / "heldout" / "heldout-000"
+    small = tmp_path / "small.toml"
+    small.write_text(dumps(small_ppo(load_scenario())))
+    run = tmp_path / "run"
+    argv = ["train", "--scenario", str(small), "--network", str(tee), "--traffic", "fixed",
+            "--episodes", "6", "--eval-episodes", "0", "--no-progress",
+            "--out", str(run)]  # fmt: skip
+    assert main(argv) == 0
+    recorded = tomllib.loads((run / "run.toml").read_text())
+    assert recorded["network"]["dir"] == str(tee.resolve())
+    assert recorded["traffic"]["mode"] == "fixed"
+    tasks = {row["task"] for row in read_metrics(run / "metrics.csv")}
+    assert tasks and tasks <= {"left", "right"}
