@@ -422,7 +422,10 @@ def build_parser() -> argparse.ArgumentParser:
     from sumo_acl.drivers import DRIVERS
     from sumo_acl.envs import ENV_IDS
 
-    train = sub.add_parser("train", help="train a policy with one of the five methods")
+    train = sub.add_parser(
+        "train",
+        help="train a policy with one of the six methods (the paper's five and rd-acppo-lp)",
+    )
     train.add_argument("--scenario", type=Path, help="scenario TOML (default scenarios/paper.toml)")
     train.add_argument("--network", type=Path, metavar="DIR",
                        help="train on this network folder instead of the scenario's")  # fmt: skip

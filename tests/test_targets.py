@@ -1,4 +1,4 @@
-"""Issue 14's target checks on hand-made evaluations."""
+"""The report's target checks on hand-made evaluations."""
 
 from __future__ import annotations
 

@@ -54,9 +54,11 @@ class HighwayIntersectionEnv(IntersectionEnv):
       collide.
 
     ## Observation Space
-    ``Box(-inf, inf, (8, 6), float32)`` on the committed scenario, ``(7, 6)`` with
-    ``observation.clock = false``. Row 0 the EV, rows 1-6 the SVs nearest the EV first, zero
-    rows for absent vehicles; row 7, with the clock, the share of the episode left. World
+    ``Box(low, high, (10, 6), float32)`` on ``scenarios/paper.toml``, bounded by the network's
+    extent and the fastest vehicle (``(8, 6)`` on ``scenarios/fixed.toml``, ``(7, 6)`` with no
+    extra row). Row 0 the EV, rows 1-6 the SVs nearest the EV first, zero rows for absent
+    vehicles; then, each when on: the clock (the share of the episode left), right of way,
+    arrival and lanes rows (:mod:`sumo_acl.envs.observation`). World
     frame (with ``observation.frame = "ego"`` the SV rows'
     x, y, vx, vy are relative to the EV's): origin at the junction centre, x east, y north,
     psi counter-clockwise from east (highway-env's y-down plane is converted); positions of

@@ -1,4 +1,4 @@
-"""The 7 x 6 observation, shared by both backends.
+"""The observation, shared by both backends: 7 x 6 vehicle rows and the extra rows that are on.
 
 Row 0 is the EV, rows 1..6 the SVs nearest the EV first, zero rows for absent vehicles; with
 the [ours] option ``clock = true`` row 7 holds the share of the episode left in its first column,

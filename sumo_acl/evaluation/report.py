@@ -558,8 +558,11 @@ def build_report(paths: Sequence[Path], out: Path, options: CompareOptions) -> P
             md += [
                 f"## Targets, {name}",
                 "",
-                "Issue 14's targets for the re-chosen reward, checked on the tables above "
-                "(`sumo_acl/evaluation/targets.py`).",
+                "The project's targets for RD-ACPPO (Exp), checked on the tables above "
+                "(`sumo_acl/evaluation/targets.py`): success at least 97% at every N_sv, at "
+                "most 2% collisions at N_sv = 6, every learned method 15 points above `faster` "
+                "at N_sv = 6, level with the `gap` rule and quicker where it waits, at most "
+                "24.5% of episodes with a TTC conflict at N_sv = 6.",
                 "",
                 format_targets(check_targets(groups[main_combo])),
                 "",

@@ -1,4 +1,4 @@
-"""Issue 14's targets, checked on the report's main table (SUMO, means over training seeds).
+"""The project's targets, checked on the report's main table (SUMO, means over seeds).
 
 - RD-ACPPO (Exp): success >= 97% at every N_sv and collisions <= 2% at N_sv = 6;
 - every learned method at least 15 points above the ``faster`` driver's success at N_sv = 6;

@@ -191,7 +191,7 @@ class EpisodeSettings:
 
 @dataclass(frozen=True)
 class ObservationSettings:
-    """Scales, frame and extra rows of the 7 x 6 observation (clock, right of way, arrival)."""
+    """Scales, frame and extra rows (clock, right of way, arrival, lanes) of the observation."""
 
     position_scale: float = setting(100.0, gt=0.0)
     """x and y are divided by this, m."""
