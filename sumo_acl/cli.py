@@ -268,7 +268,14 @@ def _evaluate(args: argparse.Namespace) -> int:
     from sumo_acl.scenario import load_scenario
 
     n_sv = parse_n_sv(args.n_sv)
-    scenario = overridden(load_scenario(args.scenario), args.network, args.traffic)
+    trained = None if args.policy is None else output.run_scenario(args.policy.resolve().parent)
+    if args.scenario is None and trained is not None:
+        # The policy's own run.toml: its network, observation and traffic, unless overridden.
+        base, scenario_name = trained, str(args.policy.resolve().parent / output.RUN_CONFIG_FILE)
+    else:
+        base = load_scenario(args.scenario)
+        scenario_name = str(args.scenario.resolve()) if args.scenario else "scenarios/paper.toml"
+    scenario = overridden(base, args.network, args.traffic)
     if args.driver is not None:
         policy: Policy = make_driver(args.driver, scenario)
         info = output.RunInfo(None, None, None)
@@ -290,6 +297,12 @@ def _evaluate(args: argparse.Namespace) -> int:
           f"{args.episodes} episodes each, seed {args.seed}, {args.split} scenes"
           f"{', with SUMO safety measures' if ssm else ''}"
           f"{f', {args.jobs} processes' if args.jobs > 1 else ''} -> {args.out}")  # fmt: skip
+    if trained is not None:
+        print(f"scenario: {scenario_name}")
+        for part, label in (("network", "network"), ("observation", "observation"),
+                            ("traffic", "traffic")):  # fmt: skip
+            if getattr(trained, part) != getattr(scenario, part):
+                print(f"note: tested with another {label} than the policy trained with")
     start = time.perf_counter()
     with tqdm(total=len(n_sv) * args.episodes, unit="ep", disable=args.no_progress,
               dynamic_ncols=True, file=sys.stderr) as bar:  # fmt: skip
@@ -306,7 +319,7 @@ def _evaluate(args: argparse.Namespace) -> int:
     settings = output.EvalSettings(
         policy=source, backend=args.backend, episodes=args.episodes, driver=args.driver,
         n_sv=n_sv, seed=args.seed, ssm=ssm,
-        scenario=str(args.scenario.resolve()) if args.scenario else "scenarios/paper.toml",
+        scenario=scenario_name,
         method=info.method, train_seed=info.seed, train_backend=info.backend, wall_s=wall,
         split=args.split, network=scenario.network.dir if args.network else None,
         traffic=scenario.traffic.mode, train_network=info.network,

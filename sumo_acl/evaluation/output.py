@@ -15,7 +15,7 @@ import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from sumo_acl.atomic import atomic_write_text
 from sumo_acl.curriculum import METHODS
@@ -23,7 +23,10 @@ from sumo_acl.envs import ENV_IDS
 from sumo_acl.evaluation.episodes import EpisodeRecord, SafetySummary, Summary, summarize
 from sumo_acl.evaluation.paper import LEARNER_MARK
 from sumo_acl.sim.events import OUTCOMES
-from sumo_acl.typedconfig import dumps
+from sumo_acl.typedconfig import ConfigError, dumps, load
+
+if TYPE_CHECKING:
+    from sumo_acl.scenario import Scenario
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -194,6 +197,26 @@ class RunInfo:
     network: str | None = None
     """The folder name of the network (or junction family) it trained on, if ``run.toml``
     says."""
+
+
+def run_scenario(folder: Path) -> Scenario | None:
+    """The scenario the run in ``folder`` trained on, from its ``run.toml``; None without one.
+
+    Settings a run of an older sumo-acl did not record take the code's defaults, which are the
+    values such runs used.
+    """
+    config = folder / RUN_CONFIG_FILE
+    if not config.is_file():
+        return None
+    from sumo_acl.scenario import Scenario
+
+    with open(config, "rb") as f:
+        data = tomllib.load(f)
+    data.pop("train", None)
+    try:
+        return load(Scenario, data)
+    except ConfigError as err:
+        raise ConfigError(f"{config}: {err}") from None
 
 
 def run_info(folder: Path) -> RunInfo:
