@@ -7,7 +7,7 @@ import dataclasses
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, NoReturn
+from typing import TYPE_CHECKING, Any, NoReturn
 
 from sumo_acl.typedconfig import ConfigError, load
 
@@ -44,6 +44,8 @@ def _network_generate(args: argparse.Namespace) -> int:
         "junction_type": args.junction_type,
     }
     overrides = {k: v for k, v in overrides.items() if v is not None}
+    if args.arms is not None:
+        overrides["arms"] = parse_arms(args.arms)
     if overrides:
         # Through the loader, so that CLI values get the same checks and messages as a file.
         spec = load(JunctionSpec, {**dataclasses.asdict(spec), **overrides})
@@ -51,6 +53,31 @@ def _network_generate(args: argparse.Namespace) -> int:
     names = ", ".join(p.name for p in files.all())
     print(f"network {spec.name!r} written to {files.folder}: {names}")
     return 0
+
+
+def parse_arms(text: str) -> list[dict[str, Any]]:
+    """``--arms "E:0:2,W:180:2,S:270:1"`` as the spec file's ``[[arms]]`` tables.
+
+    Each arm is name:angle[:priority] (priority 1 if left out); the spec's loader checks them.
+    """
+    arms = []
+    for item in text.split(","):
+        parts = item.strip().split(":")
+        if len(parts) not in (2, 3) or not parts[0]:
+            raise UsageError(
+                f"--arms {text!r}: {item.strip()!r} is not name:angle or name:angle:priority "
+                '(e.g. --arms "E:0:2,W:180:2,S:270:1")'
+            )
+        try:
+            angle = float(parts[1])
+            priority = int(parts[2]) if len(parts) == 3 else 1
+        except ValueError:
+            raise UsageError(
+                f"--arms {text!r}: in {item.strip()!r} the angle must be a number (degrees "
+                "counter-clockwise from east) and the priority a whole number"
+            ) from None
+        arms.append({"name": parts[0], "angle": angle, "priority": priority})
+    return arms
 
 
 def _network_family(args: argparse.Namespace) -> int:
@@ -409,6 +436,10 @@ def build_parser() -> argparse.ArgumentParser:
     gen.add_argument("--arm-length", type=float, help="arm length from the centre, m")
     gen.add_argument("--speed-limit", type=float, help="speed limit, m/s")
     gen.add_argument("--junction-type", help="SUMO node type, e.g. right_before_left, priority")
+    gen.add_argument("--arms", metavar="NAME:ANGLE[:PRIORITY],...",
+                     help='the arms, e.g. "E:0:2,W:180:2,S:270:1" (a T junction; angles in '
+                     "degrees counter-clockwise from east; the EV starts on the scenario's "
+                     "ego_arm, S)")  # fmt: skip
     gen.add_argument("--out", type=Path, required=True, help="output folder")
     gen.set_defaults(func=_network_generate)
     fam = network_sub.add_parser(

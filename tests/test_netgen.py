@@ -173,6 +173,10 @@ def run_cli(*args: str) -> subprocess.CompletedProcess[str]:
             "junction_type = 'roundabout_magic': not allowed",
         ),
         (["--junction-type", "unregulated"], "allowed: 'right_before_left'"),
+        (["--arms", "E:0:2,W"], "'W' is not name:angle or name:angle:priority"),
+        (["--arms", "E:0:2,W:west"], "in 'W:west' the angle must be a number"),
+        (["--arms", "E:0:2,W:400"], "arms[1].angle = 400.0: must be < 360.0"),
+        (["--arms", "E:0,W:180"], "arms: 2 given; a junction needs at least 3 arms"),
     ],
 )
 def test_bad_spec_from_cli_is_exit_2_and_writes_nothing(
@@ -232,3 +236,16 @@ def test_spec_invariants(kwargs: dict[str, object], message: str) -> None:
 def test_network_files_missing_is_clear(tmp_path: Path) -> None:
     with pytest.raises(FileNotFoundError, match="not a generated network"):
         network_files(tmp_path)
+
+
+def test_arms_from_the_command_line_make_a_t_junction(tmp_path: Path) -> None:
+    """``--arms "E:0:2,W:180:2,S:270:1"``: the major road E-W, the EV's S arm the minor one."""
+    out = tmp_path / "tee"
+    proc = run_cli("network", "generate", "--arms", "E:0:2, W:180:2, S:270", "--out", str(out))
+    assert proc.returncode == 0, proc.stderr
+    spec = load_spec(out / "spec.toml")
+    assert [(a.name, a.angle, a.priority) for a in spec.arms] == [
+        ("E", 0.0, 2), ("W", 180.0, 2), ("S", 270.0, 1),
+    ]  # fmt: skip
+    net = sumolib.net.readNet(str(network_files(out).net))
+    assert {e.getID() for e in net.getEdges()} >= {"E_in", "W_in", "S_in"}
