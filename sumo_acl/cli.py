@@ -84,8 +84,6 @@ def _network_family(args: argparse.Namespace) -> int:
     from sumo_acl.netgen.family import FamilySpec, generate_family, load_family
 
     family = load_family(args.spec) if args.spec else FamilySpec()
-    if args.count < 1:
-        raise ValueError(f"--count {args.count}: must be at least 1")
     files = generate_family(family, args.count, args.seed, args.out)
     print(
         f"family {family.name!r}: {len(files)} junction networks written to {args.out} "
@@ -446,7 +444,8 @@ def build_parser() -> argparse.ArgumentParser:
         "family", help="draw junction specs from a family's ranges and generate each"
     )
     fam.add_argument("--spec", type=Path, help="family spec TOML (default: the built-in ranges)")
-    fam.add_argument("--count", type=int, required=True, help="junctions to draw")
+    fam.add_argument("--count", type=_family_count, required=True,
+                     help=f"junctions to draw (1..{MAX_FAMILY})")  # fmt: skip
     fam.add_argument("--seed", type=int, default=0, help="seed of the draws")
     fam.add_argument("--out", type=Path, required=True, help="output folder (one per junction)")
     fam.set_defaults(func=_network_family)
@@ -483,7 +482,7 @@ def build_parser() -> argparse.ArgumentParser:
     # TrainConfig.episodes, spelled out: importing the trainer here would load torch for --help
     train.add_argument("--episodes", type=_positive, default=20000, help="training episodes")
     train.add_argument("--seed", type=_seed, default=0, help="run seed")
-    train.add_argument("--envs", "--workers", dest="envs", type=_positive, default=1,
+    train.add_argument("--envs", "--workers", dest="envs", type=_processes, default=1,
                        help="rollout workers, one env each (more than 1: one subprocess each, "
                        "collecting in parallel; use one per core)")  # fmt: skip
     train.add_argument("--out", type=Path,
@@ -526,7 +525,7 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--no-ssm", action="store_true",
                     help="SUMO: no surrogate safety measures (faster)")  # fmt: skip
     ev.add_argument("--out", type=Path, help="output folder (not with --snapshots)")
-    ev.add_argument("--jobs", type=_positive, default=1,
+    ev.add_argument("--jobs", type=_processes, default=1,
                     help="episodes (with --snapshots: snapshots) tested in this many parallel "
                     "processes; the results are those of one")  # fmt: skip
     ev.add_argument("--split", choices=("test", "validation"), default="test",
@@ -575,6 +574,20 @@ def _int_in(text: str, low: int, high: int | None, what: str) -> int:
 
 def _positive(text: str) -> int:
     return _int_in(text, 1, None, "at least 1")
+
+
+#: The most rollout workers (one process each) and evaluation processes a command starts.
+MAX_PROCESSES = 256
+#: The most junctions ``network family`` draws (each is a netconvert run and a folder).
+MAX_FAMILY = 10000
+
+
+def _processes(text: str) -> int:
+    return _int_in(text, 1, MAX_PROCESSES, f"1..{MAX_PROCESSES} (one process each)")
+
+
+def _family_count(text: str) -> int:
+    return _int_in(text, 1, MAX_FAMILY, f"1..{MAX_FAMILY}")
 
 
 def _non_negative(text: str) -> int:

@@ -101,7 +101,8 @@ def test_cli_generates_a_family_and_each_member_runs_on_sumo(tmp_path: Path) -> 
         [*cmd[:7], "--count", "0", "--out", str(tmp_path / "none")], capture_output=True, text=True
     )
     assert bad.returncode == 2
-    assert bad.stderr.strip().splitlines() == ["sumo-acl: error: --count 0: must be at least 1"]
+    (line,) = bad.stderr.strip().splitlines()
+    assert line.startswith("sumo-acl network family: error: argument --count: 0: must be 1..10000")
     assert not (tmp_path / "none").exists()
 
 

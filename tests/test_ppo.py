@@ -151,6 +151,19 @@ def test_policy_file_round_trip_and_bad_files(tmp_path: Path) -> None:
         load_policy(other)
     with pytest.raises(FileNotFoundError, match="not found"):
         load_policy(tmp_path / "missing.pt")
+    # Weights that would evaluate silently wrong, or not fit: one line each.
+    for change, message in (
+        (lambda w: w["net.2.bias"].fill_(float("nan")), "non-finite weights .* in net.2.bias"),
+        (lambda w: w["net.0.weight"].fill_(float("inf")), "non-finite weights .* in net.0.weight"),
+        (lambda w: w.update({"net.2.bias": torch.zeros(9)}), "do not fit the declared layout"),
+        (lambda w: w.update({"net.2.bias": "x"}), "not a set of float tensors"),
+    ):
+        payload = torch.load(path, weights_only=True)
+        change(payload["state_dict"])
+        torch.save(payload, other)
+        with pytest.raises(ValueError, match=message) as err:
+            load_policy(other)
+        assert "\n" not in str(err.value)
 
 
 def test_an_invalid_slot_does_not_reach_the_update() -> None:

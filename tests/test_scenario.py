@@ -90,6 +90,10 @@ def write(tmp_path: Path, text: str) -> Path:
         ("ppo = 3\n", "ppo = 3: expected a table"),
         ("[ppo\n", "not valid TOML"),
         ("[ppo]\nclip = nan\n", "must be a finite number"),
+        ("[ppo]\nrollout_steps = 99999999999999\n", "rollout_steps = 99999999999999: must be <="),
+        ("[ppo]\nmask_actions = true\n", "needs observation.lanes = true"),
+        ("[ego]\ngoal = 'exit_sideways'\n", "goal = 'exit_sideways': not allowed"),
+        ("[curriculum]\nexp_reading = 'ln'\n", "exp_reading = 'ln': not allowed"),
     ],
 )
 def test_bad_scenarios_name_key_value_and_allowed(tmp_path: Path, text: str, message: str) -> None:

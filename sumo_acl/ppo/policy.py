@@ -154,7 +154,21 @@ def load_policy(path: str | Path, expect: PolicyShape | None = None) -> Actor:
             f"policy file {path}: observation {shape.obs_shape} and {shape.n_actions} actions; "
             f"the env has observation {expect.obs_shape} and {expect.n_actions} actions"
         )
+    weights = payload.get("state_dict")
+    if not isinstance(weights, dict) or not all(
+        isinstance(t, torch.Tensor) and t.is_floating_point() for t in weights.values()
+    ):
+        raise ValueError(f"policy file {path}: its state_dict is not a set of float tensors")
+    for name, tensor in weights.items():
+        if not torch.isfinite(tensor).all():
+            # Greedy argmax over NaN logits picks action 0 every step: a silent wrong result.
+            raise ValueError(f"policy file {path}: non-finite weights (NaN or inf) in {name}")
     actor = Actor(shape, torch.Generator().manual_seed(0))
-    actor.load_state_dict(payload["state_dict"])
+    try:
+        actor.load_state_dict(weights)
+    except RuntimeError as err:
+        raise ValueError(
+            f"policy file {path}: its weights do not fit the declared layout ({first_line(err)})"
+        ) from None
     actor.eval()
     return actor

@@ -272,9 +272,9 @@ class PpoSettings:
     """Passes over each rollout."""
     clip: float = setting(0.2, gt=0.0, lt=1.0)
     """PPO clip epsilon."""
-    rollout_steps: int = setting(2048, ge=1)
+    rollout_steps: int = setting(2048, ge=1, le=1_000_000)
     """Env steps (over all envs) per update."""
-    minibatch_size: int = setting(256, ge=1)
+    minibatch_size: int = setting(256, ge=1, le=1_000_000)
     """Samples per gradient step."""
     entropy_coef: float = setting(0.01, ge=0.0)
     """Entropy bonus weight."""
