@@ -58,6 +58,7 @@ def local_ray() -> Any:
 @pytest.fixture
 def sweep_file(tmp_path: Path) -> Path:
     (tmp_path / "tiny.toml").write_text(dumps(tiny(load_scenario())))
+    (tmp_path / "bad.toml").write_text("[ppo]\ngamma = 7.0\n")
     path = tmp_path / "sweep.toml"
     path.write_text(SWEEP)
     return path
@@ -173,6 +174,15 @@ def test_without_ray_sweep_says_how_to_install(tmp_path: Path) -> None:
         ),
         (("episodes = 3", "episodes = 0"), "evaluate.episodes = 0"),
         (("retries = 2", "retry = 2"), "retry"),
+        (("seeds = [4]\n", ""), "[train] must name seeds (what the sweep runs)"),
+        (
+            ('scenarios = ["tiny.toml"]', 'scenarios = ["nowhere.toml"]'),
+            "nowhere.toml: no such file",
+        ),
+        (
+            ('scenarios = ["tiny.toml"]', 'scenarios = ["bad.toml"]'),
+            "bad.toml: ppo.gamma = 7.0: must be <= 1.0",
+        ),
         (
             (
                 "checkpoint_every = 6",
@@ -212,3 +222,17 @@ def test_highway_methods_train_a_subset_on_highway(sweep_file: Path) -> None:
     assert len(evals) == 3  # one evaluation backend per run
     sweep_file.write_text(text)  # empty: every method on every backend
     assert len(plan(load_sweep(sweep_file))[0]) == 4
+
+
+def test_an_empty_sweep_file_runs_nothing(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Not the default full sweep (6 methods x 3 seeds x 20,000 episodes): one line, exit 2."""
+    from sumo_acl.cli import main
+
+    empty = tmp_path / "empty.toml"
+    empty.write_text("")
+    assert main(["sweep", "--config", str(empty)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "[train] must name methods, seeds, episodes" in err and "\n" not in err
+    assert not (tmp_path / "runs").exists()

@@ -2,12 +2,18 @@
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
 from sumo_acl.curriculum import METHODS
 from sumo_acl.typedconfig import ConfigError, load_file, setting
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
 
 Method = Literal[
     "rd-acppo-exp", "rd-acppo-equal", "random-cppo", "manual-cppo", "fixed-ppo", "rd-acppo-lp"
@@ -87,6 +93,16 @@ def load_sweep(path: str | Path) -> SweepConfig:
     """Read a sweep file; scenario paths and ``out`` are taken relative to it."""
     path = Path(path)
     config = load_file(SweepConfig, path)
+    # A sweep must say what it runs: an empty or partial file would otherwise start the
+    # default full sweep (6 methods x 3 seeds x 20,000 episodes).
+    with open(path, "rb") as f:
+        train = tomllib.load(f).get("train", {})
+    unnamed = [k for k in ("methods", "seeds", "episodes") if k not in train]
+    if unnamed:
+        raise ConfigError(
+            f"{path}: [train] must name {', '.join(unnamed)} (what the sweep runs); see "
+            "scripts/sweep_paper.toml"
+        )
     base = path.resolve().parent
 
     def resolve(p: str) -> str:
@@ -94,6 +110,16 @@ def load_sweep(path: str | Path) -> SweepConfig:
 
     from dataclasses import replace
 
-    return replace(
+    from sumo_acl.scenario import load_scenario
+
+    config = replace(
         config, out=resolve(config.out), scenarios=tuple(resolve(s) for s in config.scenarios)
     )
+    for scenario in config.scenarios:  # every one loads before any task is dispatched
+        try:
+            load_scenario(scenario)
+        except FileNotFoundError as err:
+            raise ConfigError(f"{path}: scenarios: {err}") from None
+        except ConfigError as err:
+            raise ConfigError(f"{path}: scenarios: {err}") from None
+    return config
