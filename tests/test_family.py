@@ -398,3 +398,33 @@ def test_train_takes_a_network_folder_and_a_traffic_mode(tmp_path: Path) -> None
     assert recorded["traffic"]["mode"] == "fixed"
     tasks = {row["task"] for row in read_metrics(run / "metrics.csv")}
     assert tasks and tasks <= {"left", "right"}
+
+
+def test_a_family_regenerated_into_its_folder_replaces_it_whole(tmp_path: Path) -> None:
+    """``--count 1 --seed 7`` over a folder made with ``--count 3 --seed 5``: one member, the
+    new one, and nothing else left beside it; a folder that is no family is refused."""
+    from sumo_acl.netgen import load_spec
+    from sumo_acl.netgen.family import (
+        FAMILY_FILE,
+        FamilySpec,
+        draw_specs,
+        generate_family,
+        members,
+    )
+
+    out = tmp_path / "fam"
+    assert len(generate_family(FamilySpec(), 3, 5, out)) == 3
+    assert len(members(out)) == 3
+    one = generate_family(FamilySpec(), 1, 7, out)
+    assert members(out) == [f.folder for f in one] and one[0].folder.parent == out
+    assert "1 members drawn with seed 7" in (out / FAMILY_FILE).read_text()
+    assert sorted(p.name for p in out.iterdir()) == sorted([FAMILY_FILE, one[0].folder.name])
+    assert load_spec(one[0].spec) == draw_specs(FamilySpec(), 1, 7)[0]  # the new draw
+    assert draw_specs(FamilySpec(), 3, 5)[0] != draw_specs(FamilySpec(), 1, 7)[0]  # not the old
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["fam"]  # no temporary left
+    other = tmp_path / "mine"
+    other.mkdir()
+    (other / "notes.txt").write_text("keep me")
+    with pytest.raises(ValueError, match="neither empty nor a junction family"):
+        generate_family(FamilySpec(), 1, 7, other)
+    assert [p.name for p in other.iterdir()] == ["notes.txt"]

@@ -10,12 +10,15 @@ member; a three-arm member is a T whose stem is the EV's arm.
 
 from __future__ import annotations
 
+import os
+import shutil
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from sumo_acl.netgen.build import SPEC_FILE, NetworkFiles, generate
+from sumo_acl.netgen.build import SPEC_FILE, NetworkFiles, generate, network_files
 from sumo_acl.netgen.spec import (
     MIN_ARM_SEPARATION_DEG,
     ArmSpec,
@@ -131,22 +134,40 @@ def generate_family(
 ) -> list[NetworkFiles]:
     """Draw ``count`` members and generate each into ``out/<member name>/``.
 
-    The family spec, count and seed go to ``out/family.toml`` last, so that a folder with it
-    is complete.
+    The family is built in a temporary folder beside ``out`` and renamed into place, so that
+    ``out`` holds the old family or the new one whole (never old members beside new ones); an
+    ``out`` that holds something else than a family is refused. ``out/family.toml`` records the
+    family spec, count and seed.
     """
     out = Path(out)
+    if out.is_dir() and any(out.iterdir()) and not (out / FAMILY_FILE).is_file():
+        raise ValueError(
+            f"--out {out}: a folder that is neither empty nor a junction family; give a new "
+            "folder (a family folder is replaced whole)"
+        )
     specs = draw_specs(family, count, seed)
-    out.mkdir(parents=True, exist_ok=True)
-    files = [generate(spec, out / spec.name) for spec in specs]
-    record = (
-        f"# Junction family (sumo-acl): {count} members drawn with seed {seed}. Regenerate with:\n"
-        f"#   sumo-acl network family --spec <this file> --count {count} --seed {seed} "
-        "--out <this folder>\n" + dumps(family)
-    )
-    tmp = out / f".{FAMILY_FILE}.tmp"
-    tmp.write_text(record, encoding="utf-8")
-    tmp.replace(out / FAMILY_FILE)
-    return files
+    out.parent.mkdir(parents=True, exist_ok=True)
+    build = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    try:
+        for spec in specs:
+            generate(spec, build / spec.name)
+        record = (
+            f"# Junction family (sumo-acl): {count} members drawn with seed {seed}. "
+            "Regenerate with:\n"
+            f"#   sumo-acl network family --spec <this file> --count {count} --seed {seed} "
+            "--out <this folder>\n" + dumps(family)
+        )
+        (build / FAMILY_FILE).write_text(record, encoding="utf-8")
+        build.chmod(0o755)  # mkdtemp's 0700 would hide the family from other users
+        old = out.with_name(f".{out.name}.old-{os.getpid()}")
+        if out.exists():
+            out.rename(old)
+        build.rename(out)
+    except BaseException:
+        shutil.rmtree(build, ignore_errors=True)
+        raise
+    shutil.rmtree(old, ignore_errors=True)
+    return [network_files(out / spec.name) for spec in specs]
 
 
 def members(folder: str | Path) -> list[Path]:
