@@ -10,13 +10,14 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Callable, Iterator
-from contextlib import contextmanager
+from contextlib import AbstractContextManager, contextmanager
 from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 import pytest
+from contact_recorder import after_each_step
 from episode_runner import run_episode
 from test_fidelity import FASTER, SLOWER, scene
 
@@ -78,16 +79,13 @@ def _centre(front: tuple[float, float], angle: float, length: float) -> tuple[fl
     return front[0] - 0.5 * length * math.cos(psi), front[1] - 0.5 * length * math.sin(psi)
 
 
-@contextmanager
-def sumo_recount(braked: set[str]) -> Iterator[None]:
+def sumo_recount(braked: set[str]) -> AbstractContextManager[None]:
     """After every SUMO step, the SVs below -decel (``getAcceleration``) near the EV."""
     import libsumo
 
-    original = libsumo.simulationStep
     ego: list[tuple[float, float]] = []  # the EV's last centre: it is gone once arrived
 
-    def step(*args: Any) -> Any:
-        result = original(*args)
+    def count() -> None:
         v = libsumo.vehicle
         ids = v.getIDList()
         if "ego" in ids:
@@ -97,13 +95,8 @@ def sumo_recount(braked: set[str]) -> Iterator[None]:
                 centre = _centre(v.getPosition(vid), v.getAngle(vid), v.getLength(vid))
                 if _near(centre, ego[0]):
                     braked.add(vid)
-        return result
 
-    libsumo.simulationStep = step
-    try:
-        yield
-    finally:
-        libsumo.simulationStep = original
+    return after_each_step("sumo", count)
 
 
 @contextmanager
