@@ -155,7 +155,10 @@ def test_policy_file_round_trip_and_bad_files(tmp_path: Path) -> None:
     for change, message in (
         (lambda w: w["net.2.bias"].fill_(float("nan")), "non-finite weights .* in net.2.bias"),
         (lambda w: w["net.0.weight"].fill_(float("inf")), "non-finite weights .* in net.0.weight"),
-        (lambda w: w.update({"net.2.bias": torch.zeros(9)}), "do not fit the declared layout"),
+        (
+            lambda w: w.update({"net.2.bias": torch.zeros(9)}),
+            r"do not fit the declared layout \(Error\(s\) in loading state_dict for Actor",
+        ),
         (lambda w: w.update({"net.2.bias": "x"}), "not a set of float tensors"),
     ):
         payload = torch.load(path, weights_only=True)
