@@ -678,9 +678,9 @@ class HighwayBackend:
         self._hard_limit = hard_braking_limit(scenario)
         self._hard_radius = hard_braking_radius(scenario, junction.speed_limit)
         self._hard_braked: set[IDMVehicle] = set()
+        """SVs that braked harder than comfortable near the EV this episode."""
         self.braking = braking
         """Count the SVs braking hard near the EV (evaluation only: it costs time)."""
-        """SVs that braked harder than comfortable near the EV this episode."""
 
     # -- reset ----------------------------------------------------------------------------
 

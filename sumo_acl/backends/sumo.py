@@ -583,35 +583,38 @@ class SumoBackend:
         with _Faults("a step"):
             return self._step(action)
 
-    def _lane_target(self, direction: int) -> int | None:
-        """The lane a change one lane over would go to, or None where it is a no-op."""
+    def _lane_targets(self, directions: tuple[int, ...]) -> list[int | None]:
+        """The lane a change one lane over in each direction would go to, None for a no-op.
+
+        The checks all directions share (and their libsumo read) are made once.
+        """
+        none: list[int | None] = [None] * len(directions)
         if self._ego_gone:
-            return None
+            return none
         ego = self._ego_now
-        lane = str(ego[VAR_LANE_ID])
-        road, index = lane.rsplit("_", 1)
+        road, index = str(ego[VAR_LANE_ID]).rsplit("_", 1)
         if road.startswith(":"):
-            return None  # inside the junction: no lane change
+            return none  # inside the junction: no lane change
         if float(ego[VAR_SPEED]) < self._min_lc_speed:
-            return None  # too slow to move sideways by a lane in the manoeuvre's time
+            return none  # too slow to move sideways by a lane in the manoeuvre's time
         with _Faults("reading the EV's lateral position"):
             if abs(libsumo.vehicle.getLateralLanePosition(EGO_ID)) > LATERAL_EPS_M:
-                return None  # a change is still under way
-        target = int(index) + direction
+                return none  # a change is still under way
         assert self._ego_move is not None
         if road == self._ego_move.edges[0]:
             allowed = self._lanes_to[self._ego_move.edges]
         else:
             allowed = tuple(range(self._lane_count[road]))
-        return target if target in allowed else None
+        return [int(index) + d if int(index) + d in allowed else None for d in directions]
 
     def lane_options(self) -> tuple[bool, bool]:
         """Whether a lane change to the left and to the right would start now (not no-ops)."""
-        return self._lane_target(+1) is not None, self._lane_target(-1) is not None
+        left, right = self._lane_targets((+1, -1))  # SUMO lane indices grow to the left
+        return left is not None, right is not None
 
     def _lane_change(self, direction: int) -> int | None:
         """Request a change one lane over; the target lane index, or None for a no-op."""
-        target = self._lane_target(direction)
+        (target,) = self._lane_targets((direction,))
         if target is not None:
             libsumo.vehicle.changeLane(EGO_ID, target, self.scenario.episode.action_period)
         return target

@@ -131,10 +131,8 @@ class HighwayIntersectionEnv(IntersectionEnv):
         hard_braking: bool = False,
     ) -> None:
         self._renderer: TopDownRenderer | None = None
-        self.hard_braking = hard_braking
-        """Count the SVs the EV makes brake hard (``info["hard_braking"]``; costs time)."""
         self._fast = fast
-        super().__init__(scenario, render_mode)
+        super().__init__(scenario, render_mode, hard_braking)
 
     shares_process = True  # highway-env roads are plain objects: any number per process
 

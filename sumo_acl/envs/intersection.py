@@ -232,15 +232,17 @@ def resolve_scenario(scenario: Scenario | str | Path | None) -> Scenario:
 class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
     """Shared part of the intersection envs; subclasses create the backend."""
 
-    hard_braking = False
-    """Whether the backend counts the SVs the EV makes brake hard (``info["hard_braking"]``)."""
-
     # Gymnasium declares metadata an instance variable, hence no ClassVar.
     metadata: dict[str, Any] = {"render_modes": ["rgb_array", "human"], "render_fps": 1}  # noqa: RUF012
 
     def __init__(
-        self, scenario: Scenario | str | Path | None = None, render_mode: str | None = None
+        self,
+        scenario: Scenario | str | Path | None = None,
+        render_mode: str | None = None,
+        hard_braking: bool = False,
     ) -> None:
+        self.hard_braking = hard_braking
+        """Count the SVs the EV makes brake hard (``info["hard_braking"]``; costs time)."""
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
                 f"render_mode {render_mode!r}: allowed: None, "
@@ -291,7 +293,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         self._task: str = self.tasks[0]
         self._done = True
         self._return = 0.0
-        self._hard_braking = 0
+        self._hard_braked = 0
         self._needs_restart = False
         self.faults = 0
         """Simulator faults met over the env's life (each lost one episode)."""
@@ -433,7 +435,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
             self.backend.reset(self.np_random, self._n_sv, self._task)
         self._done = False
         self._return = 0.0
-        self._hard_braking = 0
+        self._hard_braked = 0
         obs = self._observe()
         if self.render_mode == "human":
             self.render()
@@ -463,7 +465,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         terms = reward_terms(events, self._n_sv, episode.t_max, self.scenario.reward)
         reward = float(sum(terms.values()))
         self._return += reward
-        self._hard_braking += events.hard_braking
+        self._hard_braked += events.hard_braking
         terminated = events.outcome in ("success", "collision", "offroad")
         truncated = events.outcome == "timeout"
         info: dict[str, Any] = {
@@ -476,7 +478,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
         if self.hard_braking:
             # SVs braked harder than comfortable so far (sumo_acl.sim.braking): the final
             # step's is the episode's.
-            info["hard_braking"] = self._hard_braking
+            info["hard_braking"] = self._hard_braked
         if terminated or truncated:
             self._done = True
             info["outcome"] = events.outcome

@@ -145,10 +145,8 @@ class SumoIntersectionEnv(IntersectionEnv):
         hard_braking: bool = False,
     ) -> None:
         self._renderer: TopDownRenderer | None = None
-        self.hard_braking = hard_braking
-        """Count the SVs the EV makes brake hard (``info["hard_braking"]``; costs time)."""
         self._ssm = ssm
-        super().__init__(scenario, render_mode)
+        super().__init__(scenario, render_mode, hard_braking)
 
     def _network_changed(self) -> None:
         self._renderer = None
