@@ -408,9 +408,13 @@ def _sweep(args: argparse.Namespace) -> int:
 
     import_ray()  # first: without Ray, say how to install it before reading anything
     config = load_sweep(args.config)
+    if args.ray_cpus is not None and args.ray_address:
+        raise ConfigError("--ray-cpus: for local Ray only; a cluster has the CPUs it has")
     where = args.ray_address or "local Ray on this machine"
+    if args.ray_cpus is not None:
+        where += f", {args.ray_cpus} CPU(s)"
     print(f"sweep {args.config} on {where} -> {config.out}")
-    report = run_sweep(config, args.ray_address, progress=not args.no_progress)
+    report = run_sweep(config, args.ray_address, progress=not args.no_progress, cpus=args.ray_cpus)
     for line in summary_lines(report, config.out):
         print(line)
     return 1 if report.failed else 0
@@ -557,6 +561,12 @@ def build_parser() -> argparse.ArgumentParser:
     sweep = sub.add_parser("sweep", help="train and evaluate many runs as Ray tasks")
     sweep.add_argument("--config", type=Path, required=True, help="sweep file (TOML)")
     sweep.add_argument("--ray-address", help="Ray cluster address (default: start Ray here)")
+    sweep.add_argument(
+        "--ray-cpus",
+        type=_processes,
+        metavar="N",
+        help="local Ray only: at most N tasks at a time (default: one per core)",
+    )
     sweep.add_argument("--no-progress", action="store_true", help="no progress bar")
     sweep.set_defaults(func=_sweep)
     return parser

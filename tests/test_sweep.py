@@ -224,6 +224,37 @@ def test_highway_methods_train_a_subset_on_highway(sweep_file: Path) -> None:
     assert len(plan(load_sweep(sweep_file))[0]) == 4
 
 
+def test_highway_runs_train_their_own_episode_count(sweep_file: Path) -> None:
+    from sumo_acl.sweep.plan import plan
+
+    text = SWEEP.replace(
+        'backends = ["sumo"]\nepisodes = 12', 'backends = ["sumo", "highway"]\nepisodes = 12'
+    )
+    sweep_file.write_text(
+        text.replace("checkpoint_every = 6", "checkpoint_every = 6\nhighway_episodes = 5")
+    )
+    runs = plan(load_sweep(sweep_file))[0]
+    assert {(r.backend, r.episodes) for r in runs} == {("sumo", 12), ("highway", 5)}
+    sweep_file.write_text(text)  # unset: the same count on both
+    assert {r.episodes for r in plan(load_sweep(sweep_file))[0]} == {12}
+
+
+def test_ray_cpus_is_for_local_ray_only(
+    sweep_file: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from sumo_acl.cli import main
+
+    sweep_file.write_text(SWEEP)
+    args = ["sweep", "--config", str(sweep_file), "--ray-address", "10.0.0.1:6379"]
+    assert main([*args, "--ray-cpus", "2"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == "sumo-acl: error: --ray-cpus: for local Ray only; a cluster has the CPUs it has"
+    with pytest.raises(SystemExit) as exit_info:  # argparse's own refusal
+        main(["sweep", "--config", str(sweep_file), "--ray-cpus", "0"])
+    assert exit_info.value.code == 2
+    assert "--ray-cpus" in capsys.readouterr().err
+
+
 def test_an_empty_sweep_file_runs_nothing(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

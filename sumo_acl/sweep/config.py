@@ -34,6 +34,14 @@ class TrainSweep:
     highway_methods: tuple[Method, ...] = ()
     """The methods trained on highway-env (when ``backends`` has it), a subset of ``methods``;
     empty: all of them. highway-env steps about 10x slower than SUMO."""
+    highway_episodes: int = setting(0, ge=0)
+    """Episodes per highway-env run (the paper trains 8000 there); 0: ``episodes``."""
+
+    def episodes_on(self, backend: str) -> int:
+        """The episodes of each run trained on ``backend``."""
+        if backend == "highway" and self.highway_episodes:
+            return self.highway_episodes
+        return self.episodes
 
     def methods_on(self, backend: str) -> tuple[str, ...]:
         """The methods trained on ``backend``."""

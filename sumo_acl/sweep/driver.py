@@ -92,12 +92,17 @@ def run_sweep(
     progress: bool = True,
     train_fn: Callable[[TrainJob], dict[str, Any]] = train_task,
     eval_fn: Callable[[EvalShard], list[Any]] = eval_task,
+    cpus: int | None = None,
 ) -> SweepReport:
-    """Run every incomplete job of the sweep on Ray; local Ray when no address is given."""
+    """Run every incomplete job of the sweep on Ray; local Ray when no address is given.
+
+    ``cpus`` caps local Ray at that many tasks at a time (default: one per core).
+    """
     ray = import_ray()
 
     if not ray.is_initialized():
-        ray.init(address=ray_address, include_dashboard=False, logging_level="ERROR")
+        ray.init(address=ray_address, num_cpus=cpus, include_dashboard=False,
+                 logging_level="ERROR")  # fmt: skip
     runs, evals = plan(config)
     report = SweepReport()
     start = time.perf_counter()

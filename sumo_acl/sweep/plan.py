@@ -74,8 +74,8 @@ def plan(config: SweepConfig) -> tuple[list[TrainJob], list[EvalJob]]:
                 for seed in t.seeds:
                     folder = root / stem / backend / method / f"seed{seed}"
                     run = TrainJob(
-                        scenario, backend, method, seed, t.episodes, t.checkpoint_every,
-                        str(folder),
+                        scenario, backend, method, seed, t.episodes_on(backend),
+                        t.checkpoint_every, str(folder),
                     )  # fmt: skip
                     runs.append(run)
                     for eval_backend in e.backends:
