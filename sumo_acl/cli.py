@@ -149,7 +149,7 @@ def _train(args: argparse.Namespace) -> int:
     from sumo_acl.train import TrainConfig, Trainer
     from sumo_acl.train.trainer import POLICY_FILE
 
-    scenario = overridden(load_scenario(args.scenario), args.network, args.traffic)
+    scenario = overridden(load_scenario(args.scenario), args.network, args.traffic, args.ego_arm)
     config = TrainConfig(
         method=args.method,
         backend=args.backend,
@@ -248,14 +248,38 @@ def _evaluate_snapshots(args: argparse.Namespace) -> int:
     return 0
 
 
-def overridden(scenario: Scenario, network: Path | None, traffic: str | None) -> Scenario:
-    """``scenario`` on the network folder ``network`` and in ``traffic`` (None: its own)."""
+def overridden(
+    scenario: Scenario, network: Path | None, traffic: str | None, ego_arm: str | None = None
+) -> Scenario:
+    """``scenario`` on ``network``, in ``traffic``, with the EV on ``ego_arm`` (None: its own).
+
+    An EV arm the network lacks is an error when given here; when it is the scenario's, the EV
+    starts on the network's minor arm, said in a one-line note.
+    """
+    from sumo_acl.envs.intersection import ego_arm as arm_of
+    from sumo_acl.envs.intersection import member_scenarios, resolve_ego_arm
+    from sumo_acl.netgen import load_spec, network_files
+
     scenario = on_network(scenario, network)
     if traffic is not None:
         scenario = dataclasses.replace(
             scenario,
             traffic=dataclasses.replace(scenario.traffic, mode=traffic),  # type: ignore[arg-type]
         )
+    if ego_arm is not None:
+        scenario = dataclasses.replace(
+            scenario, network=dataclasses.replace(scenario.network, ego_arm=ego_arm)
+        )
+        for member in member_scenarios(scenario):
+            files = network_files(member.network.dir)
+            try:
+                arm_of(load_spec(files.spec), member, files.folder)
+            except ConfigError as err:
+                raise ConfigError(str(err).replace("network.ego_arm = ", "--ego-arm ")) from None
+        return scenario
+    scenario, notice = resolve_ego_arm(scenario)
+    if notice:
+        print(f"note: {notice}")
     return scenario
 
 
@@ -300,7 +324,7 @@ def _evaluate(args: argparse.Namespace) -> int:
     else:
         base = load_scenario(args.scenario)
         scenario_name = str(args.scenario.resolve()) if args.scenario else "scenarios/paper.toml"
-    scenario = overridden(base, args.network, args.traffic)
+    scenario = overridden(base, args.network, args.traffic, args.ego_arm)
     if args.driver is not None:
         policy: Policy = make_driver(args.driver, scenario)
         info = output.RunInfo(None, None, None)
@@ -420,6 +444,12 @@ def _sweep(args: argparse.Namespace) -> int:
     return 1 if report.failed else 0
 
 
+EGO_ARM_HELP = (
+    "the arm the EV starts on, by its name in the network's spec.toml (default: the scenario's "
+    "[network] ego_arm, or the network's minor arm where it has no such arm)"
+)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``sumo-acl``."""
     parser = _Parser(
@@ -478,6 +508,7 @@ def build_parser() -> argparse.ArgumentParser:
                        help="train on this network folder instead of the scenario's")  # fmt: skip
     train.add_argument("--traffic", choices=("fixed", "steady"),
                        help="traffic mode instead of the scenario's")  # fmt: skip
+    train.add_argument("--ego-arm", metavar="ARM", help=EGO_ARM_HELP)
     train.add_argument("--backend", choices=sorted(ENV_IDS), default="sumo", help="simulator")
     train.add_argument("--method", choices=METHODS, default="rd-acppo-exp", help="method")
     train.add_argument("--learner", choices=("ours", "sb3"), default="ours",
@@ -526,6 +557,7 @@ def build_parser() -> argparse.ArgumentParser:
         choices=("fixed", "steady"),
         help="traffic mode instead of the scenario's (steady: N_sv SVs all along)",
     )
+    ev.add_argument("--ego-arm", metavar="ARM", help=EGO_ARM_HELP)
     ev.add_argument("--no-ssm", action="store_true",
                     help="SUMO: no surrogate safety measures (faster)")  # fmt: skip
     ev.add_argument("--out", type=Path, help="output folder (not with --snapshots)")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import dataclasses
 import subprocess
 import sys
@@ -341,38 +342,57 @@ def test_training_draws_members_by_failures_and_resumes_the_draw(
     assert not (tmp_path / "one" / "metrics.csv").exists()
 
 
-def test_an_ego_arm_the_network_lacks_is_one_line(
+def test_an_ego_arm_the_network_lacks_falls_back_to_its_minor_arm(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """The scenario's ego_arm ("N") on a T junction of arms E, W, S: no StopIteration."""
+    """The scenario's ego_arm ("N") on a T junction of arms E, W (major) and S (minor): the EV
+    starts on S, said in one line; an --ego-arm the network lacks is a one-line error."""
     import gymnasium as gym
 
     from sumo_acl.cli import main
-    from sumo_acl.typedconfig import ConfigError, dumps
+    from sumo_acl.envs.intersection import resolve_ego_arm
+    from sumo_acl.typedconfig import dumps
 
     tee = Path(__file__).resolve().parents[1] / "networks" / "families" / "heldout" / "heldout-000"
     base = load_scenario()
     scenario = dataclasses.replace(
         base, network=dataclasses.replace(base.network, dir=str(tee), ego_arm="N")
     )
-    message = "network.ego_arm = 'N': the network"
-    with pytest.raises(ConfigError, match=message) as err:
-        gym.make("sumo_acl/HighwayIntersection-v0", scenario=scenario)
-    assert "its arms: E, W, S" in str(err.value)
+    resolved, notice = resolve_ego_arm(scenario)
+    assert resolved.network.ego_arm == "S" and notice is not None and "\n" not in notice
+    assert "has no such arm (its arms: E, W, S); the EV starts on its minor arm 'S'" in notice
+    assert resolve_ego_arm(resolved) == (resolved, None)
+    with pytest.warns(UserWarning, match="the EV starts on its minor arm 'S'"):
+        env = gym.make("sumo_acl/HighwayIntersection-v0", scenario=scenario)
+    assert env.unwrapped.scenario.network.ego_arm == "S"
+    assert env.unwrapped.tasks == ("left", "right")
+    env.close()
     path = tmp_path / "north.toml"
     path.write_text(dumps(scenario))
-    for argv in (
-        ["train", "--episodes", "2", "--out", str(tmp_path / "run")],
-        ["evaluate", "--driver", "keep", "--episodes", "1", "--out", str(tmp_path / "e")],
-    ):
-        assert main([*argv, "--scenario", str(path), "--no-progress"]) == 2
-        err_line = capsys.readouterr().err.strip()
-        assert (
-            err_line.startswith("sumo-acl: error: ")
-            and message in err_line
-            and "\n" not in err_line
-        )
-    assert not (tmp_path / "run").exists() and not (tmp_path / "e").exists()
+    common = ["--scenario", str(path), "--no-progress"]
+    train = ["train", "--episodes", "2", "--eval-episodes", "0", "--out", str(tmp_path / "run")]
+    assert main([*train, *common]) == 0
+    out = capsys.readouterr().out
+    assert "note: network.ego_arm = 'N': the network" in out
+    assert 'ego_arm = "S"' in (tmp_path / "run" / "run.toml").read_text()
+    evaluate = ["evaluate", "--driver", "keep", "--episodes", "2", "--n-sv", "0"]
+    for arm, code in (("N", 2), ("E", 0)):
+        out_dir = tmp_path / f"e{arm}"
+        argv = [*evaluate, "--out", str(out_dir), "--ego-arm", arm, *common]
+        assert main(argv) == code
+        captured = capsys.readouterr()
+        if code == 2:
+            err = captured.err.strip()
+            assert err == (
+                f"sumo-acl: error: --ego-arm 'N': the network {tee} has no such arm; its arms: "
+                "E, W, S"
+            )
+            assert not out_dir.exists()
+        else:
+            assert "note:" not in captured.out  # asked for: no fallback to note
+            with open(out_dir / "episodes.csv") as f:
+                tasks = {row["task"] for row in csv.DictReader(f)}
+            assert tasks == set(arm_tasks(load_spec(tee / "spec.toml"), "E")) != {"left", "right"}
 
 
 def test_train_takes_a_network_folder_and_a_traffic_mode(tmp_path: Path) -> None:

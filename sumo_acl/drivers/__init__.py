@@ -32,10 +32,12 @@ __all__ = [
 
 def gap_settings(scenario: Scenario) -> GapSettings:
     """The gap rule's settings for a scenario: its scales, vehicle size, EV limits, stop lines."""
+    from sumo_acl.envs.intersection import resolve_ego_arm
     from sumo_acl.netgen import network_files
     from sumo_acl.netgen.layout import read_layout
     from sumo_acl.netgen.spec import in_edge, load_spec
 
+    scenario, _ = resolve_ego_arm(scenario)  # the env's arm, where the scenario's is absent
     files = network_files(scenario.network.dir)
     spec = load_spec(files.spec)
     approach = read_layout(files.net).edge_length[in_edge(scenario.network.ego_arm)]

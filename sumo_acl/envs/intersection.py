@@ -67,10 +67,8 @@ def network_tasks(scenario: Scenario) -> tuple[str, ...]:
     """
     if is_family(scenario):
         return ()
-    files = network_files(scenario.network.dir)
-    spec = load_spec(files.spec)
-    ego_arm(spec, scenario, files.folder)
-    return arm_tasks(spec, scenario.network.ego_arm)
+    scenario, _ = resolve_ego_arm(scenario)
+    return arm_tasks(load_spec(network_files(scenario.network.dir).spec), scenario.network.ego_arm)
 
 
 def ego_arm(junction: JunctionSpec, scenario: Scenario, folder: Path) -> ArmSpec:
@@ -81,8 +79,41 @@ def ego_arm(junction: JunctionSpec, scenario: Scenario, folder: Path) -> ArmSpec
             return arm
     raise ConfigError(
         f"network.ego_arm = {name!r}: the network {folder} has no such arm; its arms: "
-        f"{', '.join(a.name for a in junction.arms)} (set [network] ego_arm in the scenario)"
+        f"{', '.join(a.name for a in junction.arms)}"
     )
+
+
+def minor_arm(junction: JunctionSpec) -> ArmSpec:
+    """The junction's first arm of the lowest priority: a minor road's (any, where all are equal).
+
+    There the EV meets the junction's right of way, the paper's setting.
+    """
+    low = min(arm.priority for arm in junction.arms)
+    return next(arm for arm in junction.arms if arm.priority == low)
+
+
+def resolve_ego_arm(scenario: Scenario) -> tuple[Scenario, str | None]:
+    """The scenario with an EV arm its network has, and a one-line notice if it had to choose.
+
+    The scenario's own ``network.ego_arm`` when the network has it; otherwise the network's
+    minor arm (:func:`minor_arm`). A junction family is returned as it is: each member's arm is
+    resolved by the env.
+    """
+    if is_family(scenario):
+        return scenario, None
+    files = network_files(scenario.network.dir)
+    junction = load_spec(files.spec)
+    name = scenario.network.ego_arm
+    if any(arm.name == name for arm in junction.arms):
+        return scenario, None
+    arm = minor_arm(junction)
+    notice = (
+        f"network.ego_arm = {name!r}: the network {files.folder} has no such arm (its arms: "
+        f"{', '.join(a.name for a in junction.arms)}); the EV starts on its minor arm "
+        f"{arm.name!r} (choose with [network] ego_arm or --ego-arm)"
+    )
+    network = dataclasses.replace(scenario.network, ego_arm=arm.name)
+    return dataclasses.replace(scenario, network=network), notice
 
 
 def network_members(scenario: Scenario) -> tuple[str, ...]:
@@ -134,6 +165,9 @@ def member_scenarios(scenario: Scenario) -> list[Scenario]:
 
 
 def _network(scenario: Scenario) -> _Network:
+    scenario, notice = resolve_ego_arm(scenario)
+    if notice:
+        gym.logger.warn(notice)
     files = network_files(scenario.network.dir)
     junction = load_spec(files.spec)
     check_network_files(files, junction)
