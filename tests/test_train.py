@@ -199,8 +199,9 @@ def test_run_killed_at_several_points_resumes_to_the_uninterrupted_end(
     scenario_file.write_text(dumps(scenario))
     whole = run_cli(tmp_path / "whole", scenario_file)
     cut = tmp_path / "cut"
-    # Kill at three points: right at a checkpoint, a little after, well into a rollout.
-    for after_episodes, delay in ((40, 0.0), (160, 0.15), (280, 0.4)):
+    # Kill at three points: right at a checkpoint, a little after, well into a rollout (the
+    # delays are short: a tiny run in steady traffic trains about 300 episodes a second).
+    for after_episodes, delay in ((40, 0.0), (120, 0.05), (200, 0.1)):
         proc = run_cli(cut, scenario_file, *(["--resume"] if cut.exists() else []))
         deadline = time.monotonic() + 120
         while checkpointed_episodes(cut) < after_episodes and time.monotonic() < deadline:
@@ -289,7 +290,7 @@ def test_cli_train_smoke(
     assert len(read_metrics(out / "metrics.csv")) == 6
 
 
-def test_resume_refuses_other_settings(
+def test_resume_refuses_other_settings_naming_them(
     scenario: Scenario, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     scenario_file = tmp_path / "tiny.toml"
@@ -298,11 +299,55 @@ def test_resume_refuses_other_settings(
     argv = ["train", "--scenario", str(scenario_file), "--episodes", "4", "--out", str(out)]
     argv += ["--eval-episodes", "0", "--no-progress"]
     assert main(argv) == 0
-    assert main([*argv, "--seed", "9", "--resume"]) == 2
-    assert "differs from this command's" in capsys.readouterr().err
+    assert main([*argv, "--seed", "9", "--episodes", "6", "--resume"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == (
+        f"sumo-acl: error: --resume: this command's settings differ from {out / 'run.toml'}: "
+        "train.episodes = 4 there, 6 here; train.seed = 0 there, 9 here; resume with the run's "
+        "own (only --episodes may change, to extend the run)"
+    )
+    assert main([*argv, "--episodes", "3", "--resume"]) == 2  # not shorter than trained
+    assert capsys.readouterr().err.strip() == (
+        f"sumo-acl: error: --episodes 3: the run in {out} has trained 4 episodes already; give "
+        "at least 4"
+    )
+    assert "episodes = 4" in (out / "run.toml").read_text()  # refused: nothing rewritten
     with pytest.raises(SystemExit) as exit_info:
         main([*argv, "--method", "nope"])
     assert exit_info.value.code == 2
+
+
+@pytest.mark.parametrize("envs", [1, 2])
+def test_resume_with_more_episodes_ends_where_the_longer_run_ends(
+    scenario: Scenario, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, envs: int
+) -> None:
+    """A finished 30-episode run extended to 70, and one stopped early and taken to 70, end
+    exactly as an uninterrupted 70-episode run: metrics, policy, snapshots, run.toml."""
+    kw = {"envs": envs, "snapshot_every": 15, "checkpoint_every": 10}
+    whole = tmp_path / "whole"
+    rows = train(scenario, whole, episodes=70, **kw)
+    short = tmp_path / "short"
+    train(scenario, short, episodes=30, **kw)
+    state = torch.load(short / "checkpoint.pt", weights_only=True)
+    assert state["complete"] and state["last_rollout"]["episodes"] < 30
+    assert read_snapshot_index(short / "snapshots.csv")[-1][0] == 30  # the cut-short end's
+    config = TrainConfig("rd-acppo-exp", episodes=70, seed=5, **kw)  # type: ignore[arg-type]
+    stopped = tmp_path / "stopped"
+    cut = dataclasses.replace(config, episodes=40)
+    run_interrupted(monkeypatch, Trainer(cut, scenario, stopped, progress=False).run, 3)
+    assert not torch.load(stopped / "checkpoint.pt", weights_only=True)["complete"]
+    for folder in (short, stopped):
+        Trainer(config, scenario, folder, resume=True, progress=False).run()
+        assert seed_columns(read_metrics(folder / "metrics.csv")) == seed_columns(rows)
+        torch.testing.assert_close(
+            load_policy(whole / "policy.pt").state_dict(),
+            load_policy(folder / "policy.pt").state_dict(), rtol=0, atol=0,
+        )  # fmt: skip
+        assert (folder / "run.toml").read_text() == (whole / "run.toml").read_text()
+        index = read_snapshot_index(folder / "snapshots.csv")
+        expected = read_snapshot_index(whole / "snapshots.csv")
+        assert [r[:2] + r[3:] for r in index] == [r[:2] + r[3:] for r in expected]
+        assert sorted(p.name for p in (folder / "snapshots").iterdir()) == [r[3] for r in expected]
 
 
 def test_the_cli_trains_as_long_as_the_library_by_default() -> None:

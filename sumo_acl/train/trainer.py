@@ -48,6 +48,11 @@ from sumo_acl.train.records import (
 from sumo_acl.train.workers import WorkerPool
 from sumo_acl.typedconfig import dumps
 
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
+
 CHECKPOINT_FILE = "checkpoint.pt"
 POLICY_FILE = "policy.pt"
 #: Policy snapshots during training, ``snapshots/policy_EPISODE.pt``, indexed in snapshots.csv.
@@ -137,6 +142,7 @@ class Trainer:
         #: One line for the user when ``--resume`` found nothing to resume (None otherwise).
         self.notice: str | None = None
         self._restart: list[Path] = []  # a killed run's files, removed before the new start
+        self._extend = False
         self._lock = RunLock(self.folder)
         if self.folder.is_dir():
             self._lock.acquire()  # before reading the folder: its writer may be at work
@@ -153,23 +159,57 @@ class Trainer:
             elif resume:
                 stored = (self.folder / CONFIG_FILE).read_text()
                 if stored != config_text:
-                    raise ValueError(self._differs())
+                    differing = settings_differ(stored, config_text)
+                    if [key for key, *_ in differing] != ["train.episodes"]:
+                        raise ValueError(self._differs(differing))
+                    self._extend = True  # to another episode count: run.toml is rewritten
             elif holds_run_files(self.folder):
                 raise ValueError(self._not_empty())
             # Nothing is written until the envs are up: bad input leaves no folder behind.
             self._config_text = config_text
             self._resume_state = self._load_checkpoint(checkpoint) if resume else None
+            if self._resume_state is not None:
+                self._resume_state = self._resume_to(self._resume_state, config.episodes)
             if resume:
                 self._remove_temporaries()
         except BaseException:
             self._lock.release()
             raise
 
-    def _differs(self) -> str:
+    def _differs(self, differing: list[tuple[str, Any, Any]] | None = None) -> str:
+        where = self.folder / CONFIG_FILE
+        if not differing:
+            return (
+                f"--resume: {where} is another run's (its method, seed, envs or scenario differ "
+                "from this command's); resume with the same ones"
+            )
+        listed = "; ".join(f"{key} = {old!r} there, {new!r} here" for key, old, new in differing)
         return (
-            f"--resume: {self.folder / CONFIG_FILE} differs from this command's method, seed, "
-            "envs, episodes or scenario; resume with the same ones"
+            f"--resume: this command's settings differ from {where}: {listed}; resume with the "
+            "run's own (only --episodes may change, to extend the run)"
         )
+
+    def _resume_to(self, state: dict[str, Any], episodes: int) -> dict[str, Any]:
+        """The checkpoint ``state`` to continue from towards ``episodes`` episodes in all.
+
+        A finished run extended to more episodes continues from the start of its last rollout
+        (kept in its final checkpoint), which it had cut short at its end: an extended run
+        ends exactly where an uninterrupted run of ``episodes`` ends.
+        """
+        done = int(state["episodes"])
+        if episodes < done:
+            raise ValueError(
+                f"--episodes {episodes}: the run in {self.folder} has trained {done} episodes "
+                f"already; give at least {done}"
+            )
+        if not state["complete"] or episodes == done:
+            return state
+        if "last_rollout" not in state:
+            raise ValueError(
+                f"--episodes {episodes}: the checkpoint in {self.folder} is from a sumo-acl that "
+                "kept no last rollout, so the run cannot be extended; train anew with another --out"
+            )
+        return {**state, **state["last_rollout"], "complete": False}
 
     def _not_empty(self) -> str:
         return (
@@ -186,7 +226,9 @@ class Trainer:
         found = [p for p in self.folder.iterdir() if p.name != LOCK_FILE]
         config = self.folder / CONFIG_FILE
         if config.exists() and config.read_text() != config_text:
-            raise ValueError(self._differs())
+            differing = settings_differ(config.read_text(), config_text)
+            if [key for key, *_ in differing] != ["train.episodes"]:  # it starts anew anyway
+                raise ValueError(self._differs(differing))
         foreign = sorted(p.name for p in found if p.name not in RUN_FILES and p.name[0] != ".")
         if foreign:
             raise ValueError(
@@ -226,6 +268,20 @@ class Trainer:
             return self._run()
         finally:
             self._lock.release()
+
+    def _extend_folder(self, done: int) -> None:
+        """Take the run on to its new episode count: its ``run.toml``, no snapshot past ``done``.
+
+        The snapshot dropped is the cut-short end's, which an uninterrupted longer run lacks.
+        """
+        atomic_write_text(self.folder / CONFIG_FILE, self._config_text)
+        index = self.folder / SNAPSHOT_INDEX
+        if not index.exists():
+            return
+        rows = read_snapshot_index(index)
+        for *_, name in (r for r in rows if r[0] > done):
+            (self.folder / SNAPSHOT_DIR / name).unlink(missing_ok=True)
+        write_snapshot_index(index, [r for r in rows if r[0] <= done])
 
     def _start_folder(self) -> None:
         """Create and lock the folder, clear a killed run's files, write ``run.toml``."""
@@ -289,6 +345,8 @@ class Trainer:
         try:
             if state is None:
                 self._start_folder()
+            elif self._extend:
+                self._extend_folder(done)
 
             metrics = MetricsCsv(self.folder, done if state is not None else None)
             board = TensorBoard(self.folder, done)
@@ -319,6 +377,14 @@ class Trainer:
             if not finished:
                 pool.start(rollout.capacity, plan(), ppo.numpy_actor())
             while not finished:
+                # Where this rollout starts: a finished run keeps it, to be extended from.
+                start_of_rollout = {
+                    "curriculum": curriculum.state_dict(),
+                    **({"members": sampler.state_dict()} if sampler is not None else {}),
+                    "episodes": done, "steps": steps, "faults": faults,
+                    "workers": _saved_workers(workers), "last_snapshot": last_snapshot,
+                    "wall_s": wall_before + time.perf_counter() - start,
+                }  # fmt: skip
                 parts = pool.finish()
                 for w, part in enumerate(parts):
                     rollout.put(
@@ -359,6 +425,8 @@ class Trainer:
                 rollout.keep(kept)
                 steps = int(step_at[kept - 1])
                 workers = [p.state for p in parts]
+                if finished:
+                    start_of_rollout["ppo"] = ppo.state_dict()
                 stats = ppo.update(rollout)
                 rollout.clear()
                 if not finished:  # the workers go on while the learner writes
@@ -398,6 +466,7 @@ class Trainer:
                         ppo, curriculum.state_dict(), done, steps, wall, workers, finished,
                         faults, last_snapshot,
                         sampler.state_dict() if sampler is not None else None,
+                        start_of_rollout if finished else None,
                     )  # fmt: skip
                     last_checkpoint = done
         finally:
@@ -423,27 +492,50 @@ class Trainer:
         faults: int,
         last_snapshot: int,
         members: dict[str, Any] | None,
+        last_rollout: dict[str, Any] | None,
     ) -> None:
         atomic_torch_save(
             {
                 **({"members": members} if members is not None else {}),
+                **({"last_rollout": last_rollout} if last_rollout is not None else {}),
                 "version": CHECKPOINT_VERSION,
                 "ppo": ppo.state_dict(),
                 "curriculum": curriculum,
                 "episodes": done,
                 "steps": steps,
                 "wall_s": wall,
-                # Observations as tensors: a weights-only load takes no numpy arrays.
-                "workers": [
-                    w if w is None or w["obs"] is None else {**w, "obs": torch.as_tensor(w["obs"])}
-                    for w in workers
-                ],
+                "workers": _saved_workers(workers),
                 "complete": complete,
                 "faults": faults,
                 "last_snapshot": last_snapshot,
             },
             self.folder / CHECKPOINT_FILE,
         )
+
+
+def _saved_workers(workers: list[dict[str, Any] | None]) -> list[dict[str, Any] | None]:
+    """Workers' states as a checkpoint keeps them."""
+    # Observations as tensors: a weights-only load takes no numpy arrays.
+    return [
+        w if w is None or w["obs"] is None else {**w, "obs": torch.as_tensor(w["obs"])}
+        for w in workers
+    ]
+
+
+def settings_differ(stored: str, wanted: str) -> list[tuple[str, Any, Any]]:
+    """The settings two ``run.toml`` texts give differently: (dotted key, stored, wanted)."""
+
+    def flat(table: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        for key, value in table.items():
+            if isinstance(value, dict):
+                out.update(flat(value, f"{prefix}{key}."))
+            else:
+                out[f"{prefix}{key}"] = value
+        return out
+
+    a, b = flat(tomllib.loads(stored)), flat(tomllib.loads(wanted))
+    return [(k, a.get(k), b.get(k)) for k in sorted(a.keys() | b.keys()) if a.get(k) != b.get(k)]
 
 
 def write_snapshot(folder: Path, actor: Actor, episodes: int, steps: int, wall: float) -> None:
@@ -457,9 +549,15 @@ def write_snapshot(folder: Path, actor: Actor, episodes: int, steps: int, wall: 
     save_policy(actor, folder / SNAPSHOT_DIR / name)
     index = folder / SNAPSHOT_INDEX
     rows = read_snapshot_index(index) if index.exists() else []
-    rows = [r for r in rows if r[0] < episodes] + [(episodes, steps, wall, name)]
+    write_snapshot_index(
+        index, [r for r in rows if r[0] < episodes] + [(episodes, steps, wall, name)]
+    )
+
+
+def write_snapshot_index(path: Path, rows: list[tuple[int, int, float, str]]) -> None:
+    """Write a ``snapshots.csv`` whole (atomically) from :func:`read_snapshot_index`'s rows."""
     atomic_write_text(
-        index,
+        path,
         "episode,step,wall_s,file\n"
         + "".join(f"{e},{st},{w:.3f},{SNAPSHOT_DIR}/{n}\n" for e, st, w, n in rows),
     )
