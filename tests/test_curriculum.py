@@ -39,17 +39,17 @@ def test_bandit_against_hand_computed_steps() -> None:
     # Episode 1: arm 2, return 5. History {5}: R_max = R_min, no spread yet -> r_norm 0.
     b.update(2, 5.0)
     assert b.last_rescaled == 0.0
-    np.testing.assert_allclose(b.target_weights, np.ones(7))
+    np.testing.assert_allclose(b.target_log_weights, np.ones(7))
     # Episode 2: arm 4, return -5. R_min -5, R_max 5: r_norm = 2(-5+5)/(5+5) - 1 = -1.
     b.update(4, -5.0)
     assert b.last_rescaled == pytest.approx(-1 / p)
-    assert b.target_weights[4] == pytest.approx(1 - 0.1 * 7)
-    np.testing.assert_allclose(b.weights, np.ones(7))  # not synced between
+    assert b.target_log_weights[4] == pytest.approx(1 - 0.1 * 7)
+    np.testing.assert_allclose(b.log_weights, np.ones(7))  # not synced between
     np.testing.assert_allclose(b.probabilities(), 1 / 7)
     # Episode 3: arm 4, return 0: r_norm = 2(0+5)/10 - 1 = 0; then the sync (3 = n_mab).
     b.update(4, 0.0)
     assert b.last_rescaled == pytest.approx(0.0)
-    np.testing.assert_allclose(b.weights, b.target_weights)
+    np.testing.assert_allclose(b.log_weights, b.target_log_weights)
     w = [1.0] * 7
     w[4] = 1 - 0.7
     np.testing.assert_allclose(b.probabilities(), [0.8 * q + 0.2 / 7 for q in softmax(w)])
@@ -57,8 +57,8 @@ def test_bandit_against_hand_computed_steps() -> None:
     p0 = b.probabilities()[0]
     b.update(0, 5.0)
     assert b.last_rescaled == pytest.approx(1 / p0)
-    assert b.target_weights[0] == pytest.approx(1 + 0.1 / p0)
-    assert b.weights[0] == 1.0  # not synced until episode 6
+    assert b.target_log_weights[0] == pytest.approx(1 + 0.1 / p0)
+    assert b.log_weights[0] == 1.0  # not synced until episode 6
 
 
 def test_k0_k1_rescaling() -> None:
@@ -73,9 +73,9 @@ def test_target_syncs_exactly_every_n_mab() -> None:
     rng = np.random.default_rng(0)
     synced_at = []
     for episode in range(1, 21):
-        before = b.weights.copy()
+        before = b.log_weights.copy()
         b.update(int(rng.integers(7)), float(rng.normal()))
-        if not np.array_equal(before, b.weights):
+        if not np.array_equal(before, b.log_weights):
             synced_at.append(episode)
     assert synced_at == [5, 10, 15, 20]
 
@@ -144,11 +144,11 @@ def test_make_curriculum_unknown_method() -> None:
 def test_a_state_with_integer_weights_still_learns_in_floats() -> None:
     """A state written by hand or through JSON may hold integers; weights must stay floats."""
     b = BanditCurriculum(0, init="equal", n_mab=1, alpha=0.1)
-    state = {**b.state_dict(), "weights": [1] * 7, "target_weights": [1] * 7}
+    state = {**b.state_dict(), "log_weights": [1] * 7, "target_log_weights": [1] * 7}
     b.load_state_dict(state)
     b.r_min, b.r_max = 0.0, 10.0
     b.update(3, 10.0)  # r_norm = 1, p = 1/7: the target weight grows by 0.7, synced at once
-    assert b.target_weights[3] == pytest.approx(1.7) and b.weights[3] == pytest.approx(1.7)
+    assert b.target_log_weights[3] == pytest.approx(1.7) and b.log_weights[3] == pytest.approx(1.7)
 
 
 def test_make_curriculum_passes_every_setting_on() -> None:
@@ -160,7 +160,7 @@ def test_make_curriculum_passes_every_setting_on() -> None:
         b = make_curriculum(method, settings, 0)
         assert isinstance(b, BanditCurriculum)
         assert (b.eta, b.n_mab, b.alpha, b.k0, b.k1) == (0.3, 7, 0.01, 0.5, 2.0)
-        np.testing.assert_array_equal(b.weights, initial_weights(init))  # type: ignore[arg-type]
+        np.testing.assert_array_equal(b.log_weights, initial_weights(init))  # type: ignore[arg-type]
     fixed = make_curriculum("fixed-ppo", settings, 0)
     assert isinstance(fixed, FixedCurriculum) and fixed.sample() == 3
     manual = make_curriculum("manual-cppo", settings, 0)
@@ -169,15 +169,15 @@ def test_make_curriculum_passes_every_setting_on() -> None:
     lp = make_curriculum("rd-acppo-lp", dataclasses.replace(settings, lp_window=9), 0)
     assert isinstance(lp, ProgressCurriculum) and lp.window == 9
     assert (lp.eta, lp.n_mab, lp.alpha, lp.k0, lp.k1) == (0.3, 7, 0.01, 0.5, 2.0)
-    np.testing.assert_array_equal(lp.weights, initial_weights("exp"))
+    np.testing.assert_array_equal(lp.log_weights, initial_weights("exp"))
     log = dataclasses.replace(settings, exp_reading="log")
     for method in ("rd-acppo-exp", "rd-acppo-lp"):
         b = make_curriculum(method, log, 0)
         assert isinstance(b, BanditCurriculum)
-        np.testing.assert_array_equal(b.weights, initial_weights("exp-log"))
+        np.testing.assert_array_equal(b.log_weights, initial_weights("exp-log"))
     equal = make_curriculum("rd-acppo-equal", log, 0)
     assert isinstance(equal, BanditCurriculum)
-    np.testing.assert_array_equal(equal.weights, initial_weights("equal"))
+    np.testing.assert_array_equal(equal.log_weights, initial_weights("equal"))
 
 
 def test_the_two_readings_of_exp() -> None:
@@ -200,7 +200,7 @@ def _ratio(p: np.ndarray) -> np.ndarray:
 def test_bandit_defaults_are_the_scenario_defaults() -> None:
     b, s = BanditCurriculum(0), CurriculumSettings()
     assert (b.eta, b.n_mab, b.alpha, b.k0, b.k1) == (s.eta, s.n_mab, s.alpha, s.k0, s.k1)
-    np.testing.assert_array_equal(b.weights, initial_weights("exp"))
+    np.testing.assert_array_equal(b.log_weights, initial_weights("exp"))
     assert b.last_rescaled == 0.0  # nothing rescaled before the first episode
 
 
@@ -298,28 +298,28 @@ def test_progress_bandit_against_hand_computed_steps() -> None:
         b.update(3, r)
         b.update(5, 100.0)
         assert b.progress(3) is None
-    np.testing.assert_array_equal(b.target_weights, np.ones(7))
+    np.testing.assert_array_equal(b.target_log_weights, np.ones(7))
     assert (b.r_min, b.r_max) == (math.inf, -math.inf)
     # Fourth return: windows (1, 3) and (5, 7): LP = |6 - 2| = 4. One value in the range: 0.
     b.update(3, 7.0)
     assert b.progress(3) == pytest.approx(4.0)
-    assert b.last_rescaled == 0.0 and b.target_weights[3] == 1.0
+    assert b.last_rescaled == 0.0 and b.target_log_weights[3] == 1.0
     # Fifth: windows (3, 5), (7, 1): LP = |4 - 4| = 0 = R_min, R_max = 4 -> r_norm = -1.
     b.update(3, 1.0)
     assert b.progress(3) == 0.0
     assert b.last_rescaled == pytest.approx(-1 / p)
-    assert b.target_weights[3] == pytest.approx(1 - 0.1 * 7)
+    assert b.target_log_weights[3] == pytest.approx(1 - 0.1 * 7)
     # Sixth: windows (5, 7), (1, 11): LP = |6 - 6| = 0 again; seventh: (7, 1), (11, 11):
     # LP = |11 - 4| = 7, the new R_max: r_norm = 1.
     b.update(3, 11.0)
     b.update(3, 11.0)
     assert b.progress(3) == pytest.approx(7.0) and b.last_rescaled == pytest.approx(1 / p)
-    assert b.target_weights[3] == pytest.approx(1 - 0.7 - 0.7 + 0.7)
+    assert b.target_log_weights[3] == pytest.approx(1 - 0.7 - 0.7 + 0.7)
     # The other arm has a constant return: its progress is 0 once it has two windows.
     assert b.progress(5) is None
     b.update(5, 100.0)
     assert b.progress(5) == 0.0
-    assert b.target_weights[5] == pytest.approx(1 - 0.7)  # (0 - 0) / (7 - 0) -> -1
+    assert b.target_log_weights[5] == pytest.approx(1 - 0.7)  # (0 - 0) / (7 - 0) -> -1
 
 
 def test_progress_bandit_moves_to_the_arm_that_is_still_improving() -> None:
@@ -353,7 +353,7 @@ def test_progress_bandit_window_bounds_and_defaults() -> None:
     assert (d.window, d.eta, d.n_mab, d.alpha, d.k0, d.k1) == (
         s.lp_window, s.eta, s.n_mab, s.alpha, s.k0, s.k1,
     )  # fmt: skip
-    np.testing.assert_array_equal(d.weights, initial_weights("exp"))
+    np.testing.assert_array_equal(d.log_weights, initial_weights("exp"))
 
 
 def test_progress_bandit_restored_keeps_only_its_last_two_windows() -> None:
@@ -366,4 +366,33 @@ def test_progress_bandit_restored_keeps_only_its_last_two_windows() -> None:
     for c in (a, b):
         c.update(1, 20.0)  # windows (3, 4), (5, 20): LP = |12.5 - 3.5| = 9
         assert c.progress(1) == pytest.approx(9.0)
-    np.testing.assert_array_equal(a.target_weights, b.target_weights)
+    np.testing.assert_array_equal(a.target_log_weights, b.target_log_weights)
+
+
+def test_a_checkpoint_s_state_from_before_the_log_names_loads() -> None:
+    """Checkpoints until 2026-12-24 hold "weights" and "target_weights"."""
+    b = BanditCurriculum(0, init="equal", n_mab=5, alpha=0.1)
+    b.r_min, b.r_max = 0.0, 10.0
+    for arm in (1, 2, 2):
+        b.update(arm, 3.0 * arm)
+    state = b.state_dict()
+    old = {k: v for k, v in state.items() if k not in ("log_weights", "target_log_weights")}
+    old |= {"weights": state["log_weights"], "target_weights": state["target_log_weights"]}
+    c = BanditCurriculum(1, init="exp", n_mab=5, alpha=0.1)
+    c.load_state_dict(old)
+    assert c.state_dict() == state
+
+
+def test_probabilities_are_the_sampling_bandit_s_and_move_only_at_a_sync() -> None:
+    b = BanditCurriculum(0, init="exp", n_mab=4, alpha=0.1)
+    b.r_min, b.r_max = 0.0, 10.0
+    start = b.probabilities()
+    for k in range(3):
+        b.update(k, 10.0)
+        np.testing.assert_array_equal(b.probabilities(), start)
+        assert not np.allclose(b.target_probabilities(), start)
+        np.testing.assert_allclose(
+            b.target_probabilities(), mixed_softmax(b.target_log_weights, b.eta)
+        )
+    b.update(3, 10.0)  # the fourth: the sampling bandit copies the target's
+    np.testing.assert_array_equal(b.probabilities(), b.target_probabilities())

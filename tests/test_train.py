@@ -105,7 +105,7 @@ def test_training_seeds_and_the_returns_the_curriculum_learns_from(
     for r, e in zip(rows, env.episodes[:40], strict=True):
         replay.update(int(r["n_sv"]), sum(e))
     expected = replay.state_dict()
-    for key in ("weights", "target_weights", "r_min", "r_max", "episodes"):
+    for key in ("log_weights", "target_log_weights", "r_min", "r_max", "episodes"):
         np.testing.assert_allclose(state[key], expected[key], rtol=1e-12)
     assert (state["r_min"], state["r_max"]) == pytest.approx((min(returns), max(returns)))
 

@@ -9,6 +9,8 @@ import numpy as np
 from sumo_acl.curriculum.base import N_ARMS, Curriculum
 
 InitialWeights = Literal["exp", "exp-log", "equal"]
+#: The state-dict keys of the sampling and the target bandit's log-weights.
+LOG_WEIGHT_KEYS = ("log_weights", "target_log_weights")
 
 
 def initial_weights(kind: InitialWeights) -> np.ndarray:
@@ -36,12 +38,22 @@ def mixed_softmax(weights: np.ndarray, eta: float) -> np.ndarray:
 class BanditCurriculum(Curriculum):
     """Exponential-weight bandit with epsilon mixing, rescaled rewards and a target bandit.
 
-    The sampling bandit's weights ``w`` give the distribution (Eq. 2). After an episode on
+    The paper's weights ``w`` are log-weights: they enter Eq. (2)'s softmax as e^{w_i}, so they
+    can go negative (:attr:`log_weights`, :attr:`target_log_weights`). The sampling bandit's
+    give the distribution episodes draw from (:meth:`probabilities`). After an episode on
     arm i with return r, r is rescaled over the history of returns (Eq. 4),
     r_norm = 2 (r - k0 R_min) / (k1 R_max - k0 R_min) - 1, divided by p_i (the probability
-    it was sampled with), and the *target* bandit's weight grows by alpha * r_hat (Eq. 5).
-    Every ``n_mab`` episodes the sampling bandit copies the target's weights (Eq. 6).
-    Before the history spans two distinct returns, r_norm is 0.
+    it was sampled with), and the *target* bandit's log-weight grows by alpha * r_hat (Eq. 5).
+    Every ``n_mab`` episodes the sampling bandit copies the target's (Eq. 6): in between,
+    :meth:`probabilities` stays put. Before the history spans two distinct returns, r_norm is 0.
+
+    In a loop of one's own, with a sync every 100 episodes instead of the paper's 1000::
+
+        bandit = BanditCurriculum(seed=0, init="exp", n_mab=100, alpha=0.01)
+        for episode in range(300):
+            n_sv = bandit.sample()  # env.reset(options={"n_sv": n_sv}), run the episode
+            bandit.update(n_sv, episode_return)
+        bandit.probabilities()  # moved at episodes 100, 200 and 300
     """
 
     def __init__(
@@ -61,16 +73,26 @@ class BanditCurriculum(Curriculum):
         if n_mab < 1:
             raise ValueError(f"n_mab = {n_mab}: must be >= 1")
         self.eta, self.n_mab, self.alpha, self.k0, self.k1 = eta, n_mab, alpha, k0, k1
-        self.weights = initial_weights(init)
-        self.target_weights = self.weights.copy()
+        self.log_weights = initial_weights(init)
+        """The sampling bandit's log-weights (Eq. 2): :meth:`probabilities` is their softmax."""
+        self.target_log_weights = self.log_weights.copy()
+        """The target bandit's log-weights, grown by every update (Eq. 5)."""
         self.r_min = np.inf
         self.r_max = -np.inf
         self.last_rescaled = 0.0
         """r_hat of the latest update, for logging."""
 
     def probabilities(self) -> np.ndarray:
-        """Eq. (2) over the sampling bandit's weights."""
-        return mixed_softmax(self.weights, self.eta)
+        """The sampling bandit's distribution (Eq. 2), the one episodes draw from.
+
+        It moves only every ``n_mab`` episodes, when the sampling bandit copies the target's
+        log-weights (Eq. 6); :meth:`target_probabilities` moves with every update.
+        """
+        return mixed_softmax(self.log_weights, self.eta)
+
+    def target_probabilities(self) -> np.ndarray:
+        """Eq. (2) over the target bandit's log-weights: where the next sync will move to."""
+        return mixed_softmax(self.target_log_weights, self.eta)
 
     def rescale(self, episode_return: float) -> float:
         """Eq. (4): r_norm in [-1, 1] over the return history (which must include it)."""
@@ -89,26 +111,28 @@ class BanditCurriculum(Curriculum):
         self.r_min = min(self.r_min, signal)
         self.r_max = max(self.r_max, signal)
         self.last_rescaled = self.rescale(signal) / p
-        self.target_weights[arm] += self.alpha * self.last_rescaled
+        self.target_log_weights[arm] += self.alpha * self.last_rescaled
 
     def _sync(self) -> None:
         """Eq. (6): every n_mab episodes (counting the one being reported) the copy."""
         if (self.episodes + 1) % self.n_mab == 0:
-            self.weights = self.target_weights.copy()
+            self.log_weights = self.target_log_weights.copy()
 
     def state_dict(self) -> dict[str, Any]:
-        """Weights of both bandits, the return history's range, and the base state."""
+        """Log-weights of both bandits, the return history's range, and the base state."""
         return {
             **super().state_dict(),
-            "weights": self.weights.tolist(),
-            "target_weights": self.target_weights.tolist(),
+            "log_weights": self.log_weights.tolist(),
+            "target_log_weights": self.target_log_weights.tolist(),
             "r_min": self.r_min,
             "r_max": self.r_max,
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
-        """Restore a :meth:`state_dict`."""
+        """Restore a :meth:`state_dict` (or one of a checkpoint from before the log- names)."""
         super().load_state_dict(state)
-        self.weights = np.asarray(state["weights"], dtype=float)
-        self.target_weights = np.asarray(state["target_weights"], dtype=float)
+        legacy = "log_weights" not in state  # keys "weights", "target_weights" until 2026-12-24
+        sampling, target = ("weights", "target_weights") if legacy else LOG_WEIGHT_KEYS
+        self.log_weights = np.asarray(state[sampling], dtype=float)
+        self.target_log_weights = np.asarray(state[target], dtype=float)
         self.r_min, self.r_max = float(state["r_min"]), float(state["r_max"])
