@@ -334,7 +334,7 @@ def _evaluate(args: argparse.Namespace) -> int:
         if args.policy.suffix == ".zip":
             from sumo_acl.integrations import require_sb3
 
-            policy = require_sb3().load_sb3_policy(args.policy, obs_shape)
+            policy = require_sb3().load_sb3_policy(args.policy, obs_shape, args.trust_pickle)
         else:
             policy = load_policy(args.policy, expect=PolicyShape(obs_shape, len(ACTIONS), 0, ""))
         info = output.run_info(args.policy.resolve().parent)
@@ -558,6 +558,9 @@ def build_parser() -> argparse.ArgumentParser:
         help="traffic mode instead of the scenario's (steady: N_sv SVs all along)",
     )
     ev.add_argument("--ego-arm", metavar="ARM", help=EGO_ARM_HELP)
+    ev.add_argument("--trust-pickle", action="store_true",
+                    help="an SB3 .zip: unpickle it as SB3's load does (runs the file's "
+                    "code: only for files you trust), where weights cannot rebuild it")  # fmt: skip
     ev.add_argument("--no-ssm", action="store_true",
                     help="SUMO: no surrogate safety measures (faster)")  # fmt: skip
     ev.add_argument("--out", type=Path, help="output folder (not with --snapshots)")

@@ -22,10 +22,12 @@ from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv
 from test_faults import FAULTY_ID
+from torch import nn
 
 from sumo_acl.cli import main
 from sumo_acl.curriculum import BanditCurriculum, make_curriculum
 from sumo_acl.envs import SUMO_ENV_ID
+from sumo_acl.envs.observation import observation_shape
 from sumo_acl.evaluation import evaluate
 from sumo_acl.evaluation.output import run_info
 from sumo_acl.evaluation.report import _name
@@ -173,6 +175,83 @@ def test_bad_sb3_files_get_one_line(tmp_path: Path, capsys: pytest.CaptureFixtur
     assert not (tmp_path / "e").exists()
     with pytest.raises(FileNotFoundError, match="not found"):
         load_sb3_policy(tmp_path / "missing.zip")
+
+
+class _Touch:
+    """Unpickling this creates a file: the stand-in for code a hostile .zip would run."""
+
+    def __init__(self, marker: Path) -> None:
+        self.marker = marker
+
+    def __reduce__(self) -> tuple[Any, tuple[str, str]]:
+        return (open, (str(self.marker), "w"))
+
+
+def test_a_zip_whose_pickle_runs_code_is_loaded_from_its_weights_alone(
+    sb3_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import base64
+    import json
+    import pickle
+    import zipfile
+
+    marker = tmp_path / "code-ran"
+    hostile = tmp_path / "hostile.zip"
+    with zipfile.ZipFile(sb3_run / SB3_MODEL_FILE) as src, zipfile.ZipFile(hostile, "w") as dst:
+        for item in src.infolist():
+            payload = src.read(item)
+            if item.filename == "data":
+                data = json.loads(payload)
+                evil = base64.b64encode(pickle.dumps(_Touch(marker))).decode()
+                for key in ("policy_class", "observation_space", "action_space"):
+                    data[key][":serialized:"] = evil
+                payload = json.dumps(data).encode()
+            dst.writestr(item, payload)
+    shape = observation_shape(load_scenario().observation)
+    obs = np.random.default_rng(1).normal(size=(256, *shape)).astype(np.float32)
+    expected = load_policy(sb3_run / "policy.pt").greedy(obs)
+    policy = load_sb3_policy(hostile)
+    assert not marker.exists()
+    assert np.array_equal(policy.predict(obs, deterministic=True)[0], expected)
+    trusted = load_sb3_policy(sb3_run / SB3_MODEL_FILE, trust_pickle=True)  # the honest file
+    assert np.array_equal(trusted.predict(obs, deterministic=True)[0], expected)
+    out = tmp_path / "e"
+    argv = ["evaluate", "--policy", str(hostile), "--episodes", "1", "--n-sv", "0", "--no-ssm",
+            "--no-progress", "--out", str(out)]  # fmt: skip
+    assert main(argv) == 0 and not marker.exists()
+    # Only when asked: SB3's own reading unpickles it, and the file's code runs.
+    assert main([*argv[:-1], str(tmp_path / "t"), "--trust-pickle"]) == 2
+    assert marker.exists()
+    err = capsys.readouterr().err.strip()
+    assert (
+        err.startswith(f"sumo-acl: error: policy file {hostile}: not a readable")
+        and "\n" not in err
+    )
+
+
+@pytest.mark.parametrize("algo", ["a2c", "dqn"])
+def test_other_sb3_models_load_from_their_weights_as_sb3_loads_them(
+    algo: str, tmp_path: Path
+) -> None:
+    from stable_baselines3 import A2C, DQN
+
+    env = gym.make(SUMO_ENV_ID)
+    if algo == "a2c":  # a policy unlike ours: two layers each, ReLU
+        kwargs = {"net_arch": {"pi": [32, 16], "vf": [8]}, "activation_fn": nn.ReLU}
+        model: Any = A2C("MlpPolicy", env, seed=3, device="cpu", policy_kwargs=kwargs)
+    else:
+        model = DQN("MlpPolicy", env, seed=3, device="cpu", policy_kwargs={"net_arch": [24, 12]})
+    env.close()
+    path = tmp_path / "model.zip"
+    model.save(path)
+    rows, cols = observation_shape(load_scenario().observation)
+    obs = np.random.default_rng(2).normal(size=(256, rows, cols)).astype(np.float32)
+    theirs = type(model).load(path, device="cpu").predict(obs, deterministic=True)[0]
+    ours = load_sb3_policy(path).predict(obs, deterministic=True)[0]
+    assert np.array_equal(ours, theirs) and len(set(theirs.tolist())) > 1
+    expected = f"weights for {rows * cols} observation values and 5 actions; the env has "
+    with pytest.raises(ValueError, match=expected):
+        load_sb3_policy(path, obs_shape=(rows + 1, cols))
 
 
 def test_sb3_run_folder_rules(

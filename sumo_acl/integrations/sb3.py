@@ -30,16 +30,14 @@ import torch
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.policies import ActorCriticPolicy, BasePolicy
-from stable_baselines3.common.save_util import load_from_zip_file
 from stable_baselines3.common.torch_layers import FlattenExtractor
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv
 from torch import nn
 
 from sumo_acl.curriculum import N_ARMS, Curriculum
 from sumo_acl.envs import ENV_IDS, SUMO_ENV_ID
-from sumo_acl.envs.intersection import ACTIONS
-from sumo_acl.envs.observation import observation_shape
-from sumo_acl.ppo.policy import Actor, PolicyShape, first_line
+from sumo_acl.integrations.sb3_zip import load_sb3_policy as load_sb3_policy  # re-exported
+from sumo_acl.ppo.policy import Actor, PolicyShape
 from sumo_acl.scenario import Scenario, load_scenario
 from sumo_acl.scenario.schema import PpoSettings
 from sumo_acl.sim.events import SimulatorFault
@@ -392,40 +390,3 @@ def actor_from_sb3(policy: BasePolicy) -> Actor:
     actor.net[2].load_state_dict(policy.action_net.state_dict())
     actor.eval()
     return actor
-
-
-def load_sb3_policy(path: str | Path, obs_shape: tuple[int, ...] | None = None) -> BasePolicy:
-    """The policy of a model saved by SB3's ``model.save`` (PPO, A2C, DQN, ...), on the CPU.
-
-    ``sumo_acl.evaluation.evaluate`` runs it greedily (its ``predict(deterministic=True)``).
-
-    Checked against the env's observation (``obs_shape``: 7 x 6, 8 x 6 with the clock row;
-    None: the committed paper scenario's) and actions (5); a clear ``ValueError`` otherwise. As
-    with SB3's own ``load``, the file is unpickled: load only files you trust.
-    """
-    if obs_shape is None:
-        obs_shape = observation_shape(load_scenario().observation)
-    path = Path(path)
-    if not path.is_file():
-        raise FileNotFoundError(f"policy file {path}: not found")
-    try:
-        data, params, _ = load_from_zip_file(path, device="cpu", print_system_info=False)
-    except Exception as err:
-        raise ValueError(
-            f"policy file {path}: not a readable stable-baselines3 .zip ({first_line(err)})"
-        ) from None
-    if not data or "policy_class" not in data or not params or "policy" not in params:
-        raise ValueError(f"policy file {path}: a .zip without an SB3 policy")
-    obs_space, act_space = data.get("observation_space"), data.get("action_space")
-    want = tuple(obs_shape)
-    if getattr(obs_space, "shape", None) != want or getattr(act_space, "n", None) != len(ACTIONS):
-        raise ValueError(
-            f"policy file {path}: observation {getattr(obs_space, 'shape', None)} and "
-            f"{getattr(act_space, 'n', None)} actions; the env has observation {want} and "
-            f"{len(ACTIONS)} actions"
-        )
-    kwargs = data.get("policy_kwargs") or {}
-    policy = data["policy_class"](obs_space, act_space, lambda _: 0.0, **kwargs)
-    policy.load_state_dict(params["policy"])
-    policy.set_training_mode(False)
-    return policy
