@@ -157,3 +157,21 @@ def test_run_info_from_run_toml_or_path(tmp_path: Path) -> None:
     info = run_info(tmp_path / "highway" / "manual-cppo" / "seed2")
     assert (info.method, info.seed, info.backend) == ("manual-cppo", 2, "highway")
     assert run_info(tmp_path / "x").method is None
+
+
+def test_records_in_memory_are_those_the_episodes_file_holds(tmp_path: Path) -> None:
+    """What evaluate prints (from its records) and what a report reads back from episodes.csv
+    are the same numbers: an env's time such as 8.700000000000001 is kept as the file keeps it,
+    so a mean on a rounding edge rounds the same way in both."""
+    from sumo_acl.drivers import make_driver
+    from sumo_acl.envs import SUMO_ENV_ID
+    from sumo_acl.evaluation import evaluate, summarize
+    from sumo_acl.evaluation.output import write_episodes
+
+    scenario = load_scenario()
+    records = evaluate(make_driver("faster", scenario), SUMO_ENV_ID, scenario, [0, 2], 6, 0)
+    path = tmp_path / "episodes.csv"
+    write_episodes(path, records)
+    assert read_episodes(path) == records
+    assert summarize(read_episodes(path)) == summarize(records)
+    assert all(r.time == round(r.time, 6) and r.ret == round(r.ret, 6) for r in records)

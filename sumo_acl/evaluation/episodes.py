@@ -167,6 +167,19 @@ def episode_plan(
     ]
 
 
+#: Decimals an episode record's measures keep (``episodes.csv`` writes them so).
+DECIMALS = 6
+
+
+def kept(value: float) -> float:
+    """``value`` as an episode record keeps it: :data:`DECIMALS` decimals.
+
+    NaN becomes ``math.nan``, one object, so that records compare equal, NaNs included.
+    """
+    value = float(value)
+    return math.nan if math.isnan(value) else round(value, DECIMALS)
+
+
 def run_episode(
     env: gym.Env[Any, Any],
     act: Callable[[np.ndarray], int],
@@ -185,10 +198,13 @@ def run_episode(
         if terminated or truncated:
             break
     measures = info.get("ssm")
+    # Kept as episodes.csv keeps them, so that what evaluate prints and what a report reads
+    # from the file are the same numbers (a mean time of 23.049999 against 23.05).
     return EpisodeRecord(
-        episode.n_sv, episode.task, episode.seed, info["outcome"], info["time"], total,
-        min_ttc=measures.min_ttc if measures else math.nan,
-        min_pet=measures.min_pet if measures else math.nan,
+        episode.n_sv, episode.task, episode.seed, info["outcome"], kept(info["time"]),
+        kept(total),
+        min_ttc=kept(measures.min_ttc) if measures else math.nan,
+        min_pet=kept(measures.min_pet) if measures else math.nan,
         discounted=discounted if gamma is not None else math.nan,
         hard_braking=info.get("hard_braking"),
     )  # fmt: skip

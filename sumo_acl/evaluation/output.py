@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any
 from sumo_acl.atomic import atomic_write_text
 from sumo_acl.curriculum import METHODS
 from sumo_acl.envs import ENV_IDS
-from sumo_acl.evaluation.episodes import EpisodeRecord, SafetySummary, Summary, summarize
+from sumo_acl.evaluation.episodes import EpisodeRecord, SafetySummary, Summary, kept, summarize
 from sumo_acl.evaluation.paper import LEARNER_MARK
 from sumo_acl.sim.events import OUTCOMES
 from sumo_acl.typedconfig import ConfigError, dumps, load
@@ -88,7 +88,7 @@ def _cell(value: Any) -> str:
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return ""  # empty: not measured
     if isinstance(value, float):
-        return repr(round(value, 6))
+        return repr(kept(value))
     return str(value)
 
 
