@@ -47,3 +47,45 @@ def test_a_policy_without_run_toml_takes_the_default(tmp_path: Path) -> None:
     (tmp_path / "run.toml").write_text('[train]\nmethod = "x"\n[traffic]\nmode = "sideways"\n')
     with pytest.raises(ConfigError, match=r"run\.toml: traffic\.mode = 'sideways'"):
         run_scenario(tmp_path)
+
+
+def test_a_run_folder_moved_with_its_network_still_finds_it(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """run.toml names the network relative to the run folder (as a scenario file does), so a
+    run committed or moved together with its networks tests on its own junction; a run.toml
+    that names it absolutely (older runs) still resumes."""
+    import dataclasses
+    import re
+    import shutil
+
+    from sumo_acl.train import TrainConfig, Trainer
+
+    tee = Path(__file__).resolve().parents[1] / "networks" / "families" / "heldout" / "heldout-000"
+    project = tmp_path / "a"
+    shutil.copytree(tee, project / "networks" / "t3")
+    base = small_ppo(load_fixed())
+    scenario = dataclasses.replace(
+        base, network=dataclasses.replace(base.network, dir=str(project / "networks" / "t3"))
+    )
+    run = project / "results" / "run"
+    config = TrainConfig("random-cppo", episodes=3, seed=1)
+    Trainer(config, scenario, run, progress=False).run()
+    text = (run / "run.toml").read_text()
+    assert 'dir = "../../networks/t3"' in text
+    moved = tmp_path / "b"
+    shutil.move(project, moved)
+    found = run_scenario(moved / "results" / "run")
+    assert found is not None and found.network.dir == str(moved / "networks" / "t3")
+    policy = moved / "results" / "run" / "policy.pt"
+    test = ["evaluate", "--policy", str(policy), "--episodes", "2", "--n-sv", "0", "--no-ssm",
+            "--no-progress", "--out", str(tmp_path / "e")]  # fmt: skip
+    assert main(test) == 0
+    assert "(network " not in capsys.readouterr().out
+    # The older form, an absolute folder: the same settings, so --resume takes the run on.
+    old = re.sub(r'dir = "[^"]*"', f'dir = "{moved / "networks" / "t3"}"', text)
+    (moved / "results" / "run" / "run.toml").write_text(old)
+    moved_scenario = dataclasses.replace(scenario, network=found.network)
+    longer = dataclasses.replace(config, episodes=5)
+    done = Trainer(longer, moved_scenario, moved / "results" / "run", resume=True, progress=False)
+    assert done.run().episodes == 5

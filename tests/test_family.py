@@ -414,7 +414,7 @@ def test_train_takes_a_network_folder_and_a_traffic_mode(tmp_path: Path) -> None
             "--out", str(run)]  # fmt: skip
     assert main(argv) == 0
     recorded = tomllib.loads((run / "run.toml").read_text())
-    assert recorded["network"]["dir"] == str(tee.resolve())
+    assert (run / recorded["network"]["dir"]).resolve() == tee.resolve()  # relative to the run
     assert recorded["traffic"]["mode"] == "fixed"
     tasks = {row["task"] for row in read_metrics(run / "metrics.csv")}
     assert tasks and tasks <= {"left", "right"}

@@ -213,6 +213,9 @@ def run_scenario(folder: Path) -> Scenario | None:
     with open(config, "rb") as f:
         data = tomllib.load(f)
     data.pop("train", None)
+    network = data.get("network")
+    if isinstance(network, dict) and isinstance(network.get("dir"), str):
+        network["dir"] = str((folder / network["dir"]).resolve())  # relative to the run folder
     try:
         return load(Scenario, data)
     except ConfigError as err:

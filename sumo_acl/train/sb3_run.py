@@ -39,9 +39,10 @@ LEARNERS = ("ours", "sb3")
 SB3_MODEL_FILE = "model.zip"
 
 
-def sb3_run_config_text(config: TrainConfig, scenario: Scenario) -> str:
+def sb3_run_config_text(config: TrainConfig, scenario: Scenario, folder: Path) -> str:
     """``run.toml`` of an SB3 run: ours, with ``learner = "sb3"`` first in ``[train]``."""
-    return run_config_text(config, scenario).replace("[train]\n", '[train]\nlearner = "sb3"\n', 1)
+    text = run_config_text(config, scenario, folder)
+    return text.replace("[train]\n", '[train]\nlearner = "sb3"\n', 1)
 
 
 def train_sb3(
@@ -75,7 +76,7 @@ def train_sb3(
     try:
         folder.mkdir(parents=True, exist_ok=True)
         lock.acquire()
-        atomic_write_text(folder / CONFIG_FILE, sb3_run_config_text(config, scenario))
+        atomic_write_text(folder / CONFIG_FILE, sb3_run_config_text(config, scenario, folder))
         model = Sb3PPO(
             "MlpPolicy", env, seed=model_seed, device="cpu", verbose=0,
             tensorboard_log=str(folder / TENSORBOARD_DIR), **kwargs,

@@ -13,7 +13,9 @@ uninterrupted run ends. A run is reproducible from its seed for a given number o
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import os
 import shutil
 import sys
 import time
@@ -115,8 +117,17 @@ class TrainSummary:
     folder: Path
 
 
-def run_config_text(config: TrainConfig, scenario: Scenario) -> str:
-    """The run's ``run.toml``: the train settings, then the scenario exactly as used."""
+def run_config_text(config: TrainConfig, scenario: Scenario, folder: Path | None = None) -> str:
+    """The run's ``run.toml``: the train settings, then the scenario exactly as used.
+
+    With the run's ``folder``, the network folder is written relative to it (as a scenario
+    file's is to the file), so that a run committed or moved with its networks finds them.
+    """
+    if folder is not None:
+        where = os.path.relpath(Path(scenario.network.dir).resolve(), Path(folder).resolve())
+        scenario = dataclasses.replace(
+            scenario, network=dataclasses.replace(scenario.network, dir=where)
+        )
     return f"# sumo-acl training run\n[train]\n{dumps(config)}\n{dumps(scenario)}"
 
 
@@ -138,7 +149,7 @@ class Trainer:
         self.progress_enabled = progress
         self.subprocess = subprocess
         checkpoint = self.folder / CHECKPOINT_FILE
-        config_text = run_config_text(config, scenario)
+        config_text = run_config_text(config, scenario, self.folder)
         #: One line for the user when ``--resume`` found nothing to resume (None otherwise).
         self.notice: str | None = None
         self._restart: list[Path] = []  # a killed run's files, removed before the new start
@@ -159,10 +170,13 @@ class Trainer:
             elif resume:
                 stored = (self.folder / CONFIG_FILE).read_text()
                 if stored != config_text:
-                    differing = settings_differ(stored, config_text)
-                    if [key for key, *_ in differing] != ["train.episodes"]:
+                    differing = settings_differ(stored, config_text, self.folder)
+                    keys = [key for key, *_ in differing]
+                    if keys and keys != ["train.episodes"]:
                         raise ValueError(self._differs(differing))
-                    self._extend = True  # to another episode count: run.toml is rewritten
+                    # To another episode count: run.toml is rewritten. (No key at all: the
+                    # same settings written otherwise, such as an absolute network folder.)
+                    self._extend = bool(keys)
             elif holds_run_files(self.folder):
                 raise ValueError(self._not_empty())
             # Nothing is written until the envs are up: bad input leaves no folder behind.
@@ -226,8 +240,8 @@ class Trainer:
         found = [p for p in self.folder.iterdir() if p.name != LOCK_FILE]
         config = self.folder / CONFIG_FILE
         if config.exists() and config.read_text() != config_text:
-            differing = settings_differ(config.read_text(), config_text)
-            if [key for key, *_ in differing] != ["train.episodes"]:  # it starts anew anyway
+            differing = settings_differ(config.read_text(), config_text, self.folder)
+            if [key for key, *_ in differing] not in ([], ["train.episodes"]):  # starts anew
                 raise ValueError(self._differs(differing))
         foreign = sorted(p.name for p in found if p.name not in RUN_FILES and p.name[0] != ".")
         if foreign:
@@ -522,8 +536,12 @@ def _saved_workers(workers: list[dict[str, Any] | None]) -> list[dict[str, Any] 
     ]
 
 
-def settings_differ(stored: str, wanted: str) -> list[tuple[str, Any, Any]]:
-    """The settings two ``run.toml`` texts give differently: (dotted key, stored, wanted)."""
+def settings_differ(stored: str, wanted: str, folder: Path) -> list[tuple[str, Any, Any]]:
+    """The settings two ``run.toml`` texts of the run in ``folder`` give differently.
+
+    Each as (dotted key, stored, wanted); a network folder compares as the folder it names
+    from ``folder``, however written.
+    """
 
     def flat(table: dict[str, Any], prefix: str = "") -> dict[str, Any]:
         out: dict[str, Any] = {}
@@ -535,6 +553,9 @@ def settings_differ(stored: str, wanted: str) -> list[tuple[str, Any, Any]]:
         return out
 
     a, b = flat(tomllib.loads(stored)), flat(tomllib.loads(wanted))
+    for settings in (a, b):
+        if isinstance(settings.get("network.dir"), str):
+            settings["network.dir"] = str((folder / settings["network.dir"]).resolve())
     return [(k, a.get(k), b.get(k)) for k in sorted(a.keys() | b.keys()) if a.get(k) != b.get(k)]
 
 
