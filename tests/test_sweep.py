@@ -87,7 +87,9 @@ def test_sweep_equals_the_sequential_commands_and_skips_when_done(
         evaluated = tmp_path / "sweep" / "tiny" / "eval" / "sumo" / "sumo" / method / "seed4"
         for name in (output.EPISODES_FILE, output.SUMMARY_FILE):
             assert (evaluated / name).read_bytes() == (alone / "eval" / name).read_bytes()
-        assert output.read_settings(evaluated / output.SETTINGS_FILE).method == method
+        saved = output.read_settings(evaluated / output.SETTINGS_FILE)
+        # The run's network, as evaluate records it (run.toml names it relative to the run).
+        assert (saved.method, saved.train_network) == (method, "cross4")
     again = run_sweep(config, progress=False)
     assert again.work_done == 0 and again.episodes == 0
     assert len(again.skipped) == 4

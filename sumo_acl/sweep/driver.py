@@ -192,6 +192,7 @@ def _write(job: EvalJob, records: list[Any]) -> None:
         episodes=job.episodes, n_sv=job.n_sv, seed=job.seed, ssm=job.ssm,
         scenario=job.run.scenario, method=job.run.method, train_seed=job.run.seed,
         train_backend=job.run.backend,
+        train_network=output.run_info(Path(job.run.folder)).network,
     )  # fmt: skip
     output.write_evaluation(Path(job.folder), records, settings)
 
