@@ -92,6 +92,28 @@ def _network_family(args: argparse.Namespace) -> int:
     return 0
 
 
+def _describe(args: argparse.Namespace) -> int:
+    from sumo_acl.envs.intersection import ACTIONS
+    from sumo_acl.envs.observation import COLUMNS, describe_rows, observation_shape
+    from sumo_acl.envs.reward import describe_terms
+    from sumo_acl.scenario import load_scenario
+
+    scenario = load_scenario(args.scenario)
+    rows, cols = observation_shape(scenario.observation)
+    obs = scenario.observation
+    print(f"scenario: {args.scenario or 'scenarios/paper.toml'}")
+    scale = "the arm length" if obs.frame == "approach" else f"{obs.position_scale:g} m"
+    print(f"observation: {rows} x {cols}, columns {', '.join(COLUMNS)}; positions / {scale}, "
+          f"velocities / {obs.velocity_scale:g} m/s")  # fmt: skip
+    for row, meaning in describe_rows(obs):
+        print(f"  {'rows' if '-' in row else 'row'} {row}: {meaning}")
+    print("actions: " + ", ".join(f"{k} {name}" for k, name in enumerate(ACTIONS)))
+    print("reward, per step (r = the sum of the terms):")
+    for term, meaning in describe_terms(scenario.reward):
+        print(f"  {term}: {meaning}")
+    return 0
+
+
 def _demo(args: argparse.Namespace) -> int:
     import gymnasium as gym
     import numpy as np
@@ -592,6 +614,13 @@ def build_parser() -> argparse.ArgumentParser:
     audit.add_argument("--n-sv", default="0-6", help="N_sv values: a range 0-6 or a list 0,3,6")
     audit.add_argument("--seed", type=_seed, default=0, help="evaluation seed")
     audit.set_defaults(func=_reward_audit)
+
+    describe = sub.add_parser(
+        "describe", help="what a scenario's observation rows, actions and reward terms mean"
+    )
+    describe.add_argument("--scenario", type=Path,
+                          help="scenario TOML (default scenarios/paper.toml)")  # fmt: skip
+    describe.set_defaults(func=_describe)
 
     sweep = sub.add_parser("sweep", help="train and evaluate many runs as Ray tasks")
     sweep.add_argument("--config", type=Path, required=True, help="sweep file (TOML)")

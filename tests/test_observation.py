@@ -20,7 +20,7 @@ from sumo_acl.envs.observation import (
     observation_shape,
     right_of_way_row,
 )
-from sumo_acl.scenario.schema import ObservationSettings
+from sumo_acl.scenario.schema import MAX_SV, ObservationSettings
 
 SCALES = ObservationSettings(position_scale=100.0, velocity_scale=20.0)
 
@@ -242,3 +242,36 @@ def test_the_lanes_row_is_last_and_holds_the_two_flags() -> None:
     assert lanes_row(ObservationSettings(lanes=True)) == 7
     assert observation_shape(ObservationSettings(lanes=True)) == (8, 6)
     assert lanes_row(ObservationSettings(clock=True, right_of_way=True)) is None
+
+
+def test_describe_rows_names_every_row_in_order() -> None:
+    from sumo_acl.envs.observation import describe_rows
+
+    base = ObservationSettings()  # the paper's 7 x 6 in the world frame
+    assert describe_rows(base) == [
+        ("0", "the EV: x, y, vx, vy, sin psi, cos psi (world frame)"),
+        ("1-6", "the SVs, nearest the EV first, zeros where absent (world frame)"),
+    ]
+    every = dataclasses.replace(
+        base, clock=True, right_of_way=True, arrival=True, lanes=True, frame="ego"
+    )
+    rows = describe_rows(every)
+    assert rows == [
+        ("0", "the EV: x, y, vx, vy, sin psi, cos psi (world frame)"),
+        ("1-6", "the SVs, nearest the EV first, zeros where absent (relative to the EV (x, y, "
+                "vx, vy))"),
+        ("7", "clock: column 0 holds the share of the episode left"),
+        ("8", "right of way: column j is 1 (0.5) when the EV must yield to SV row j's priority "
+              "(yielding) link, else 0; the SV rows come in groups by it"),
+        ("9", "arrival: column j is SV row j's time to its stop line / 10 s (1: absent or "
+              "crossed)"),
+        ("10", "lanes: column 0 (1) is 1 when a lane change left (right) would start now"),
+    ]  # fmt: skip
+    assert len(rows) - 1 + MAX_SV == observation_shape(every)[0]
+    assert [r for r, _ in rows[2:]] == [
+        str(row) for row in (N_ROWS, right_of_way_row(every), arrival_row(every), lanes_row(every))
+    ]
+    turned = describe_rows(dataclasses.replace(base, frame="approach", arrival=True))
+    assert turned[0][1].endswith("(turned so that the EV's arm points south)")
+    assert turned[1][1].endswith("(turned so that the EV's arm points south)")
+    assert [r for r, _ in turned] == ["0", "1-6", "7"] and turned[2][1].startswith("arrival:")

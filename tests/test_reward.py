@@ -106,3 +106,25 @@ def test_the_paper_scenario_prices_every_outcome_in_the_right_direction() -> Non
         assert term(n, "success", elapsed=0.0) >= worst_success
         # Living a whole episode out is worth less than arriving.
         assert steps * r.living < r.alpha2
+
+
+def test_describe_terms_gives_each_term_with_the_scenario_s_constants() -> None:
+    from sumo_acl.envs.reward import describe_terms
+
+    settings = RewardSettings(
+        alpha1=0.5, alpha2=2.0, alpha3=-1.5, alpha4=-30.0, timeout=-4.0, offroad=-7.0,
+        lane_change=-0.3, living=0.25,
+    )  # fmt: skip
+    assert describe_terms(settings) == [
+        ("success", "0.5 f N^2 + 2 on arriving (f = 1 - t/t_max, N = N_sv)"),
+        ("collision", "-1.5 v N^2 - 30 on a collision (v: the EV's speed, m/s)"),
+        ("timeout", "-4 at t_max without arriving"),
+        ("offroad", "-7 on leaving the road"),
+        ("lane_change", "-0.3 for each lane change made"),
+        ("living", "0.25 each step that ends neither in a collision nor off the road"),
+    ]
+    assert [t for t, _ in describe_terms(settings)] == list(TERMS)
+    other = dataclasses.replace(settings, efficiency="elapsed", alpha2=-2.0, alpha4=0.0)
+    lines = dict(describe_terms(other))
+    assert lines["success"] == "0.5 f N^2 - 2 on arriving (f = t/t_max, N = N_sv)"
+    assert lines["collision"].startswith("-1.5 v N^2 + 0 on a collision")

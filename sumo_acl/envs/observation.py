@@ -72,6 +72,37 @@ def lanes_row(settings: ObservationSettings) -> int | None:
     return observation_shape(settings)[0] - 1
 
 
+def describe_rows(settings: ObservationSettings) -> list[tuple[str, str]]:
+    """What each row of the observation holds: (row or rows, meaning), in order."""
+    turned = "turned so that the EV's arm points south"
+    ego = turned if settings.frame == "approach" else "world frame"
+    frame = {"world": "world frame", "ego": "relative to the EV (x, y, vx, vy)"}.get(
+        settings.frame, turned
+    )
+    rows = [
+        ("0", f"the EV: x, y, vx, vy, sin psi, cos psi ({ego})"),
+        (f"1-{MAX_SV}", f"the SVs, nearest the EV first, zeros where absent ({frame})"),
+    ]
+    extra = {
+        "clock": "clock: column 0 holds the share of the episode left",
+        "right_of_way": (
+            "right of way: column j is 1 (0.5) when the EV must yield to SV row j's priority "
+            "(yielding) link, else 0; the SV rows come in groups by it"
+        ),
+        "arrival": (
+            f"arrival: column j is SV row j's time to its stop line / {ARRIVAL_HORIZON:g} s "
+            "(1: absent or crossed)"
+        ),
+        "lanes": "lanes: column 0 (1) is 1 when a lane change left (right) would start now",
+    }
+    index = N_ROWS
+    for name, meaning in extra.items():
+        if getattr(settings, name):
+            rows.append((str(index), meaning))
+            index += 1
+    return rows
+
+
 def arrival_value(distance: float | None, speed: float) -> float:
     """The arrival row's value for an SV ``distance`` m before its stop line (None: crossed)."""
     if distance is None:

@@ -37,3 +37,24 @@ def reward_terms(
         # Survival: every step that does not end in a crash or off the road.
         "living": settings.living if out not in ("collision", "offroad") else 0.0,
     }
+
+
+def describe_terms(settings: RewardSettings) -> list[tuple[str, str]]:
+    """What each reward term pays, with the scenario's constants: (term, meaning)."""
+    f = "1 - t/t_max" if settings.efficiency == "remaining" else "t/t_max"
+    return [
+        ("success", f"{settings.alpha1:g} f N^2 {_plus(settings.alpha2)} on arriving (f = {f}, "
+                    "N = N_sv)"),
+        ("collision", f"{settings.alpha3:g} v N^2 {_plus(settings.alpha4)} on a collision (v: "
+                      "the EV's speed, m/s)"),
+        ("timeout", f"{settings.timeout:g} at t_max without arriving"),
+        ("offroad", f"{settings.offroad:g} on leaving the road"),
+        ("lane_change", f"{settings.lane_change:g} for each lane change made"),
+        ("living", f"{settings.living:g} each step that ends neither in a collision nor off "
+                   "the road"),
+    ]  # fmt: skip
+
+
+def _plus(value: float) -> str:
+    """``+ 5.91`` or ``- 291``: a constant added in a formula."""
+    return f"{'-' if value < 0 else '+'} {abs(value):g}"
