@@ -1,4 +1,4 @@
-"""A rule-based gap-acceptance driver that reads only the 7 x 6 observation.
+"""A rule-based gap-acceptance driver that reads only the observation's 7 vehicle rows.
 
 The EV waits before the junction until no SV will be in the junction box while the EV crosses
 it, then goes. Each SV's occupancy of the box is predicted from its row alone (straight-line

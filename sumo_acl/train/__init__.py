@@ -1,4 +1,4 @@
-"""Training: the loop shared by the five methods, its rollout workers, records and checkpoints.
+"""Training: the loop shared by the six methods, its rollout workers, records and checkpoints.
 
 The names are loaded on first use, so that the rollout workers' subprocesses, which import
 ``sumo_acl.train.workers`` and ``sumo_acl.train.collect``, do not load torch.

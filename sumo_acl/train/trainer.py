@@ -1,4 +1,4 @@
-"""The one training loop of all five methods; they differ only in the curriculum.
+"""The one training loop of all six methods; they differ only in the curriculum.
 
 Rollout workers (:mod:`sumo_acl.train.workers`), one env each, collect each rollout of
 ``rollout_steps`` env steps in parallel with the actor as of the last PPO update. An episode
