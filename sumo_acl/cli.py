@@ -686,6 +686,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         # One line even when a library's message (torch.load's, say) spans several.
         print(f"sumo-acl: error: {' '.join(str(err).split())}", file=sys.stderr)
         return EXIT_USAGE
+    except OSError as err:  # a file or folder the system will not give: say which and why
+        where = f"{err.filename}: " if err.filename else ""
+        print(f"sumo-acl: error: {where}{err.strerror or err}", file=sys.stderr)
+        return EXIT_USAGE
     except KeyboardInterrupt:
         print("sumo-acl: interrupted", file=sys.stderr)
         return 130

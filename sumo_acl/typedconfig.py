@@ -169,6 +169,27 @@ def missing_keys(cls: type, data: Mapping[str, Any], prefix: str = "") -> list[s
     return out
 
 
+def read_toml(path: str | Path) -> dict[str, Any]:
+    """A TOML file's tables; every way it cannot be read is one error naming the file."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise FileNotFoundError(f"{path}: no such file") from None
+    except IsADirectoryError:
+        raise ConfigError(f"{path}: a folder, not a TOML file") from None
+    except UnicodeDecodeError:
+        raise ConfigError(f"{path}: not UTF-8 text, so not a TOML file") from None
+    except OSError as err:
+        raise ConfigError(f"{path}: cannot read ({err.strerror or type(err).__name__})") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise ConfigError(f"{path}: not valid TOML: {err}") from None
+    except RecursionError:
+        raise ConfigError(f"{path}: not valid TOML: nested too deeply") from None
+
+
 def load_file(cls: type[T], path: str | Path, complete: str | None = None) -> T:
     """Read a TOML file into ``cls``; errors name the file and the offending key.
 
@@ -177,16 +198,7 @@ def load_file(cls: type[T], path: str | Path, complete: str | None = None) -> T:
     wrong value is reported as such).
     """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise FileNotFoundError(f"{path}: no such file") from None
-    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as err:
-        raise ConfigError(f"{path}: cannot read ({err.__class__.__name__})") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as err:
-        raise ConfigError(f"{path}: not valid TOML: {err}") from None
+    data = read_toml(path)
     try:
         built = load(cls, data)
     except ConfigError as err:

@@ -91,6 +91,59 @@ def test_corrupt_network_file(tmp_path: Path, repo: Path, content: str, expected
     assert not out.exists()  # nothing written for a run that could not start
 
 
+@pytest.mark.parametrize("backend", ["sumo", "highway"])
+@pytest.mark.parametrize(
+    ("file", "pattern", "replacement", "expected"),
+    [
+        # Parses, but no movement is connected: SUMO 1.28 dies of SIGSEGV on it (rc 139),
+        # highway-env's road builder of a KeyError; both are checked first.
+        ("junction.net.xml", r"\s*<connection [^>]*/>", "",
+         "no connection through the junction (with its internal lane) for the movements E_N,"),
+        # One movement's internal lane gone (its connection's via names nothing).
+        ("junction.net.xml", r'via=":C_4_0"', 'via=":C_404_0"', "for the movements E_N;"),
+        ("junction.rou.xml", r'id="S_N" edges="S_in N_out"', 'id="S_N" edges="S_in"',
+         "junction.rou.xml: the routes S_N are missing or not the movements' edges"),
+    ],
+)  # fmt: skip
+def test_a_network_sumo_would_crash_on_is_refused_first(
+    tmp_path: Path, repo: Path, backend: str, file: str, pattern: str, replacement: str,
+    expected: str,
+) -> None:  # fmt: skip
+    network = tmp_path / "net"
+    shutil.copytree(repo / "networks" / "cross4", network)
+    path = network / file
+    text = path.read_text()
+    changed = re.sub(pattern, replacement, text)
+    assert changed != text
+    path.write_text(changed)
+    out = tmp_path / "e"
+    proc = run_cli("evaluate", "--driver", "keep", "--backend", backend, "--network", str(network),
+                   "--episodes", "1", "--no-progress", "--out", str(out))  # fmt: skip
+    assert_one_line_error(proc, expected)
+    assert not out.exists()
+
+
+def test_files_that_are_folders_or_nested_without_end(tmp_path: Path, repo: Path) -> None:
+    network = tmp_path / "net"
+    shutil.copytree(repo / "networks" / "cross4", network)
+    (network / "junction.net.xml").unlink()
+    (network / "junction.net.xml").mkdir()
+    out = tmp_path / "e"
+    proc = run_cli("evaluate", "--driver", "keep", "--network", str(network), "--episodes", "1",
+                   "--no-progress", "--out", str(out))  # fmt: skip
+    assert_one_line_error(
+        proc, f"network file {network / 'junction.net.xml'}: a folder, not a file"
+    )
+    folder = tmp_path / "scenario.toml"
+    folder.mkdir()
+    deep = tmp_path / "deep.toml"
+    deep.write_text("x = " + "[" * 100_000 + "]" * 100_000 + "\n")
+    for path, expected in ((folder, "a folder, not a TOML file"), (deep, "nested too deeply")):
+        proc = run_cli("train", "--scenario", str(path), "--episodes", "2", "--out", str(out))
+        assert_one_line_error(proc, f"{path}: ", expected)
+    assert not out.exists()
+
+
 def test_missing_network_file(tmp_path: Path, repo: Path) -> None:
     network = tmp_path / "net"
     shutil.copytree(repo / "networks" / "cross4", network)

@@ -23,15 +23,15 @@ from sumo_acl.envs import ENV_IDS
 from sumo_acl.evaluation.episodes import EpisodeRecord, SafetySummary, Summary, kept, summarize
 from sumo_acl.evaluation.paper import LEARNER_MARK
 from sumo_acl.sim.events import OUTCOMES
-from sumo_acl.typedconfig import ConfigError, dumps, load
+from sumo_acl.typedconfig import ConfigError, dumps, load, read_toml
 
 if TYPE_CHECKING:
     from sumo_acl.scenario import Scenario
 
 if sys.version_info >= (3, 11):
-    import tomllib
+    pass
 else:  # pragma: no cover
-    import tomli as tomllib
+    pass
 
 EPISODES_FILE = "episodes.csv"
 SUMMARY_FILE = "summary.csv"
@@ -178,8 +178,7 @@ def write_evaluation(
 
 def read_settings(path: Path) -> EvalSettings:
     """An ``eval.toml`` back as :class:`EvalSettings`."""
-    with open(path, "rb") as f:
-        data = tomllib.load(f)
+    data = read_toml(path)
     try:
         data["n_sv"] = tuple(data["n_sv"])
         return EvalSettings(**data)
@@ -210,8 +209,7 @@ def run_scenario(folder: Path) -> Scenario | None:
         return None
     from sumo_acl.scenario import Scenario
 
-    with open(config, "rb") as f:
-        data = tomllib.load(f)
+    data = read_toml(config)
     data.pop("train", None)
     network = data.get("network")
     if isinstance(network, dict) and isinstance(network.get("dir"), str):
@@ -230,8 +228,7 @@ def run_info(folder: Path) -> RunInfo:
     """
     config = folder / RUN_CONFIG_FILE
     if config.is_file():
-        with open(config, "rb") as f:
-            data = tomllib.load(f)
+        data = read_toml(config)
         train, net = data.get("train", {}), data.get("network", {}).get("dir")
         method = train.get("method")
         if method is not None and train.get("learner", "ours") != "ours":

@@ -104,6 +104,9 @@ def check_network_files(files: NetworkFiles, spec: JunctionSpec) -> None:
             trees[attr] = etree.parse(str(path)).getroot()
         except etree.XMLSyntaxError as err:
             raise ValueError(f"network file {path}: not valid XML ({err})") from None
+        except OSError as err:  # a folder, or unreadable
+            kind = "a folder, not a file" if path.is_dir() else f"cannot read ({err})"
+            raise ValueError(f"network file {path}: {kind}") from None
         if trees[attr].tag != root:
             raise ValueError(
                 f"network file {path}: root element <{trees[attr].tag}>, expected <{root}>"
@@ -123,6 +126,33 @@ def check_network_files(files: NetworkFiles, spec: JunctionSpec) -> None:
         )
     if net.find(f"junction[@id='{CENTRE_NODE}']") is None:
         raise ValueError(f"network file {files.net}: no centre junction {CENTRE_NODE!r}")
+    # Every movement through the junction: a connection with an internal lane that exists
+    # (SUMO 1.28 crashes on a route whose edges no connection joins), and its route.
+    internal = {
+        lane.get("id")
+        for e in net.iter("edge")
+        if e.get("function") == "internal"
+        for lane in e.iter("lane")
+    }
+    vias: dict[tuple[str | None, str | None], list[str | None]] = {}
+    for c in net.iter("connection"):
+        vias.setdefault((c.get("from"), c.get("to")), []).append(c.get("via"))
+    moves = movements(spec)
+    unlinked = [m.route_id for m in moves if not any(v in internal for v in vias.get(m.edges, []))]
+    if unlinked:
+        raise ValueError(
+            f"network file {files.net}: no connection through the junction (with its internal "
+            f"lane) for the movements {', '.join(unlinked)}; regenerate it with: sumo-acl "
+            "network generate --spec SPEC --out DIR"
+        )
+    routes = {r.get("id"): (r.get("edges") or "").split() for r in trees["routes"].iter("route")}
+    wrong = [m.route_id for m in moves if routes.get(m.route_id) != list(m.edges)]
+    if wrong:
+        raise ValueError(
+            f"network file {files.routes}: the routes {', '.join(wrong)} are missing or not "
+            "the movements' edges; regenerate it with: sumo-acl network generate --spec SPEC "
+            "--out DIR"
+        )
 
 
 class NetworkBuildError(RuntimeError):

@@ -2,18 +2,12 @@
 
 from __future__ import annotations
 
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
 from sumo_acl.curriculum import METHODS
-from sumo_acl.typedconfig import ConfigError, load_file, setting
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
+from sumo_acl.typedconfig import ConfigError, load_file, read_toml, setting
 
 Method = Literal[
     "rd-acppo-exp", "rd-acppo-equal", "random-cppo", "manual-cppo", "fixed-ppo", "rd-acppo-lp"
@@ -103,8 +97,7 @@ def load_sweep(path: str | Path) -> SweepConfig:
     config = load_file(SweepConfig, path)
     # A sweep must say what it runs: an empty or partial file would otherwise start the
     # default full sweep (6 methods x 3 seeds x 20,000 episodes).
-    with open(path, "rb") as f:
-        train = tomllib.load(f).get("train", {})
+    train = read_toml(path).get("train", {})
     unnamed = [k for k in ("methods", "seeds", "episodes") if k not in train]
     if unnamed:
         raise ConfigError(
