@@ -131,9 +131,7 @@ def test_files_that_are_folders_or_nested_without_end(tmp_path: Path, repo: Path
     out = tmp_path / "e"
     proc = run_cli("evaluate", "--driver", "keep", "--network", str(network), "--episodes", "1",
                    "--no-progress", "--out", str(out))  # fmt: skip
-    assert_one_line_error(
-        proc, f"network file {network / 'junction.net.xml'}: a folder, not a file"
-    )
+    assert_one_line_error(proc, f"{network}: not a generated network (missing junction.net.xml)")
     folder = tmp_path / "scenario.toml"
     folder.mkdir()
     deep = tmp_path / "deep.toml"
