@@ -1,15 +1,19 @@
-"""Files that are never half-written: write a temporary file beside the target, then rename.
+"""Files and folders that are never half-written: built beside the target, then renamed.
 
-A crash or a SIGKILL at any moment leaves either the old file or the new one, plus at worst a
-hidden ``.NAME.*`` temporary, which a resumed run removes.
+A crash or a SIGKILL at any moment leaves either the old file (folder) or the new one, plus at
+worst a hidden ``.NAME.*`` temporary, which a resumed run removes.
 """
 
 from __future__ import annotations
 
+import ctypes
 import os
+import shutil
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
+
+from sumo_acl.typedconfig import ConfigError
 
 
 def _prefix(path: Path) -> str:
@@ -52,3 +56,78 @@ def remove_leftovers_in(folder: Path) -> None:
     for tmp in folder.glob(".*.*"):
         if tmp.is_file():
             tmp.unlink(missing_ok=True)
+
+
+def check_out(out: Path, holds: str, ours: Callable[[Path], bool]) -> None:
+    """Refuse, in one line and before any work, an ``--out`` a command cannot make its folder.
+
+    ``out`` may be missing (with a writable nearest existing folder above it), empty, or a
+    folder ``ours`` accepts (one the command made before, which it replaces whole); ``holds``
+    names what such a folder holds, for the message.
+    """
+    out = Path(out)
+    existing = next(p for p in (out, *out.parents) if p.exists() or p == p.parent)
+    if existing == out:
+        if not out.is_dir():
+            raise ConfigError(f"--out {out}: exists and is not a folder")
+        if any(out.iterdir()) and not ours(out):
+            raise ConfigError(
+                f"--out {out}: a folder that holds other files than {holds}; give a new or "
+                "empty folder (this command replaces its folder whole)"
+            )
+        existing = out.parent
+    elif not existing.is_dir():
+        raise ConfigError(f"--out {out}: {existing} is a file, not a folder")
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise ConfigError(f"--out {out}: cannot write in {existing}")
+
+
+class FolderSwap:
+    """A folder built beside ``out`` and put in its place whole: :meth:`commit` or :meth:`discard`.
+
+    The temporary folder is made at once, so that an ``out`` that cannot be written is found
+    before the work, not after it. On commit a new ``out`` is renamed into place, and an
+    existing one is exchanged with it in one step where the system can (Linux's
+    ``renameat2(RENAME_EXCHANGE)``) and by two renames otherwise; either way a reader sees the
+    old folder or the new one, never a mix.
+    """
+
+    def __init__(self, out: Path) -> None:
+        self.out = Path(out)
+        self.out.parent.mkdir(parents=True, exist_ok=True)
+        self.tmp = Path(tempfile.mkdtemp(prefix=f".{self.out.name}.new-", dir=self.out.parent))
+        self.committed = False
+
+    def commit(self) -> None:
+        """Put the built folder in ``out``'s place; the old one (if any) is removed."""
+        self.committed = True
+        umask = os.umask(0)
+        os.umask(umask)
+        self.tmp.chmod(0o777 & ~umask)  # mkdtemp's 0700 would hide the folder from other users
+        if not self.out.exists():
+            os.rename(self.tmp, self.out)
+            return
+        if not _exchange(self.tmp, self.out):
+            old = self.out.with_name(f".{self.out.name}.old-{os.getpid()}")
+            os.rename(self.out, old)
+            os.rename(self.tmp, self.out)
+            self.tmp = old
+        shutil.rmtree(self.tmp, ignore_errors=True)  # the old folder, now
+
+    def discard(self) -> None:
+        """Drop the built folder, ``out`` staying as it was; nothing once committed."""
+        if not self.committed:
+            shutil.rmtree(self.tmp, ignore_errors=True)
+
+
+def _exchange(a: Path, b: Path) -> bool:
+    """Swap two paths atomically (Linux renameat2); False where the system cannot."""
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        renameat2 = libc.renameat2
+    except (OSError, AttributeError):
+        return False
+    renameat2.argtypes = [ctypes.c_int, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p,
+                          ctypes.c_uint]  # fmt: skip
+    at_fdcwd, rename_exchange = -100, 2
+    return renameat2(at_fdcwd, os.fsencode(a), at_fdcwd, os.fsencode(b), rename_exchange) == 0

@@ -9,6 +9,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, NoReturn
 
+from sumo_acl.atomic import FolderSwap, check_out
 from sumo_acl.typedconfig import ConfigError, load
 
 if TYPE_CHECKING:
@@ -182,6 +183,8 @@ def _train(args: argparse.Namespace) -> int:
         snapshot_every=args.snapshot_every,
     )
     sb3 = args.learner == "sb3"
+    if args.out is not None:  # what the folder holds is the trainer's to judge (--resume)
+        check_out(args.out, "a training run", ours=lambda _: True)
     if sb3 and args.resume:
         raise UsageError("--resume: SB3 runs take no checkpoints; start again with another --out")
     default = Path("runs") / (f"{args.backend}-sb3" if sb3 else args.backend) / args.method
@@ -318,22 +321,20 @@ def on_network(scenario: Scenario, network: Path | None) -> Scenario:
 
 
 def _evaluate(args: argparse.Namespace) -> int:
-    import time
 
     if args.snapshots is not None:
         return _evaluate_snapshots(args)
     if args.out is None:
         raise UsageError("--out: give the output folder")
+    from sumo_acl.evaluation.output import is_evaluation_folder
 
-    from tqdm import tqdm
+    check_out(args.out, "an evaluation", ours=is_evaluation_folder)
 
     from sumo_acl.drivers import make_driver
-    from sumo_acl.envs import ENV_IDS
     from sumo_acl.envs.intersection import ACTIONS
     from sumo_acl.envs.observation import observation_shape
-    from sumo_acl.evaluation import evaluate, format_table, output
+    from sumo_acl.evaluation import output
     from sumo_acl.evaluation.episodes import Policy
-    from sumo_acl.evaluation.workers import WorkerError
     from sumo_acl.ppo import load_policy
     from sumo_acl.ppo.policy import PolicyShape
     from sumo_acl.scenario import load_scenario
@@ -374,6 +375,27 @@ def _evaluate(args: argparse.Namespace) -> int:
                             ("traffic", "traffic")):  # fmt: skip
             if getattr(trained, part) != getattr(scenario, part):
                 print(f"note: tested with another {label} than the policy trained with")
+    # The folder is built beside --out and put in its place whole, so a kill leaves the old
+    # evaluation or the new one; made now, an --out that cannot be written costs no episodes.
+    swap = FolderSwap(args.out)
+    try:
+        return _evaluate_into(args, swap, policy, scenario, n_sv, ssm, scenario_name, info, source)
+    finally:
+        swap.discard()  # a no-op once committed
+
+
+def _evaluate_into(
+    args: argparse.Namespace, swap: FolderSwap, policy: Any, scenario: Scenario,
+    n_sv: tuple[int, ...], ssm: bool, scenario_name: str, info: Any, source: str,
+) -> int:  # fmt: skip
+    import time
+
+    from tqdm import tqdm
+
+    from sumo_acl.envs import ENV_IDS
+    from sumo_acl.evaluation import evaluate, format_table, output
+    from sumo_acl.evaluation.workers import WorkerError
+
     start = time.perf_counter()
     with tqdm(total=len(n_sv) * args.episodes, unit="ep", disable=args.no_progress,
               dynamic_ncols=True, file=sys.stderr) as bar:  # fmt: skip
@@ -396,7 +418,8 @@ def _evaluate(args: argparse.Namespace) -> int:
         traffic=scenario.traffic.mode, train_network=info.network,
     )  # fmt: skip
     out: Path = args.out
-    summaries = output.write_evaluation(out, records, settings)
+    summaries = output.write_evaluation(swap.tmp, records, settings)
+    swap.commit()
     print(f"{len(records)} episodes in {wall:.0f} s; rates in % with Wilson 95% intervals")
     print(format_table(summaries))
     names = (output.EPISODES_FILE, output.SUMMARY_FILE, output.SETTINGS_FILE)
@@ -443,6 +466,9 @@ def _compare(args: argparse.Namespace) -> int:
     )  # fmt: skip
     if args.timings is not None and not args.timings.is_file():
         raise FileNotFoundError(f"--timings {args.timings}: not found")
+    # The report folder may hold other files (design notes beside the report): each file of
+    # the report is written atomically, report.md last.
+    check_out(args.out, "a report", ours=lambda _: True)
     report = build_report(args.dirs, args.out, options)
     print(f"report: {report}")
     return 0

@@ -445,6 +445,6 @@ def test_a_family_regenerated_into_its_folder_replaces_it_whole(tmp_path: Path) 
     other = tmp_path / "mine"
     other.mkdir()
     (other / "notes.txt").write_text("keep me")
-    with pytest.raises(ValueError, match="neither empty nor a junction family"):
+    with pytest.raises(ValueError, match="holds other files than a junction family"):
         generate_family(FamilySpec(), 1, 7, other)
     assert [p.name for p in other.iterdir()] == ["notes.txt"]

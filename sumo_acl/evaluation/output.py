@@ -165,6 +165,12 @@ def write_settings(path: Path, settings: EvalSettings) -> None:
     atomic_write_text(path, "# sumo-acl evaluation\n" + dumps(settings))
 
 
+def is_evaluation_folder(folder: Path) -> bool:
+    """Whether ``folder`` holds nothing but an evaluation's files (and hidden temporaries)."""
+    names = {p.name for p in Path(folder).iterdir() if not p.name.startswith(".")}
+    return names <= {EPISODES_FILE, SUMMARY_FILE, SETTINGS_FILE}
+
+
 def write_evaluation(
     folder: Path, records: Sequence[EpisodeRecord], settings: EvalSettings
 ) -> list[Summary]:

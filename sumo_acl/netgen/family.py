@@ -10,14 +10,12 @@ member; a three-arm member is a T whose stem is the EV's arm.
 
 from __future__ import annotations
 
-import os
-import shutil
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from sumo_acl.atomic import FolderSwap, check_out
 from sumo_acl.netgen.build import SPEC_FILE, NetworkFiles, generate, network_files
 from sumo_acl.netgen.spec import (
     MIN_ARM_SEPARATION_DEG,
@@ -140,33 +138,23 @@ def generate_family(
     family spec, count and seed.
     """
     out = Path(out)
-    if out.is_dir() and any(out.iterdir()) and not (out / FAMILY_FILE).is_file():
-        raise ValueError(
-            f"--out {out}: a folder that is neither empty nor a junction family; give a new "
-            "folder (a family folder is replaced whole)"
-        )
+    check_out(out, "a junction family", ours=lambda folder: (folder / FAMILY_FILE).is_file())
     specs = draw_specs(family, count, seed)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    build = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    swap = FolderSwap(out)
     try:
         for spec in specs:
-            generate(spec, build / spec.name)
+            generate(spec, swap.tmp / spec.name)
         record = (
             f"# Junction family (sumo-acl): {count} members drawn with seed {seed}. "
             "Regenerate with:\n"
             f"#   sumo-acl network family --spec <this file> --count {count} --seed {seed} "
             "--out <this folder>\n" + dumps(family)
         )
-        (build / FAMILY_FILE).write_text(record, encoding="utf-8")
-        build.chmod(0o755)  # mkdtemp's 0700 would hide the family from other users
-        old = out.with_name(f".{out.name}.old-{os.getpid()}")
-        if out.exists():
-            out.rename(old)
-        build.rename(out)
+        (swap.tmp / FAMILY_FILE).write_text(record, encoding="utf-8")
+        swap.commit()
     except BaseException:
-        shutil.rmtree(build, ignore_errors=True)
+        swap.discard()
         raise
-    shutil.rmtree(old, ignore_errors=True)
     return [network_files(out / spec.name) for spec in specs]
 
 
