@@ -259,8 +259,12 @@ def _evaluate_snapshots(args: argparse.Namespace) -> int:
         raise UsageError("--out: --snapshots writes RUN_DIR/evals.csv; give no --out")
     if args.split != "test":
         raise UsageError("--split: --snapshots tests on the test scenes only")
+    from sumo_acl.evaluation.output import run_scenario
+
     n_sv = parse_n_sv(args.n_sv)
-    scenario = load_scenario(args.scenario)
+    # The run's own scenario (its run.toml), unless --scenario names another.
+    own = None if args.scenario is not None else run_scenario(args.snapshots)
+    scenario = own if own is not None else load_scenario(args.scenario)
     print(f"evaluating the snapshots of {args.snapshots} on {args.backend}: N_sv "
           f"{','.join(map(str, n_sv))}, {args.episodes} episodes each, seed {args.seed}, "
           f"{args.jobs} process(es)")  # fmt: skip
@@ -314,7 +318,11 @@ def on_network(scenario: Scenario, network: Path | None) -> Scenario:
 
     if network is None:
         return scenario
-    folder = network_files(network).folder  # a clear error if it holds no network
+    from sumo_acl.netgen.family import FAMILY_FILE
+
+    # A junction family (each episode draws a member), or one network: a clear error if it
+    # holds neither.
+    folder = network if (network / FAMILY_FILE).is_file() else network_files(network).folder
     return dataclasses.replace(
         scenario, network=dataclasses.replace(scenario.network, dir=str(Path(folder).resolve()))
     )
@@ -528,7 +536,7 @@ def build_parser() -> argparse.ArgumentParser:
     fam.add_argument("--spec", type=Path, help="family spec TOML (default: the built-in ranges)")
     fam.add_argument("--count", type=_family_count, required=True,
                      help=f"junctions to draw (1..{MAX_FAMILY})")  # fmt: skip
-    fam.add_argument("--seed", type=int, default=0, help="seed of the draws")
+    fam.add_argument("--seed", type=_seed, default=0, help="seed of the draws")
     fam.add_argument("--out", type=Path, required=True, help="output folder (one per junction)")
     fam.set_defaults(func=_network_family)
 
@@ -536,7 +544,7 @@ def build_parser() -> argparse.ArgumentParser:
         "demo", help="generate the default network and drive one SUMO episode headless"
     )
     demo.add_argument("--scenario", type=Path, help="scenario TOML (default scenarios/paper.toml)")
-    demo.add_argument("--seed", type=int, default=0, help="episode seed")
+    demo.add_argument("--seed", type=_seed, default=0, help="episode seed")
     demo.add_argument("--n-sv", type=int, default=3, choices=range(7), metavar="{0..6}",
                       help="surrounding vehicles")  # fmt: skip
     demo.add_argument("--task", choices=["left", "straight", "right"], help="EV task (drawn)")

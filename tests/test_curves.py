@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
@@ -10,7 +11,12 @@ from small import small_ppo
 from sumo_acl.cli import main
 from sumo_acl.envs import SUMO_ENV_ID
 from sumo_acl.evaluation import evaluate, summarize
-from sumo_acl.evaluation.curves import EVALS_FILE, evaluate_snapshots, read_evals
+from sumo_acl.evaluation.curves import (
+    EVALS_FILE,
+    EVALS_SETTINGS_FILE,
+    evaluate_snapshots,
+    read_evals,
+)
 from sumo_acl.ppo import load_policy
 from sumo_acl.scenario import load_scenario
 from sumo_acl.train import TrainConfig, Trainer
@@ -47,8 +53,27 @@ def test_each_snapshot_tested_like_evaluate_would(run: Path, tmp_path: Path) -> 
     before = out.stat().st_mtime_ns
     evaluate_snapshots(run, SUMO_ENV_ID, scenario, (0, 5), 3, seed=0, jobs=1)
     assert read_evals(out) == points and out.stat().st_mtime_ns != before
-    with pytest.raises(ValueError, match="other N_sv or episodes per N_sv"):
-        evaluate_snapshots(run, SUMO_ENV_ID, scenario, (0, 5), 4, seed=0)
+    # Another setting of any kind is refused, naming it: never mixed into the same file.
+    import dataclasses
+
+    from sumo_acl.envs import HIGHWAY_ENV_ID
+
+    fixed = dataclasses.replace(
+        scenario, traffic=dataclasses.replace(scenario.traffic, mode="fixed")
+    )
+    for args, named in (
+        ((SUMO_ENV_ID, scenario, (0, 5), 4, 0), "episodes = 3 there, 4 here"),
+        ((SUMO_ENV_ID, scenario, (0, 6), 3, 0), "n_sv = [0, 5] there, [0, 6] here"),
+        ((HIGHWAY_ENV_ID, scenario, (0, 5), 3, 0), f"backend = '{SUMO_ENV_ID}' there"),
+        ((SUMO_ENV_ID, scenario, (0, 5), 3, 9), "seed = 0 there, 9 here"),
+        ((SUMO_ENV_ID, fixed, (0, 5), 3, 0), "scenario = '"),
+    ):
+        with pytest.raises(ValueError, match=re.escape(named)):
+            evaluate_snapshots(run, *args)
+    assert read_evals(out) == points  # untouched
+    (run / EVALS_SETTINGS_FILE).unlink()  # an evals.csv of unknown making: refused too
+    with pytest.raises(ValueError, match="its settings are unknown"):
+        evaluate_snapshots(run, SUMO_ENV_ID, scenario, (0, 5), 3, seed=0)
 
 
 def test_cli_snapshots_and_its_errors(run: Path, tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]

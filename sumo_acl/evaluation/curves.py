@@ -18,8 +18,11 @@ from pathlib import Path
 
 from sumo_acl.atomic import atomic_write_text
 from sumo_acl.sim.events import OUTCOMES
+from sumo_acl.typedconfig import read_toml
 
 EVALS_FILE = "evals.csv"
+#: What made a run's ``evals.csv``: a re-run with other settings is refused, never mixed in.
+EVALS_SETTINGS_FILE = "evals.toml"
 EVAL_COLUMNS = ("episode", "step", "wall_s", "n_sv", "episodes", *OUTCOMES, "mean_success_time")
 
 
@@ -101,6 +104,40 @@ def _write(path: Path, points: Sequence[CurvePoint]) -> None:
     atomic_write_text(path, buf.getvalue())
 
 
+def snapshot_settings(
+    env_id: str, scenario: object, n_sv: Sequence[int], episodes: int, seed: int
+) -> dict[str, object]:
+    """Everything that defines a run's snapshot evaluations, as ``evals.toml`` keeps it.
+
+    The scenario as a digest of its settings and its network's name (not the folder's path,
+    which differs between machines).
+    """
+    import dataclasses
+    import hashlib
+
+    from sumo_acl.typedconfig import dumps
+
+    network = scenario.network  # type: ignore[attr-defined]
+    plain = dataclasses.replace(scenario, network=dataclasses.replace(network, dir=""))  # type: ignore[call-overload]
+    return {
+        "backend": env_id,
+        "seed": seed,
+        "n_sv": list(n_sv),
+        "episodes": episodes,
+        "network": Path(network.dir).name,
+        "scenario": hashlib.sha256(dumps(plain).encode()).hexdigest()[:16],
+    }
+
+
+def snapshot_settings_text(values: dict[str, object]) -> str:
+    """``evals.toml`` of :func:`snapshot_settings`."""
+    import json
+
+    # Strings, integers and integer lists: their JSON is their TOML.
+    lines = "".join(f"{k} = {json.dumps(v)}\n" for k, v in values.items())
+    return "# sumo-acl snapshot evaluations: what made evals.csv beside this file\n" + lines
+
+
 def evaluate_snapshots(
     run: Path,
     env_id: str,
@@ -121,11 +158,24 @@ def evaluate_snapshots(
         )
     out = run / EVALS_FILE
     points = read_evals(out) if out.is_file() else []
-    settings = {(p.n_sv, p.episodes) for p in points}
-    if points and settings != {(n, episodes) for n in n_sv}:
-        raise ValueError(
-            f"{out}: made with other N_sv or episodes per N_sv; delete it to evaluate anew"
-        )
+    wanted = snapshot_settings(env_id, scenario, n_sv, episodes, seed)
+    sidecar = run / EVALS_SETTINGS_FILE
+    if points:
+        if not sidecar.is_file():
+            raise ValueError(
+                f"{out}: its settings are unknown (no {EVALS_SETTINGS_FILE} beside it); delete it "
+                "to evaluate anew"
+            )
+        made = read_toml(sidecar)
+        differ = [k for k in wanted if made.get(k) != wanted[k]]
+        if differ:
+            listed = "; ".join(f"{k} = {made.get(k)!r} there, {wanted[k]!r} here" for k in differ)
+            raise ValueError(
+                f"{out}: made with other settings ({listed}); delete it and {sidecar.name} to "
+                "evaluate anew"
+            )
+    else:
+        atomic_write_text(sidecar, snapshot_settings_text(wanted))
     have = {p.episode for p in points}
     todo = [
         _Job(

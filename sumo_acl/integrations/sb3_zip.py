@@ -55,6 +55,8 @@ def load_sb3_policy(
     if obs_shape is None:
         obs_shape = observation_shape(load_scenario().observation)
     path = Path(path)
+    if path.is_dir():
+        raise ValueError(f"policy file {path}: a folder; give its model .zip")
     if not path.is_file():
         raise FileNotFoundError(f"policy file {path}: not found")
     try:

@@ -76,6 +76,11 @@ class NetworkFiles:
 def network_files(folder: str | Path) -> NetworkFiles:
     """The files of the network in ``folder``; a clear error if any is missing."""
     files = NetworkFiles(Path(folder))
+    if not files.folder.is_dir():
+        what = "no such folder" if not files.folder.exists() else "a file, not a network folder"
+        raise FileNotFoundError(
+            f"{folder}: {what}; make a network with: sumo-acl network generate --out DIR"
+        )
     missing = [p.name for p in files.all() if not p.is_file()]
     if missing:
         raise FileNotFoundError(

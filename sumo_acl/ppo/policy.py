@@ -127,6 +127,8 @@ def first_line(err: BaseException) -> str:
 def load_policy(path: str | Path, expect: PolicyShape | None = None) -> Actor:
     """Read a policy file; a clear ``ValueError`` if it is not one, or of another shape."""
     path = Path(path)
+    if path.is_dir():
+        raise ValueError(f"policy file {path}: a folder; give its policy.pt")
     if not path.is_file():
         raise FileNotFoundError(f"policy file {path}: not found")
     try:

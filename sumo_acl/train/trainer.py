@@ -168,6 +168,11 @@ class Trainer:
                 )
                 resume = False
             elif resume:
+                if not (self.folder / CONFIG_FILE).is_file():
+                    raise ValueError(
+                        f"--resume: {self.folder} has a checkpoint but no {CONFIG_FILE}, so its "
+                        "settings are unknown; train anew with another --out"
+                    )
                 stored = (self.folder / CONFIG_FILE).read_text()
                 if stored != config_text:
                     differing = settings_differ(stored, config_text, self.folder)
