@@ -34,7 +34,8 @@ def test_the_committed_scenario_has_the_clock() -> None:
 def test_the_clock_row_counts_the_episode_down_to_zero(backend: str) -> None:
     scenario = with_clock(True)
     t_max = scenario.episode.t_max
-    env = gym.make(ENV_IDS[backend], scenario=scenario)  # Gymnasium's checker included
+    # With Gymnasium's passive checker, which the ids leave off by default.
+    env = gym.make(ENV_IDS[backend], scenario=scenario, disable_env_checker=False)
     gap = make_driver("gap", scenario)
     try:
         obs, _ = env.reset(seed=4, options={"n_sv": 0, "task": "left"})

@@ -26,5 +26,9 @@ def register_envs() -> None:
                 # The env truncates itself at the scenario's t_max; a fixed step limit here
                 # would contradict a scenario with another t_max.
                 max_episode_steps=None,
-                disable_env_checker=False,
+                # Gymnasium 1.4's passive checker breaks itself when the first reset or step
+                # is refused (bad options, a bad action): every later step then raises a
+                # TypeError from inside the checker. The envs pass gymnasium's full check_env
+                # in the tests; gym.make(..., disable_env_checker=False) still adds it.
+                disable_env_checker=True,
             )
