@@ -95,7 +95,10 @@ class FolderSwap:
     def __init__(self, out: Path) -> None:
         self.out = Path(out)
         self.out.parent.mkdir(parents=True, exist_ok=True)
-        self.tmp = Path(tempfile.mkdtemp(prefix=f".{self.out.name}.new-", dir=self.out.parent))
+        _remove_dead_builds(self.out)
+        self.tmp = Path(
+            tempfile.mkdtemp(prefix=f".{self.out.name}.new-{os.getpid()}-", dir=self.out.parent)
+        )
         self.committed = False
 
     def commit(self) -> None:
@@ -118,6 +121,24 @@ class FolderSwap:
         """Drop the built folder, ``out`` staying as it was; nothing once committed."""
         if not self.committed:
             shutil.rmtree(self.tmp, ignore_errors=True)
+
+
+def _remove_dead_builds(out: Path) -> None:
+    """Delete what builds of ``out`` by processes no longer alive left (a killed command's)."""
+    for tmp in out.parent.glob(f".{out.name}.new-*-*"):
+        pid = tmp.name.removeprefix(f".{out.name}.new-").split("-")[0]
+        if pid.isdigit() and not _alive(int(pid)):
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True  # another user's process
+    return True
 
 
 def _exchange(a: Path, b: Path) -> bool:

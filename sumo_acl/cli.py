@@ -49,7 +49,12 @@ def _network_generate(args: argparse.Namespace) -> int:
         overrides["arms"] = parse_arms(args.arms)
     if overrides:
         # Through the loader, so that CLI values get the same checks and messages as a file.
-        spec = load(JunctionSpec, {**dataclasses.asdict(spec), **overrides})
+        try:
+            spec = load(JunctionSpec, {**dataclasses.asdict(spec), **overrides})
+        except ConfigError as err:
+            if args.arms is not None and str(err).startswith("arms"):
+                raise ConfigError(f"--arms {args.arms!r}: {err}") from None
+            raise
     files = generate(spec, args.out)
     names = ", ".join(p.name for p in files.all())
     print(f"network {spec.name!r} written to {files.folder}: {names}")

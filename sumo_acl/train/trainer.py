@@ -156,6 +156,15 @@ class Trainer:
         self._extend = False
         self._lock = RunLock(self.folder)
         if self.folder.is_dir():
+            foreign = sorted(
+                p.name
+                for p in self.folder.iterdir()
+                if p.name not in RUN_FILES | {LOCK_FILE} and not p.name.startswith(".")
+            )
+            if foreign and not (self.folder / LOCK_FILE).exists():
+                # No run ever wrote here: refused without taking the lock, which would leave
+                # a run.lock in someone else's folder.
+                raise ValueError(self._foreign(foreign) if resume else self._not_empty())
             self._lock.acquire()  # before reading the folder: its writer may be at work
         try:
             if resume and not checkpoint.exists():
@@ -250,11 +259,14 @@ class Trainer:
                 raise ValueError(self._differs(differing))
         foreign = sorted(p.name for p in found if p.name not in RUN_FILES and p.name[0] != ".")
         if foreign:
-            raise ValueError(
-                f"--resume: {self.folder} holds no checkpoint, and files no run writes "
-                f"({', '.join(foreign[:3])}); pass another --out"
-            )
+            raise ValueError(self._foreign(foreign))
         return found
+
+    def _foreign(self, names: list[str]) -> str:
+        return (
+            f"--resume: {self.folder} holds no checkpoint, and files no run writes "
+            f"({', '.join(names[:3])}); pass another --out"
+        )
 
     def _remove_temporaries(self) -> None:
         """Delete what atomic writes left when the run was killed mid-write."""

@@ -1,0 +1,712 @@
+"""Hostile input across every subcommand, scenario field, spec field, network file, policy file,
+output path, sweep file and the env's Python API.
+
+Each CLI case asserts exit code 2, exactly one line on stderr that starts ``sumo-acl`` and names
+the flag, file or field, no traceback, and that nothing is left behind in its folder. The env
+cases assert a one-line ``ValueError`` (or the documented error) and that the env is still
+usable afterwards. Everything runs in-process (fast) except the network files SUMO would crash
+on, which run as a fresh process.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+import typing
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch
+
+import sumo_acl  # noqa: F401  (registers the env ids)
+from sumo_acl.cli import main
+from sumo_acl.envs import ENV_IDS
+from sumo_acl.scenario import Scenario, load_scenario
+from sumo_acl.train.records import read_metrics
+from sumo_acl.typedconfig import dumps
+
+ROOT = Path(__file__).resolve().parents[1]
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
+
+
+def files_under(folder: Path) -> set[Path]:
+    return set(folder.rglob("*"))
+
+
+def refused(
+    argv: list[str], expected: str, capsys: pytest.CaptureFixture[str], where: Path
+) -> None:
+    """``sumo-acl ARGV`` in this process: exit 2, one line naming ``expected``, nothing left."""
+    before = files_under(where)
+    try:
+        code = main(argv)
+    except SystemExit as exit_info:  # argparse's refusal
+        code = int(exit_info.code or 0)
+    err = capsys.readouterr().err
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert code == 2, err
+    assert len(lines) == 1 and lines[0].startswith("sumo-acl"), err
+    assert expected in lines[0], lines[0]
+    assert "Traceback" not in err
+    left = files_under(where) - before
+    assert not left, f"left behind: {sorted(map(str, left))}"
+
+
+# --- flags of every subcommand ------------------------------------------------------------
+
+FLAGS: list[tuple[list[str], str]] = [
+    ([], "required: command"),
+    (["fly"], "invalid choice: 'fly'"),
+    # train
+    *[(["train", "--episodes", v], "argument --episodes") for v in ("x", "0", "-5", "1.5", "")],
+    *[(["train", "--seed", v], "argument --seed") for v in ("-1", "4294967296", "abc")],
+    *[(["train", "--envs", v], "argument --envs/--workers") for v in ("0", "257", "x")],
+    (["train", "--workers", "100000"], "argument --envs/--workers: 100000: must be 1..256"),
+    *[(["train", "--checkpoint-every", v], "argument --checkpoint-every") for v in ("0", "x")],
+    (["train", "--snapshot-every", "-1"], "argument --snapshot-every"),
+    (["train", "--eval-episodes", "-1"], "argument --eval-episodes"),
+    (["train", "--method", "ppo"], "argument --method: invalid choice"),
+    (["train", "--backend", "carla"], "argument --backend: invalid choice"),
+    (["train", "--learner", "rllib"], "argument --learner: invalid choice"),
+    (["train", "--traffic", "dense"], "argument --traffic: invalid choice"),
+    (["train", "--bogus"], "unrecognized arguments: --bogus"),
+    (["train", "--learner", "sb3", "--resume"], "--resume: SB3 runs take no checkpoints"),
+    (["train", "--scenario", "nowhere.toml"], "nowhere.toml: no such file"),
+    (["train", "--network", "nowhere"], "nowhere: no such folder"),
+    # evaluate
+    (["evaluate"], "one of the arguments --policy --snapshots --driver is required"),
+    (["evaluate", "--driver", "keep"], "--out: give the output folder"),
+    (["evaluate", "--driver", "fast"], "argument --driver: invalid choice"),
+    (["evaluate", "--driver", "keep", "--policy", "p.pt"], "not allowed with argument"),
+    *[
+        (["evaluate", "--driver", "keep", "--episodes", v, "--out", "o"], "argument --episodes")
+        for v in ("0", "x")
+    ],
+    (["evaluate", "--driver", "keep", "--seed", "-1", "--out", "o"], "argument --seed"),
+    *[
+        (["evaluate", "--driver", "keep", "--jobs", v, "--out", "o"], "argument --jobs")
+        for v in ("0", "257")
+    ],
+    *[
+        (["evaluate", "--driver", "keep", "--n-sv", v, "--out", "o"], f"--n-sv {v!r}")
+        for v in ("7", "3-1", "a", "", "0-9", "1,,2")
+    ],
+    (["evaluate", "--driver", "keep", "--split", "train", "--out", "o"], "argument --split"),
+    (["evaluate", "--driver", "keep", "--traffic", "x", "--out", "o"], "argument --traffic"),
+    (["evaluate", "--driver", "keep", "--backend", "carla", "--out", "o"], "argument --backend"),
+    (["evaluate", "--driver", "keep", "--ego-arm", "Q", "--out", "o"], "--ego-arm 'Q'"),
+    (["evaluate", "--snapshots", "r", "--out", "o"], "--out: --snapshots writes RUN_DIR"),
+    (["evaluate", "--snapshots", "r", "--split", "validation"], "--split: --snapshots tests"),
+    (["evaluate", "--policy", "nowhere.pt", "--out", "o"], "policy file nowhere.pt: not found"),
+    # network generate and family
+    (["network"], "required: network_command"),
+    (["network", "generate"], "the following arguments are required: --out"),
+    (["network", "generate", "--lanes", "two", "--out", "n"], "argument --lanes"),
+    (["network", "generate", "--lanes", "0", "--out", "n"], "lanes = 0"),
+    (["network", "generate", "--arm-length", "-5", "--out", "n"], "arm_length = -5.0"),
+    (["network", "generate", "--speed-limit", "0", "--out", "n"], "speed_limit = 0.0"),
+    (
+        ["network", "generate", "--junction-type", "roundabout", "--out", "n"],
+        "junction_type = 'roundabout'",
+    ),
+    (["network", "generate", "--name", "../x", "--out", "n"], "'../x'"),
+    *[
+        (["network", "generate", "--arms", v, "--out", "n"], "--arms")
+        for v in ("E", "E:x", "E:0:x", ":0", "E:0,W:180", "E:0,E:90,W:180", "E:0:1:2", "")
+    ],
+    (["network", "generate", "--spec", "nowhere.toml", "--out", "n"], "nowhere.toml"),
+    *[
+        (["network", "family", "--count", v, "--out", "f"], "argument --count")
+        for v in ("0", "10001", "x", "100000000")
+    ],
+    (["network", "family", "--count", "2", "--seed", "-1", "--out", "f"], "argument --seed"),
+    (["network", "family", "--count", "2"], "the following arguments are required: --out"),
+    (["network", "family", "--count", "2", "--spec", "no.toml", "--out", "f"], "no.toml"),
+    # compare, reward-audit, sweep, demo, describe
+    (["compare", "--out", "r"], "the following arguments are required: RUN_OR_EVAL_DIR"),
+    (["compare", "nowhere"], "the following arguments are required: --out"),
+    (["compare", "nowhere", "--out", "r"], "nowhere"),
+    (["compare", ".", "--out", "r", "--timings", "no.txt"], "--timings no.txt: not found"),
+    (["reward-audit", "--episodes", "0"], "argument --episodes"),
+    (["reward-audit", "--backend", "carla"], "carla"),
+    (["reward-audit", "--n-sv", "9"], "--n-sv '9'"),
+    (["reward-audit", "--seed", "-3"], "argument --seed"),
+    (["sweep"], "the following arguments are required: --config"),
+    (["sweep", "--config", "s.toml", "--ray-cpus", "0"], "argument --ray-cpus"),
+    (["demo", "--seed", "-1"], "argument --seed"),
+    (["describe", "--scenario", "nowhere.toml"], "nowhere.toml: no such file"),
+    (["evaluate", "--driver", "keep", "--out", "/proc/self"], "holds other files than"),
+    (["train", "--out", "/proc/self/fd"], "--out /proc/self/fd"),
+]
+
+
+@pytest.mark.parametrize(("argv", "expected"), FLAGS, ids=[" ".join(a) or "-" for a, _ in FLAGS])
+def test_bad_flags(
+    argv: list[str],
+    expected: str,
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    refused(argv, expected, capsys, tmp_path)
+
+
+# --- every scenario field -------------------------------------------------------------------
+
+
+def _leaves(cls: type, prefix: str = "") -> list[tuple[str, Any, dict[str, float]]]:
+    """Every setting of a scenario: (dotted name, type, bounds)."""
+    hints = typing.get_type_hints(cls)
+    out = []
+    for f in dataclasses.fields(cls):
+        tp = hints[f.name]
+        if dataclasses.is_dataclass(tp):
+            out += _leaves(tp, f"{prefix}{f.name}.")  # type: ignore[arg-type]
+        else:
+            out.append((f"{prefix}{f.name}", tp, dict(f.metadata.get("bounds", {}))))
+    return out
+
+
+def _bad_values(tp: Any, bounds: dict[str, float]) -> list[Any]:
+    """A value of the wrong type for ``tp``, and values just outside its bounds."""
+    origin = typing.get_origin(tp)
+    if tp is bool:
+        values: list[Any] = ["yes"]
+    elif tp in (int, float):
+        values = ["many"]
+    elif origin is typing.Literal:
+        values = ["nope"]
+    elif tp is str:
+        values = [7]
+    elif origin is tuple:
+        values = ["x"]
+    else:
+        values = [{"a": 1}]
+    is_int = tp is int
+    for key, limit in bounds.items():
+        if origin is tuple:
+            continue  # element bounds: a bad element is covered by the type case
+        step = 1 if is_int else (abs(limit) * 0.5 or 0.5)
+        if key in ("ge", "gt"):
+            values.append(int(limit) - 1 if is_int else (limit if key == "gt" else limit - step))
+        else:
+            values.append(int(limit) + 1 if is_int else (limit if key == "lt" else limit + step))
+    return values
+
+
+def _toml(data: dict[str, Any], prefix: str = "") -> str:
+    """A TOML text of nested tables of scalars and lists (JSON's spelling is TOML's there)."""
+    scalars = "".join(
+        f"{k} = {json.dumps(v)}\n" for k, v in data.items() if not isinstance(v, dict)
+    )
+    text = f"[{prefix}]\n{scalars}" if prefix else scalars
+    for k, v in data.items():
+        if isinstance(v, dict):
+            text += "\n" + _toml(v, f"{prefix}.{k}" if prefix else k)
+    return text
+
+
+PAPER: dict[str, Any] = tomllib.loads(dumps(load_scenario()))
+FIELD_CASES = [
+    (name, value)
+    for name, tp, bounds in _leaves(Scenario)
+    for value in _bad_values(tp, bounds)
+    if not (isinstance(value, float) and math.isinf(value))
+]
+
+
+def _with(name: str, value: Any) -> dict[str, Any]:
+    data = json.loads(json.dumps(PAPER))
+    *path, leaf = name.split(".")
+    table = data
+    for part in path:
+        table = table[part]
+    table[leaf] = value
+    return data
+
+
+@pytest.mark.parametrize(("name", "value"), FIELD_CASES, ids=[f"{n}={v!r}" for n, v in FIELD_CASES])
+def test_bad_scenario_fields(
+    name: str, value: Any, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "scenario.toml"
+    path.write_text(_toml(_with(name, value)))
+    argv = ["evaluate", "--driver", "keep", "--scenario", str(path), "--episodes", "1",
+            "--n-sv", "0", "--no-progress", "--out", str(tmp_path / "out")]  # fmt: skip
+    refused(argv, name, capsys, tmp_path)
+
+
+SCENARIO_TEXT_CASES = [
+    ("[ppo]\nunknown_key = 1\n", "unknown_key"),
+    ("[nowhere]\nx = 1\n", "nowhere"),
+    ("[ppo\n", "not valid TOML"),
+    ("x = " + "[" * 5000 + "]" * 5000 + "\n", "nested too deeply"),
+    ("", "missing"),
+    ("\udcff", "not UTF-8"),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), SCENARIO_TEXT_CASES)
+def test_bad_scenario_files(
+    text: str, expected: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "scenario.toml"
+    path.write_bytes(text.encode("utf-8", "surrogateescape"))
+    refused(["describe", "--scenario", str(path)], expected, capsys, tmp_path)
+
+
+@pytest.mark.parametrize(
+    ("name", "value", "expected"),
+    [
+        ("traffic.n_sv_min", 5, "n_sv_min"),  # above n_sv_max = 4 below
+        ("network.dir", "nowhere", "nowhere: no such folder"),
+        ("ego.start_speed_index", 9, "start_speed_index"),
+        ("traffic.spawn_speed", [4.0, 15.0], "above the network's speed limit"),
+    ],
+)
+def test_scenario_values_that_only_the_network_or_other_fields_refuse(
+    name: str, value: Any, expected: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    data = _with(name, value)
+    if name == "traffic.n_sv_min":
+        data["traffic"]["n_sv_max"] = 4
+    path = tmp_path / "scenario.toml"
+    path.write_text(_toml(data))
+    argv = ["evaluate", "--driver", "keep", "--scenario", str(path), "--episodes", "1",
+            "--n-sv", "0", "--no-progress", "--out", str(tmp_path / "out")]  # fmt: skip
+    refused(argv, expected, capsys, tmp_path)
+
+
+# --- every junction spec field ---------------------------------------------------------------
+
+
+def _spec_cases() -> list[tuple[str, Any]]:
+    from sumo_acl.netgen.spec import JunctionSpec
+
+    hints = typing.get_type_hints(JunctionSpec)
+    cases = []
+    for f in dataclasses.fields(JunctionSpec):
+        if f.name == "arms":
+            continue
+        for value in _bad_values(hints[f.name], dict(f.metadata.get("bounds", {}))):
+            cases.append((f.name, value))
+    arms: list[Any] = [
+        "x",
+        [],
+        [{"name": "E", "angle": 0.0}],  # one arm: no junction
+        [{"name": "E", "angle": 0.0}, {"name": "E", "angle": 90.0}],  # a name twice
+        [{"name": "E", "angle": 0.0}, {"name": "W", "angle": 0.0}],  # an angle twice
+        [{"name": "E", "angle": "x"}, {"name": "W", "angle": 180.0}],
+        [{"name": "E", "angle": 0.0, "priority": 0}, {"name": "W", "angle": 180.0}],
+        [{"name": "E", "angle": 0.0, "speed": 3}, {"name": "W", "angle": 180.0}],
+    ]
+    return cases + [("arms", a) for a in arms]
+
+
+SPEC_CASES = _spec_cases()
+
+
+@pytest.mark.parametrize(("name", "value"), SPEC_CASES, ids=[f"{n}={v!r}" for n, v in SPEC_CASES])
+def test_bad_spec_fields(
+    name: str, value: Any, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    spec = tomllib.loads((ROOT / "networks" / "cross4" / "spec.toml").read_text())
+    spec[name] = value
+    scalars = {k: v for k, v in spec.items() if k != "arms"}
+    text = "".join(f"{k} = {json.dumps(v)}\n" for k, v in scalars.items())
+    if isinstance(spec["arms"], list) and spec["arms"]:
+        for arm in spec["arms"]:
+            text += "\n[[arms]]\n" + "".join(f"{k} = {json.dumps(v)}\n" for k, v in arm.items())
+    else:
+        text = f"arms = {json.dumps(spec['arms'])}\n" + text
+    path = tmp_path / "spec.toml"
+    path.write_text(text)
+    refused(
+        ["network", "generate", "--spec", str(path), "--out", str(tmp_path / "net")],
+        "spec.toml" if name != "arms" else "arms",
+        capsys,
+        tmp_path,
+    )
+
+
+# --- network files SUMO reads (a fresh process: a SUMO crash must not take the tests down) ---
+
+NETWORK_CASES = [
+    ("junction.net.xml", "no connections", "no connection through the junction"),
+    ("junction.net.xml", "<net><edge id=", "not valid XML"),
+    ("junction.net.xml", "", "not valid XML"),
+    ("junction.net.xml", "<routes/>", "root element <routes>, expected <net>"),
+    ("junction.net.xml", '<net><edge id="S_in"/></net>', "edges E_in"),
+    ("junction.rou.xml", "<routes>", "junction.rou.xml: not valid XML"),
+    ("junction.rou.xml", "<routes/>", "the routes E_N, E_W, E_S"),
+    ("junction.sumocfg", "<net/>", "root element <net>, expected <configuration>"),
+    ("spec.toml", "lanes = 'two'\n", "spec.toml"),
+    ("spec.toml", None, "missing spec.toml"),
+    ("junction.net.xml", None, "missing junction.net.xml"),
+]
+
+
+@pytest.mark.parametrize(("file", "content", "expected"), NETWORK_CASES)
+def test_bad_network_files(file: str, content: str | None, expected: str, tmp_path: Path) -> None:
+    network = tmp_path / "net"
+    shutil.copytree(ROOT / "networks" / "cross4", network)
+    if content is None:
+        (network / file).unlink()
+    elif content == "no connections":  # parses; SUMO 1.28 died of SIGSEGV on it
+        text = (network / file).read_text()
+        (network / file).write_text(re.sub(r"\s*<connection [^>]*/>", "", text))
+    else:
+        (network / file).write_text(content)
+    before = files_under(tmp_path)
+    code = "import sys; from sumo_acl.cli import main; sys.exit(main(sys.argv[1:]))"
+    proc = subprocess.run(
+        [sys.executable, "-c", code, "evaluate", "--driver", "keep", "--network", str(network),
+         "--episodes", "1", "--n-sv", "0", "--no-progress", "--out", str(tmp_path / "o")],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    lines = [line for line in proc.stderr.splitlines() if line.strip()]
+    assert proc.returncode == 2 and len(lines) == 1 and expected in lines[0], proc.stderr
+    assert files_under(tmp_path) == before
+
+
+# --- policy and model files -----------------------------------------------------------------
+
+
+def _policy_payload(kind: str, path: Path) -> None:
+    from sumo_acl.envs.observation import observation_shape
+    from sumo_acl.ppo import save_policy
+    from sumo_acl.ppo.policy import Actor, PolicyShape
+
+    shape = observation_shape(load_scenario().observation)
+    actor = Actor(PolicyShape(shape, 5, 8, "tanh"), torch.Generator().manual_seed(0))
+    if kind == "nan":
+        with torch.no_grad():
+            actor.net[0].weight[0, 0] = float("nan")
+        save_policy(actor, path)
+    elif kind == "other shape":
+        save_policy(Actor(PolicyShape((3, 6), 5, 8, "tanh"), torch.Generator()), path)
+    elif kind == "a dict":
+        torch.save({"hello": 1}, path)
+    elif kind == "empty":
+        path.write_bytes(b"")
+    elif kind == "text":
+        path.write_text("not a policy")
+    elif kind == "a folder":
+        path.mkdir()
+    elif kind == "zip text":
+        path.write_text("PK not a zip")
+    elif kind == "zip without policy":
+        import zipfile
+
+        with zipfile.ZipFile(path, "w") as z:
+            z.writestr("data", "{}")
+
+
+POLICY_CASES = [
+    ("nan", "policy.pt", "non-finite weights (NaN or inf) in net.0.weight"),
+    ("other shape", "policy.pt", "the env has observation"),
+    ("a dict", "policy.pt", "policy file"),
+    ("empty", "policy.pt", "policy file"),
+    ("text", "policy.pt", "policy file"),
+    ("a folder", "policy.pt", "a folder; give its policy.pt"),
+    ("zip text", "model.zip", "not a readable stable-baselines3 .zip"),
+    ("zip without policy", "model.zip", "a .zip without an SB3 policy"),
+    ("a folder", "model.zip", "a folder; give its model .zip"),
+]
+
+
+@pytest.mark.parametrize(("kind", "name", "expected"), POLICY_CASES)
+def test_bad_policy_files(
+    kind: str, name: str, expected: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / name
+    _policy_payload(kind, path)
+    argv = ["evaluate", "--policy", str(path), "--episodes", "1", "--n-sv", "0",
+            "--no-progress", "--out", str(tmp_path / "out")]  # fmt: skip
+    refused(argv, expected, capsys, tmp_path)
+
+
+# --- output paths ---------------------------------------------------------------------------
+
+COMMANDS: dict[str, Callable[[str], list[str]]] = {
+    "evaluate": lambda out: [
+        "evaluate",
+        "--driver",
+        "keep",
+        "--episodes",
+        "1",
+        "--n-sv",
+        "0",
+        "--no-progress",
+        "--out",
+        out,
+    ],
+    "train": lambda out: [
+        "train",
+        "--episodes",
+        "2",
+        "--eval-episodes",
+        "0",
+        "--no-progress",
+        "--out",
+        out,
+    ],
+    "network family": lambda out: ["network", "family", "--count", "1", "--out", out],
+    "network generate": lambda out: ["network", "generate", "--out", out],
+    "compare": lambda out: [
+        "compare",
+        str(ROOT / "results" / "generalization" / "drivers"),
+        "--no-trace",
+        "--out",
+        out,
+    ],
+}
+OUT_CASES = [
+    (command, kind)
+    for command in COMMANDS
+    for kind in ("a file", "through a file", "/dev/null", "a foreign folder")
+    if not (kind == "a foreign folder" and command in ("compare", "network generate"))
+]
+
+
+@pytest.mark.parametrize(("command", "kind"), OUT_CASES)
+def test_bad_out(
+    command: str, kind: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    blocker = tmp_path / "blocker"
+    blocker.write_text("mine")
+    foreign = tmp_path / "foreign"
+    foreign.mkdir()
+    (foreign / "notes.txt").write_text("keep me")
+    out = {
+        "a file": str(blocker),
+        "through a file": str(blocker / "out"),
+        "/dev/null": "/dev/null",
+        "a foreign folder": str(foreign),
+    }[kind]
+    expected = {
+        "a file": "exists and is not a folder",
+        "through a file": "is a file, not a folder",
+        "/dev/null": "exists and is not a folder",
+        "a foreign folder": "holds other files than",
+    }[kind]
+    if command == "network generate":
+        expected = {"through a file": "is not a folder"}.get(kind, "--out")
+    if command == "train" and kind == "a foreign folder":
+        expected = "not empty; pass --resume to continue it, or another --out"
+    refused(COMMANDS[command](out), expected, capsys, tmp_path)
+    assert blocker.read_text() == "mine" and (foreign / "notes.txt").read_text() == "keep me"
+
+
+# --- sweep files ----------------------------------------------------------------------------
+
+SWEEP = """
+out = "sweep"
+scenarios = ["SCENARIO"]
+retries = 1
+
+[train]
+methods = ["fixed-ppo"]
+seeds = [4]
+backends = ["sumo"]
+episodes = 2
+checkpoint_every = 1
+
+[evaluate]
+backends = ["sumo"]
+episodes = 1
+n_sv = [0]
+seed = 0
+ssm = false
+"""
+SWEEP_CASES = [
+    (("", ""), None, "[train] must name methods, seeds, episodes"),
+    (('methods = ["fixed-ppo"]\n', ""), None, "[train] must name methods"),
+    (('methods = ["fixed-ppo"]', 'methods = ["ppo"]'), None, "train.methods[0]"),
+    (("seeds = [4]", "seeds = [-1]"), None, "train.seeds"),
+    (("seeds = [4]", "seeds = []"), None, "train.seeds: empty"),
+    (('backends = ["sumo"]\nepisodes = 2', 'backends = ["carla"]\nepisodes = 2'), None,
+     "train.backends[0]"),
+    (("episodes = 2", "episodes = 0"), None, "train.episodes = 0"),
+    (("retries = 1", "retries = 1000"), None, "retries = 1000"),
+    (("retries = 1", "retry = 1"), None, "retry"),
+    (("n_sv = [0]", "n_sv = [8]"), None, "evaluate.n_sv"),
+    (("SCENARIO", "nowhere.toml"), None, "nowhere.toml: no such file"),
+    (("SCENARIO", "bad.toml"), "[ppo]\ngamma = 7.0\n", "ppo.gamma = 7.0"),
+    (("checkpoint_every = 1", 'checkpoint_every = 1\nhighway_methods = ["rd-acppo-lp"]'), None,
+     "train.highway_methods"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("change", "bad", "expected"), SWEEP_CASES)
+def test_bad_sweep_files(
+    change: tuple[str, str],
+    bad: str | None,
+    expected: str,
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    pytest.importorskip("ray")
+    (tmp_path / "ok.toml").write_text((ROOT / "scenarios" / "paper.toml").read_text().replace(
+        'dir = "../networks/cross4"', f'dir = "{ROOT / "networks" / "cross4"}"'))  # fmt: skip
+    if bad is not None:
+        (tmp_path / "bad.toml").write_text(bad)
+    text = SWEEP.replace("SCENARIO", "ok.toml") if change[0] != "SCENARIO" else SWEEP
+    text = text.replace(*change) if change[0] else ""
+    path = tmp_path / "sweep.toml"
+    path.write_text(text)
+    refused(["sweep", "--config", str(path)], expected, capsys, tmp_path)
+
+
+# --- the env's Python API: refused calls, and the env usable afterwards -------------------
+
+RESET_OPTIONS: list[tuple[dict[str, Any], str]] = [
+    ({"n_sv": 7}, "reset option n_sv = 7: must be in 0..6"),
+    ({"n_sv": -1}, "reset option n_sv = -1"),
+    ({"n_sv": "3"}, "reset option n_sv = '3'"),
+    ({"n_sv": 2.0}, "reset option n_sv = 2.0"),
+    ({"n_sv": True}, "reset option n_sv = True"),
+    ({"task": "u-turn"}, "reset option task = 'u-turn'"),
+    ({"task": 1}, "reset option task = 1"),
+    ({"colour": "red"}, "reset options ['colour']: unknown"),
+    ({"network": "elsewhere"}, "network"),
+]
+ACTIONS_BAD: list[Any] = [5, -1, 1.5, "a", None, np.array([1, 2]), [1], np.float64(1.0)]
+
+
+@pytest.fixture(params=sorted(ENV_IDS))
+def env(request: pytest.FixtureRequest) -> Any:
+    made = gym.make(ENV_IDS[request.param])
+    yield made
+    made.close()
+
+
+def _usable(env: Any) -> None:
+    obs, _ = env.reset(seed=3, options={"n_sv": 1})
+    assert env.observation_space.contains(obs)
+    obs, reward, *_ = env.step(1)
+    assert env.observation_space.contains(obs) and np.isfinite(reward)
+
+
+@pytest.mark.parametrize(("options", "expected"), RESET_OPTIONS)
+def test_a_refused_reset_leaves_the_env_usable(
+    env: Any, options: dict[str, Any], expected: str
+) -> None:
+    with pytest.raises(ValueError, match=None) as err:
+        env.reset(seed=0, options=options)
+    assert expected in str(err.value) and "\n" not in str(err.value)
+    _usable(env)
+
+
+@pytest.mark.parametrize("action", ACTIONS_BAD, ids=repr)
+def test_a_refused_step_leaves_the_env_usable(env: Any, action: Any) -> None:
+    env.reset(seed=1, options={"n_sv": 2})
+    with pytest.raises(ValueError, match=r"^action .*: not in Discrete\(5\); allowed: 0 lane_left"):
+        env.step(action)
+    obs, reward, *_ = env.step(1)  # the same episode goes on
+    assert env.observation_space.contains(obs) and np.isfinite(reward)
+
+
+@pytest.mark.parametrize("backend", sorted(ENV_IDS))
+def test_make_step_close_in_every_order(backend: str) -> None:
+    env = gym.make(ENV_IDS[backend])
+    with pytest.raises(gym.error.ResetNeeded):
+        env.step(1)
+    _usable(env)
+    env.close()
+    env.close()  # twice: nothing
+    for call in (lambda: env.reset(seed=0), lambda: env.unwrapped.step(1)):
+        with pytest.raises(RuntimeError, match="the env is closed"):
+            call()
+    with pytest.raises(ValueError, match="render_mode 'vr'"):
+        gym.make(ENV_IDS[backend], render_mode="vr")
+    with pytest.raises(FileNotFoundError, match=r"nowhere\.toml: no such file"):
+        gym.make(ENV_IDS[backend], scenario="nowhere.toml")
+
+
+def test_a_resume_whose_run_toml_is_gone(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    scenario_file = tmp_path / "tiny.toml"
+    scenario_file.write_text(dumps(load_scenario()))
+    out = tmp_path / "run"
+    argv = ["train", "--scenario", str(scenario_file), "--episodes", "2", "--eval-episodes", "0",
+            "--no-progress", "--out", str(out)]  # fmt: skip
+    assert main(argv) == 0
+    (out / "run.toml").unlink()
+    capsys.readouterr()
+    refused([*argv, "--resume"], "has a checkpoint but no run.toml", capsys, tmp_path)
+
+
+def test_a_family_folder_for_network(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """train --network takes a family (each episode draws a member); evaluate tests one network
+    at a time and says so in one line (it said "missing spec.toml")."""
+    family = ROOT / "networks" / "families" / "heldout"
+    run = tmp_path / "run"
+    argv = ["train", "--network", str(family), "--episodes", "3", "--eval-episodes", "0",
+            "--no-progress", "--out", str(run)]  # fmt: skip
+    assert main(argv) == 0
+    assert len(read_metrics(run / "metrics.csv")) == 3
+    capsys.readouterr()
+    argv = ["evaluate", "--driver", "keep", "--network", str(family), "--episodes", "1",
+            "--no-progress", "--out", str(tmp_path / "e")]  # fmt: skip
+    refused(argv, "a junction family; evaluate on one network at a time", capsys, tmp_path)
+
+
+def test_an_evaluation_killed_midway_leaves_the_old_folder_whole(tmp_path: Path) -> None:
+    """SIGKILL during evaluate over an earlier evaluation: the earlier one stays, whole, and the
+    next evaluate clears what the killed one left."""
+    out = tmp_path / "e"
+    argv = ["evaluate", "--driver", "keep", "--backend", "highway", "--n-sv", "0",
+            "--no-progress", "--out", str(out)]  # fmt: skip
+    assert main([*argv, "--episodes", "1"]) == 0
+    old = {p.name: p.read_bytes() for p in out.iterdir()}
+    code = "import sys; from sumo_acl.cli import main; sys.exit(main(sys.argv[1:]))"
+    proc = subprocess.Popen(
+        [sys.executable, "-c", code, *argv, "--episodes", "400"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+    )  # fmt: skip
+    deadline = time.monotonic() + 60
+    while not list(tmp_path.glob(".e.new-*")) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(1.0)  # well into its episodes
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == old
+    assert list(tmp_path.glob(".e.new-*"))  # the killed build, hidden beside
+    assert main([*argv, "--episodes", "2"]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["e"]
+    assert len((out / "episodes.csv").read_text().splitlines()) == 3
+
+
+def test_a_failed_build_leaves_the_old_folder(tmp_path: Path) -> None:
+    from sumo_acl.atomic import FolderSwap
+
+    out = tmp_path / "f"
+    out.mkdir()
+    (out / "a").write_text("old")
+    swap = FolderSwap(out)
+    (swap.tmp / "a").write_text("new")
+    swap.discard()
+    assert (out / "a").read_text() == "old" and sorted(tmp_path.iterdir()) == [out]
+    swap = FolderSwap(out)
+    (swap.tmp / "b").write_text("new")
+    swap.commit()
+    swap.discard()  # after commit: nothing
+    assert sorted(p.name for p in out.iterdir()) == ["b"] and sorted(tmp_path.iterdir()) == [out]
