@@ -475,7 +475,7 @@ def _compare(args: argparse.Namespace) -> int:
     command = "sumo-acl compare " + " ".join(shlex.quote(a) for a in args.argv)
     options = CompareOptions(
         trace_policy=args.trace_policy, trace=not args.no_trace, scenario=args.scenario,
-        timings=args.timings, command=command,
+        timings=args.timings, command=command, track=args.track,
     )  # fmt: skip
     if args.timings is not None and not args.timings.is_file():
         raise FileNotFoundError(f"--timings {args.timings}: not found")
@@ -644,6 +644,8 @@ def build_parser() -> argparse.ArgumentParser:
     cmp.add_argument("--no-trace", action="store_true", help="no left-turn figure and GIF")
     cmp.add_argument("--scenario", type=Path, help="scenario of the left-turn episode")
     cmp.add_argument("--timings", type=Path, help="wall-clock times to list (step: s lines)")
+    cmp.add_argument("--track", choices=("steady", "fixed"),
+                     help="the traffic of the main tables (default: the --scenario's)")  # fmt: skip
     cmp.set_defaults(func=_compare)
 
     audit = sub.add_parser("reward-audit", help="does the reward put safety first?")

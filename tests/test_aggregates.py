@@ -101,7 +101,7 @@ def test_the_report_states_an_ordering_only_where_the_interval_says_so(tmp_path:
             outcomes = [(n, "success" if i < k else "collision") for n in (0, 6) for i in range(10)]
             put_eval(tmp_path / method / f"seed{seed}", outcomes, episodes=10, method=method,
                      train_seed=seed, train_backend="sumo")  # fmt: skip
-    build_report([tmp_path], tmp_path / "rep", CompareOptions(trace=False))
+    build_report([tmp_path], tmp_path / "rep", CompareOptions(trace=False, track="fixed"))
     text = (tmp_path / "rep" / "report.md").read_text()
     section = text.split("## Aggregates over seeds and N_sv (rliable)")[1].split("\n## ")[0]
     rows = {ln.split("|")[1].strip(): ln for ln in section.splitlines() if ln.startswith("| ")}
@@ -125,7 +125,7 @@ def test_every_backend_pair_gets_its_own_aggregates(tmp_path: Path) -> None:
             put_eval(tmp_path / backend / method / f"seed{seed}", outcomes, episodes=10,
                      method=method, train_seed=seed, train_backend=backend,
                      backend=backend)  # fmt: skip
-    build_report([tmp_path], tmp_path / "rep", CompareOptions(trace=False))
+    build_report([tmp_path], tmp_path / "rep", CompareOptions(trace=False, track="fixed"))
     text = (tmp_path / "rep" / "report.md").read_text()
 
     def fixed_row(pair: str) -> str:

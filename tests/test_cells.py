@@ -103,7 +103,7 @@ def test_tables_csv_and_the_success_table_carry_the_hand_values(
     evals: Path, tmp_path: Path
 ) -> None:
     out = tmp_path / "report"
-    build_report([evals], out, CompareOptions(trace=False))
+    build_report([evals], out, CompareOptions(trace=False, track="fixed"))
     with open(out / "tables.csv", newline="") as f:
         rows = {(r["n_sv"], r["outcome"]): r for r in csv.DictReader(f)}
     r = rows[("3", "collision")]
@@ -128,7 +128,7 @@ def test_reference_drivers_follow_the_methods_in_every_table_of_their_test_backe
     assert list(groups) == [("sumo", "sumo")]
     assert [g.method for g in groups[("sumo", "sumo")]] == ["fixed-ppo", "driver:gap"]
     out = tmp_path / "report"
-    build_report([evals], out, CompareOptions(trace=False))
+    build_report([evals], out, CompareOptions(trace=False, track="fixed"))
     text = (out / "report.md").read_text()
     lines = [ln for ln in text.splitlines() if ln.startswith("| *gap* driver (reference)")]
     # Success, collision / time-out, pooled, time tables, and the cross-backend matrix.
@@ -230,7 +230,7 @@ def test_generalization_table_by_hand_and_other_networks_stay_out_of_the_main_ta
              method="fixed-ppo", train_seed=0, train_backend="sumo", network="/nets/tee",
              train_network="fam")  # fmt: skip
     out = tmp_path / "report"
-    build_report([evals], out, CompareOptions(trace=False))
+    build_report([evals], out, CompareOptions(trace=False, track="fixed"))
     text = (out / "report.md").read_text()
     table = text.split("## Generalization: other networks")[1]
     fam = next(ln for ln in table.splitlines() if "trained on sumo (fam)" in ln)

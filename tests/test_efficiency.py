@@ -88,7 +88,7 @@ def test_the_report_draws_the_curves_and_the_efficiency_table(tmp_path: Path) ->
             for n, k in ((0, a), (6, b)):
                 lines.append(f"{e},{20 * e},1.0,{n},10,{k},{10 - k},0,0,12.0")
         (folder / "evals.csv").write_text("\n".join(lines) + "\n")
-    build_report([tmp_path], tmp_path / "rep", CompareOptions(trace=False))
+    build_report([tmp_path], tmp_path / "rep", CompareOptions(trace=False, track="fixed"))
     text = (tmp_path / "rep" / "report.md").read_text()
     assert "![learning curves](fig_learning_sumo.png)" in text
     assert (tmp_path / "rep" / "fig_learning_sumo.png").stat().st_size > 10_000

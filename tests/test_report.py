@@ -212,3 +212,30 @@ def test_the_backend_shift_pairs_each_training_seed_with_itself() -> None:
     header, _, row = matrix.splitlines()
     assert header.endswith("| highway-env minus SUMO, points, paired by training seed |")
     assert row.endswith("| -25.0 [-342.6, +292.6] (2 seeds) |")
+
+
+def test_the_steady_track_s_report(fixture_dirs: tuple[Path, Path], tmp_path: Path) -> None:
+    """--track steady: the evaluations in steady traffic make the tables (with the steady
+    track's targets), the fixed-traffic ones go to the generalization table."""
+    results, evals = fixture_dirs
+    policy = results / "sumo" / METHODS[0] / "seed0" / "policy.pt"
+    steady = tmp_path / "steady"
+    for who, out in ((["--policy", str(policy)], steady / "p"),
+                     (["--driver", "gap-steady"], steady / "drivers" / "gap-steady")):  # fmt: skip
+        argv = ["evaluate", *who, "--traffic", "steady", "--episodes", "2", "--n-sv", "0-6",
+                "--scenario", str(FIXED_TOML), "--no-ssm", "--no-progress"]  # fmt: skip
+        argv += ["--out", str(out)]
+        assert main(argv) == 0
+    out = tmp_path / "rep"
+    argv = ["compare", str(steady), str(evals), "--no-trace", "--track", "steady", "--out",
+            str(out)]  # fmt: skip
+    assert main(argv) == 0
+    text = (out / "report.md").read_text()
+    assert "Track: **steady traffic** (N_sv SVs present all episode" in text
+    assert "The steady track's targets for RD-ACPPO (Exp)" in text
+    rows = table_after(text, "## Success rate (%), trained on SUMO, tested on SUMO")
+    names = [r[0] for r in rows[1:]]
+    assert names[0].startswith("RD-ACPPO (Exp) (1 seed")
+    assert names[-1] == "*gap-steady* driver (reference) (no training)"
+    general = table_after(text, "## Generalization: other networks")
+    assert general[0][1:] == ["scenario's network", "scenario's network, fixed traffic"]

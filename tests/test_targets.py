@@ -111,3 +111,62 @@ def test_missing_data_is_not_checked() -> None:
     got = check_targets(groups)
     assert [c.met for c in got] == [None, None, None, None]
     assert "not checked" in format_targets(got)
+
+
+def steady_eval(
+    method: str | None, success: int, collision: int, hard: int, driver: str = ""
+) -> EvalResult:
+    """100 episodes at each N_sv 0..6: ``success`` successes, ``collision`` collisions, the rest
+    time-outs; ``hard`` of them with one SV made to brake hard."""
+    records = [
+        EpisodeRecord(
+            n, "left", 2**31 + 100 * n + i,
+            "success" if i < success else "collision" if i < success + collision else "timeout",
+            10.0, 0.0, hard_braking=int(i < hard),
+        )
+        for n in range(7)
+        for i in range(100)
+    ]  # fmt: skip
+    settings = EvalSettings(
+        policy="p.pt", backend="sumo", episodes=100, n_sv=tuple(range(7)), seed=0, ssm=False,
+        scenario="s.toml", method=method, train_backend=None if driver else "sumo",
+        driver=driver or None, traffic="steady",
+    )  # fmt: skip
+    return EvalResult(Path("x"), settings, records)
+
+
+def steady_checks(exp: tuple[int, int, int], drivers: dict[str, tuple[int, int, int]]) -> list:  # type: ignore[type-arg]
+    from sumo_acl.evaluation.targets import check_steady_targets
+
+    evals = [steady_eval("rd-acppo-exp", *exp) for _ in range(2)]
+    evals += [steady_eval(None, *v, driver=d) for d, v in drivers.items()]
+    ((_, groups),) = group(evals).items()
+    return check_steady_targets(groups)
+
+
+def test_steady_targets_met_and_each_missed() -> None:
+    drivers = {"gap": (60, 0, 20), "gap-steady": (96, 0, 15), "faster": (80, 20, 40)}
+    got = steady_checks((97, 2, 10), drivers)
+    assert [c.met for c in got] == [True, True, True]
+    assert got[0].figures == "below a driver's interval: nowhere"
+    assert got[1].figures == "mean success 97.0%; most collisions 2.0% (N_sv = 0)"
+    assert got[2].figures == "0.10 against 0.15 (gap-steady, the best rule)"
+    # Below gap-steady's Wilson interval (99 of 100: about [94.6, 99.8]) at every N_sv.
+    below = steady_checks((93, 2, 10), {**drivers, "gap-steady": (99, 0, 15)})
+    assert below[0].met is False
+    assert below[0].figures.startswith("below a driver's interval: gap-steady at 0, ")
+    # 4% collisions, 94% mean success: the second target, twice over.
+    assert steady_checks((94, 4, 10), drivers)[1].met is False
+    assert steady_checks((96, 4, 10), drivers)[1].met is False
+    # More hard braking than the best rule (gap-steady: the highest success), not than gap.
+    assert steady_checks((97, 2, 18), drivers)[2].met is False
+    assert steady_checks((97, 2, 15), drivers)[2].met is True
+
+
+def test_steady_targets_not_checked_without_their_data() -> None:
+    got = steady_checks((97, 2, 10), {})
+    assert [c.met for c in got] == [None, True, None]
+    assert got[0].figures == "no reference driver row"
+    from sumo_acl.evaluation.targets import check_steady_targets
+
+    assert [c.met for c in check_steady_targets([])] == [None, None, None]

@@ -50,7 +50,7 @@ from sumo_acl.evaluation.output import (
 )
 from sumo_acl.evaluation.paper import PAPER_NAMES, method_name, paper_rates
 from sumo_acl.evaluation.stats import SeedInterval, t_interval
-from sumo_acl.evaluation.targets import check_targets, format_targets
+from sumo_acl.evaluation.targets import check_steady_targets, check_targets, format_targets
 from sumo_acl.sim.events import OUTCOMES
 from sumo_acl.train.records import METRICS_FILE, metrics_path, read_metrics
 
@@ -366,7 +366,9 @@ def _where(e: EvalResult) -> tuple[str, str]:
     return Path(e.settings.network).name if e.settings.network else "", e.settings.traffic
 
 
-def generalization_table(on_networks: Sequence[EvalResult], home: Sequence[EvalResult]) -> str:
+def generalization_table(
+    on_networks: Sequence[EvalResult], home: Sequence[EvalResult], track: str = "fixed"
+) -> str:
     """Success % by policy (rows) and the network and traffic it was tested in (columns).
 
     Cells: each evaluation's success rate averaged over N_sv, then the mean over training seeds
@@ -374,7 +376,10 @@ def generalization_table(on_networks: Sequence[EvalResult], home: Sequence[EvalR
     folder name, each in fixed traffic and, where tested, in steady traffic; then, for each
     traffic mode with two or more other networks, each seed's mean over all of them.
     """
-    wheres = sorted({_where(e) for e in [*on_networks, *home]}, key=lambda w: (w[0], w[1]))
+    # Each network's column in the track's own traffic first, then in the other.
+    wheres = sorted(
+        {_where(e) for e in [*on_networks, *home]}, key=lambda w: (w[0], w[1] != track, w[1])
+    )
 
     def key_of(e: EvalResult) -> tuple[str, str, str, str]:
         return e.method, e.train_backend, e.settings.backend, e.settings.train_network or ""
@@ -422,7 +427,7 @@ def generalization_table(on_networks: Sequence[EvalResult], home: Sequence[EvalR
         rows.append(row)
 
     def steady(traffic: str) -> str:
-        return ", steady traffic" if traffic != "fixed" else ""
+        return f", {traffic} traffic" if traffic != track else ""
 
     header = [(net or "scenario's network") + steady(traffic) for net, traffic in wheres]
     header += [f"mean of the {len(ws)} other networks" + steady(t) for t, ws in others.items()]
@@ -488,6 +493,8 @@ class CompareOptions:
     timings: Path | None = None
     """A text file of wall-clock times (``step: seconds`` lines) to list in the report."""
     command: str = ""
+    track: str | None = None
+    """The traffic of the main tables ("steady" or "fixed"); None: the scenario's."""
 
 
 def _trace_policy(evals: Sequence[EvalResult], runs: Sequence[RunResult]) -> Path | None:
@@ -507,18 +514,35 @@ def _combo_name(train: str, test: str) -> str:
     )
 
 
+#: What each track's traffic is, for the report's header.
+TRACKS = {
+    "steady": "N_sv SVs present all episode, each one that leaves replaced: scenarios/paper.toml",
+    "fixed": "N_sv SVs placed at reset, none following: scenarios/fixed.toml",
+}
+
+
+def _scenario_traffic(path: Path | None) -> str:
+    from sumo_acl.scenario import load_scenario
+
+    return load_scenario(path).traffic.mode
+
+
 def build_report(paths: Sequence[Path], out: Path, options: CompareOptions) -> Path:
     """Write ``report.md``, ``tables.csv`` and the figures into ``out``; returns the report."""
     start = time.perf_counter()
     evals, runs = discover(paths)
-    # Tests on other networks (evaluate --network) or in steady traffic go to the
-    # generalization table only: the main tables are the scenario's own setting.
-    on_networks = [e for e in evals if e.settings.network or e.settings.traffic != "fixed"]
-    evals = [e for e in evals if not (e.settings.network or e.settings.traffic != "fixed")]
+    track = options.track or _scenario_traffic(options.scenario)
+    # Tests on other networks (evaluate --network) or in the other traffic go to the
+    # generalization table only: the main tables are the track's own setting.
+    on_networks = [e for e in evals if e.settings.network or e.settings.traffic != track]
+    evals = [e for e in evals if not (e.settings.network or e.settings.traffic != track)]
     groups = group(evals)
     out.mkdir(parents=True, exist_ok=True)
     md: list[str] = ["# sumo-acl results report", ""]
     md += [f"Machine: {machine()}.", ""]
+    md += [f"Track: **{track} traffic** ({TRACKS.get(track, track)}). The tables hold the "
+           f"evaluations in {track} traffic on the scenario's network; evaluations elsewhere "
+           "are in the generalization table.", ""]  # fmt: skip
     if options.command:
         md += ["Built by:", "", "```bash", options.command, "```", ""]
 
@@ -554,7 +578,20 @@ def build_report(paths: Sequence[Path], out: Path, options: CompareOptions) -> P
             time_table(groups[main_combo]),
             "",
         ]
-        if main_combo == ("sumo", "sumo"):
+        if main_combo == ("sumo", "sumo") and track == "steady":
+            md += [
+                f"## Targets, {name}",
+                "",
+                "The steady track's targets for RD-ACPPO (Exp), checked on the tables above "
+                "(`sumo_acl/evaluation/targets.py`): success at every N_sv at least every "
+                "reference driver's (within its Wilson interval), mean success over N_sv at "
+                "least 95%, at most 3% collisions at every N_sv, and no more SVs made to brake "
+                "hard than the best gap rule.",
+                "",
+                format_targets(check_steady_targets(groups[main_combo])),
+                "",
+            ]
+        elif main_combo == ("sumo", "sumo"):
             md += [
                 f"## Targets, {name}",
                 "",
@@ -615,11 +652,11 @@ def build_report(paths: Sequence[Path], out: Path, options: CompareOptions) -> P
             "Success rate (%), the mean over N_sv of each policy's rate, then the mean over "
             "training seeds [95% t-interval] (the number of seeds in brackets), on the "
             "scenario's own network and on each network tested with `sumo-acl evaluate "
-            "--network` (by folder name), in fixed traffic and, where tested (`--traffic "
-            "steady`), in steady traffic. The tables above hold the scenario's network in "
-            "fixed traffic only.",
+            "--network` (by folder name), in the track's traffic and, where tested "
+            "(`--traffic`), in the other. The tables above hold the scenario's network in "
+            f"{track} traffic only.",
             "",
-            generalization_table(on_networks, evals),
+            generalization_table(on_networks, evals, track),
             "",
         ]
 

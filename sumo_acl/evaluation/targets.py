@@ -9,6 +9,14 @@
   the 49% before the reward was re-chosen).
 
 A target whose data is missing (no such method, no driver row, no SSM) is "not checked".
+
+The steady track's targets (:func:`check_steady_targets`, traffic that never clears):
+
+- RD-ACPPO (Exp)'s success at every N_sv at least every reference driver's (its mean over
+  seeds not below the lower end of the driver's Wilson interval);
+- its mean success over N_sv at least 95%, and collisions at most 3% at every N_sv;
+- no more SVs made to brake hard per episode (mean over N_sv) than the best rule (of the gap
+  rules, the one with the highest mean success).
 """
 
 from __future__ import annotations
@@ -17,7 +25,14 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from sumo_acl.evaluation.cells import DRIVER_PREFIX, Group, cell, mean_success_time, rate_of
+from sumo_acl.evaluation.cells import (
+    DRIVER_PREFIX,
+    Group,
+    cell,
+    mean_hard_braking,
+    mean_success_time,
+    rate_of,
+)
 from sumo_acl.evaluation.episodes import TTC_CONFLICT_S
 
 MAIN_METHOD = "rd-acppo-exp"
@@ -29,6 +44,11 @@ WAITING_S = 1.0
 MAX_TTC_SHARE_6 = 0.245
 #: The targets speak of every N_sv.
 ALL_N_SV = tuple(range(7))
+#: Steady track: mean success over N_sv, and collisions at every N_sv.
+STEADY_MEAN_SUCCESS = 0.95
+STEADY_MAX_COLLISION = 0.03
+#: The rules the steady track's hard-braking target compares with (the best of them).
+GAP_RULES = ("gap", "gap-steady")
 
 
 @dataclass(frozen=True)
@@ -130,6 +150,73 @@ def _ttc_target(main: Group | None) -> TargetCheck:
     close = sum(math.isfinite(r.min_ttc) and r.min_ttc < TTC_CONFLICT_S for r in records)
     share = close / len(records)
     return TargetCheck(what, f"{_pct(share)}% of {len(records)} episodes", share <= MAX_TTC_SHARE_6)
+
+
+def check_steady_targets(groups: Sequence[Group]) -> list[TargetCheck]:
+    """The steady track's targets on one (trained on, tested on) table's groups."""
+    by = _by_method(groups)
+    main = by.get(MAIN_METHOD)
+    missing = [n for n in ALL_N_SV if main is None or n not in main.n_sv]
+    if main is None or missing:
+        note = f"no RD-ACPPO (Exp) evaluation at N_sv {missing}"
+        return [TargetCheck(what, note, None) for what in _STEADY_TARGETS]
+    return [_drivers_target(main, by), _steady_success_target(main), _braking_target(main, by)]
+
+
+_STEADY_TARGETS = (
+    "RD-ACPPO (Exp): success at every N_sv ≥ every reference driver's (within its Wilson interval)",
+    "RD-ACPPO (Exp): mean success over N_sv ≥ 95%, collisions ≤ 3% at every N_sv",
+    "RD-ACPPO (Exp): SVs made to brake hard per episode ≤ the best gap rule's",
+)
+
+
+def _drivers_target(main: Group, by: dict[str, Group]) -> TargetCheck:
+    drivers = {m: g for m, g in by.items() if m.startswith(DRIVER_PREFIX)}
+    if not drivers:
+        return TargetCheck(_STEADY_TARGETS[0], "no reference driver row", None)
+    below = []
+    for name, g in sorted(drivers.items()):
+        for n in ALL_N_SV:
+            records = [r for e in g.evals for r in e.records if r.n_sv == n]
+            mine = _success(main, n)
+            if records and mine is not None and mine < rate_of(records, "success").low - 1e-12:
+                below.append(f"{name.removeprefix(DRIVER_PREFIX)} at {n}")
+    figures = f"below a driver's interval: {', '.join(below) or 'nowhere'}"
+    return TargetCheck(_STEADY_TARGETS[0], figures, not below)
+
+
+def _steady_success_target(main: Group) -> TargetCheck:
+    success = [_success(main, n) or 0.0 for n in ALL_N_SV]
+    collisions = {n: c.seeds.mean for n in ALL_N_SV if (c := cell(main.evals, n, "collision"))}
+    mean = sum(success) / len(success)
+    worst = max(collisions, key=lambda n: collisions[n])
+    figures = (f"mean success {_pct(mean)}%; most collisions {_pct(collisions[worst])}% "
+               f"(N_sv = {worst})")  # fmt: skip
+    met = mean >= STEADY_MEAN_SUCCESS - 1e-12 and collisions[worst] <= STEADY_MAX_COLLISION + 1e-12
+    return TargetCheck(_STEADY_TARGETS[1], figures, met)
+
+
+def _mean_over_n_sv(values: list[float | None]) -> float | None:
+    known = [v for v in values if v is not None]
+    return sum(known) / len(known) if len(known) == len(values) else None
+
+
+def _braking_target(main: Group, by: dict[str, Group]) -> TargetCheck:
+    rules = [by[DRIVER_PREFIX + r] for r in GAP_RULES if DRIVER_PREFIX + r in by]
+    mine = _mean_over_n_sv([mean_hard_braking(main.evals, n) for n in ALL_N_SV])
+    if not rules or mine is None:
+        return TargetCheck(_STEADY_TARGETS[2], "no gap rule row or no hard-braking count", None)
+
+    def mean_success(g: Group) -> float:
+        return sum(_success(g, n) or 0.0 for n in ALL_N_SV) / len(ALL_N_SV)
+
+    best = max(rules, key=mean_success)
+    theirs = _mean_over_n_sv([mean_hard_braking(best.evals, n) for n in ALL_N_SV])
+    if theirs is None:
+        return TargetCheck(_STEADY_TARGETS[2], "the best rule has no hard-braking count", None)
+    name = best.method.removeprefix(DRIVER_PREFIX)
+    figures = f"{mine:.2f} against {theirs:.2f} ({name}, the best rule)"
+    return TargetCheck(_STEADY_TARGETS[2], figures, mine <= theirs + 1e-12)
 
 
 def format_targets(checks: Sequence[TargetCheck]) -> str:
