@@ -1,0 +1,92 @@
+"""Keep a sweep's results in the repository: each run's policy, metrics and settings, and every
+evaluation folder, from a ``sumo-acl sweep`` output folder into a results folder.
+
+    .venv/bin/python scripts/keep_sweep.py runs/steady/paper results/steady   # from the root
+
+Per run (``SWEEP/BACKEND/METHOD/seedS``, a folder with ``run.toml`` and ``policy.pt``): its
+``policy.pt``, ``snapshots.csv``, ``run.toml`` with the network folder written relative to the
+kept folder (so the kept run finds ``networks/`` from any clone) and ``metrics.csv`` gzipped
+(``sumo_acl.train.records.read_metrics`` reads either). The snapshots themselves, checkpoints,
+locks and TensorBoard logs stay behind. Every evaluation folder (``SWEEP/eval/...``, with its
+``eval.toml``) is copied as it is. The results folder is replaced whole.
+"""
+
+from __future__ import annotations
+
+import argparse
+import gzip
+import re
+import shutil
+import sys
+from pathlib import Path
+
+from sumo_acl.atomic import FolderSwap
+from sumo_acl.evaluation.output import run_scenario
+from sumo_acl.sweep.plan import EVAL_FILES
+
+ROOT = Path(__file__).resolve().parent.parent
+RUN_FILES = ("policy.pt", "snapshots.csv")
+
+
+def keep(sweep: Path, out: Path) -> tuple[int, int]:
+    """Copy ``sweep``'s runs and evaluations into ``out``; returns (runs, evaluations) kept."""
+    swap = FolderSwap(out)
+    runs = evals = 0
+    try:
+        for config in sorted(sweep.rglob("run.toml")):
+            src = config.parent
+            if not (src / "policy.pt").is_file():
+                continue
+            dest = swap.tmp / src.relative_to(sweep)
+            dest.mkdir(parents=True)
+            for name in RUN_FILES:
+                shutil.copy2(src / name, dest / name)
+            with (
+                open(src / "metrics.csv", "rb") as f,
+                gzip.open(dest / "metrics.csv.gz", "wb") as g,
+            ):
+                shutil.copyfileobj(f, g)
+            scenario = run_scenario(src)
+            assert scenario is not None
+            # The network as this checkout's networks/... (the sweep may have run elsewhere,
+            # from another checkout), written relative to the kept run folder.
+            parts = Path(scenario.network.dir).parts
+            inside = Path(*parts[parts.index("networks") :])
+            if not (ROOT / inside).is_dir():
+                raise SystemExit(f"keep_sweep: {inside}: not in this checkout")
+            final = (out / src.relative_to(sweep)).resolve()
+            relative = Path(*([".."] * len(final.relative_to(ROOT).parts))) / inside
+            text = re.sub(
+                r'(?m)^dir = ".*"$', f'dir = "{relative.as_posix()}"', config.read_text(), count=1
+            )
+            (dest / "run.toml").write_text(text)
+            runs += 1
+        for settings in sorted(sweep.rglob("eval.toml")):
+            src = settings.parent
+            dest = swap.tmp / src.relative_to(sweep)
+            dest.mkdir(parents=True)
+            for name in EVAL_FILES:
+                shutil.copy2(src / name, dest / name)
+            evals += 1
+        swap.commit()
+    finally:
+        swap.discard()
+    return runs, evals
+
+
+def main() -> int:
+    """Entry point."""
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("sweep", type=Path, help="the sweep's output folder (OUT/SCENARIO)")
+    parser.add_argument("out", type=Path, help="the results folder to write (replaced whole)")
+    args = parser.parse_args()
+    if not args.sweep.is_dir():
+        print(f"keep_sweep: {args.sweep}: no such folder", file=sys.stderr)
+        return 2
+    runs, evals = keep(args.sweep, args.out)
+    print(f"kept {runs} runs and {evals} evaluations in {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
