@@ -239,3 +239,23 @@ def test_the_steady_track_s_report(fixture_dirs: tuple[Path, Path], tmp_path: Pa
     assert names[-1] == "*gap-steady* driver (reference) (no training)"
     general = table_after(text, "## Generalization: other networks")
     assert general[0][1:] == ["scenario's network", "scenario's network, fixed traffic"]
+
+
+def test_arm_shares_of_the_first_episodes_beside_fig3() -> None:
+    import numpy as np
+
+    from sumo_acl.evaluation.report import RunResult, arm_shares_table
+
+    def run(arms: list[int]) -> RunResult:
+        n = len(arms)
+        return RunResult(Path("r"), "rd-acppo-exp", 0, "sumo", np.zeros(n), np.zeros((n, 7)),
+                         1.0, None, np.array(arms))  # fmt: skip
+
+    a = run([0] * 6 + [6] * 4)  # first 5: all N_sv = 0
+    b = run([1] * 3 + [3] * 2 + [5] * 5)  # first 5: 60% N_sv = 1, 40% N_sv = 3
+    table = arm_shares_table([a, b, run([0, 0])], first=5).splitlines()  # type: ignore[union-attr]
+    assert table[0] == (
+        "| N_sv=0 | N_sv=1 | N_sv=2 | N_sv=3 | N_sv=4 | N_sv=5 | N_sv=6 | N_sv 0-2 | seeds |"
+    )
+    assert table[2] == "| 50.0 | 30.0 | 0.0 | 20.0 | 0.0 | 0.0 | 0.0 | 80.0 | 2 |"
+    assert arm_shares_table([run([0, 0])], first=5) is None  # too short a run: no row

@@ -77,6 +77,8 @@ class RunResult:
     wall_s: float
     curve: Curve | None = None
     """Test success of the run's policy snapshots (its ``evals.csv``), if evaluated."""
+    arms: np.ndarray | None = None
+    """Each training episode's N_sv, in order."""
 
     @property
     def policy(self) -> Path | None:
@@ -94,6 +96,7 @@ def _read_run(metrics: Path) -> RunResult:
     try:
         returns = np.array([float(r["return"]) for r in rows])
         probs = np.array([[float(r[f"prob_{i}"]) for i in range(N_ARMS)] for r in rows])
+        arms = np.array([int(r["n_sv"]) for r in rows])
         wall = float(rows[-1]["wall_s"])
     except (KeyError, ValueError) as err:
         raise ValueError(f"{metrics}: not a training metrics file ({err})") from None
@@ -104,7 +107,7 @@ def _read_run(metrics: Path) -> RunResult:
         raise ValueError(f"{evals}: {err}") from None
     return RunResult(
         folder, info.method or folder.name, info.seed, info.backend or "?", returns, probs, wall,
-        learning,
+        learning, arms,
     )  # fmt: skip
 
 
@@ -734,6 +737,12 @@ def _figures(
             source = f"paper Fig. {number}" if number else "ours, no paper figure"
             md += [f"## {title} ({source})", "", f"![arm probabilities]({stem}.png)",
                    ""]  # fmt: skip
+            shares = arm_shares_table([r for r in chosen if r.method == method])
+            if shares is not None:
+                md += [f"Where the curriculum sent the first {FIG3_EPISODES} training episodes "
+                       "(% per N_sv, mean over seeds; the paper's Fig. 3: N_sv = 0, 1, 2 "
+                       "primarily chosen in its first 3000 episodes):", "", shares,
+                       ""]  # fmt: skip
     if options.trace:
         policy = options.trace_policy or _trace_policy(evals, runs)
         if policy is None:
@@ -741,6 +750,21 @@ def _figures(
         else:
             md += _trace(policy, out, options)
     return md
+
+
+#: The paper's Fig. 3 describes its first 3000 episodes.
+FIG3_EPISODES = 3000
+
+
+def arm_shares_table(runs: Sequence[RunResult], first: int = FIG3_EPISODES) -> str | None:
+    """Share (%) of each run's first ``first`` episodes per N_sv, mean over the runs."""
+    arms = [r.arms[:first] for r in runs if r.arms is not None and len(r.arms) >= first]
+    if not arms:
+        return None
+    shares = np.mean([np.bincount(a, minlength=N_ARMS) / len(a) for a in arms], axis=0)
+    header = [f"N_sv={n}" for n in range(N_ARMS)] + ["N_sv 0-2", "seeds"]
+    row = [f"{100 * v:.1f}" for v in shares] + [f"{100 * shares[:3].sum():.1f}", str(len(arms))]
+    return _markdown(header, [row])
 
 
 def _learning(
