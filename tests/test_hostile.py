@@ -399,6 +399,11 @@ def _policy_payload(kind: str, path: Path) -> None:
         with torch.no_grad():
             actor.net[0].weight[0, 0] = float("nan")
         save_policy(actor, path)
+    elif kind in ("gelu", "hidden 'big'"):
+        save_policy(actor, path)
+        payload = torch.load(path, weights_only=True)
+        payload.update({"activation": "gelu"} if kind == "gelu" else {"hidden": "big"})
+        torch.save(payload, path)
     elif kind == "other shape":
         save_policy(Actor(PolicyShape((3, 6), 5, 8, "tanh"), torch.Generator()), path)
     elif kind == "a dict":
@@ -421,6 +426,8 @@ def _policy_payload(kind: str, path: Path) -> None:
 POLICY_CASES = [
     ("nan", "policy.pt", "non-finite weights (NaN or inf) in net.0.weight"),
     ("other shape", "policy.pt", "the env has observation"),
+    ("gelu", "policy.pt", "activation = 'gelu': allowed: 'tanh', 'relu'"),
+    ("hidden 'big'", "policy.pt", "hidden = 'big': not a positive integer"),
     ("a dict", "policy.pt", "policy file"),
     ("empty", "policy.pt", "policy file"),
     ("text", "policy.pt", "policy file"),

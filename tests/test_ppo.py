@@ -169,6 +169,44 @@ def test_policy_file_round_trip_and_bad_files(tmp_path: Path) -> None:
         assert "\n" not in str(err.value)
 
 
+@pytest.mark.parametrize(
+    ("key", "value", "message"),
+    [
+        ("activation", "gelu", "activation = 'gelu': allowed: 'tanh', 'relu'"),
+        ("activation", None, "activation = None: allowed: 'tanh', 'relu'"),
+        ("hidden", "big", "hidden = 'big': not a positive integer"),
+        ("hidden", 0, "hidden = 0: not a positive integer"),
+        ("hidden", True, "hidden = True: not a positive integer"),
+        ("n_actions", -5, "n_actions = -5: not a positive integer"),
+        ("n_actions", 2.0, "n_actions = 2.0: not a positive integer"),
+        ("obs_shape", [], "obs_shape = []: not a list of positive integers"),
+        ("obs_shape", [7, 0], "obs_shape = [7, 0]: not a list of positive integers"),
+        ("obs_shape", "7x6", "obs_shape = '7x6': not a list of positive integers"),
+        ("obs_shape", None, "obs_shape = None: not a list of positive integers"),
+        ("lanes_at", 7, "lanes_at = 7: not a row of the 7-row observation"),
+        ("lanes_at", -1, "lanes_at = -1: not a row of the 7-row observation"),
+        ("lanes_at", True, "lanes_at = True: not a row of the 7-row observation"),
+        ("lanes_at", "6", "lanes_at = '6': not a row of the 7-row observation"),
+    ],
+)
+def test_a_policy_file_s_declared_layout_is_checked(
+    tmp_path: Path, key: str, value: object, message: str
+) -> None:
+    """A hand-edited header is one line naming the value (it was a KeyError or a TypeError)."""
+    path = tmp_path / "policy.pt"
+    save_policy(PPO(PpoSettings(), OBS, 5, seed=0).actor, path)
+    payload = torch.load(path, weights_only=True)
+    payload[key] = value
+    torch.save(payload, path)
+    with pytest.raises(ValueError) as err:
+        load_policy(path)
+    assert str(err.value) == f"policy file {path}: {message}"
+    payload["lanes_at"] = 6 if key != "obs_shape" else None  # a valid last row loads
+    if key == "lanes_at":
+        torch.save(payload, path)
+        assert load_policy(path).shape.lanes_at == 6
+
+
 def test_an_invalid_slot_does_not_reach_the_update() -> None:
     """A slot lost to a fault changes nothing, whatever it holds: it is not a transition."""
     settings = PpoSettings(rollout_steps=24, minibatch_size=8, epochs=3)

@@ -124,6 +124,40 @@ def first_line(err: BaseException) -> str:
     return lines[0].rstrip(". ") if lines else type(err).__name__
 
 
+def _count(value: object) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool) and value >= 1
+
+
+def _declared_layout(payload: dict[str, Any], path: Path) -> PolicyShape:
+    """The layout a policy file declares, each value checked (a hand-edited file says which)."""
+    obs = payload.get("obs_shape")
+    if not isinstance(obs, (list, tuple)) or not obs or not all(_count(d) for d in obs):
+        raise ValueError(
+            f"policy file {path}: obs_shape = {obs!r}: not a list of positive integers"
+        )
+    for name in ("n_actions", "hidden"):
+        if not _count(payload.get(name)):
+            raise ValueError(
+                f"policy file {path}: {name} = {payload.get(name)!r}: not a positive integer"
+            )
+    activation = payload.get("activation")
+    if activation not in _ACTIVATIONS:
+        raise ValueError(
+            f"policy file {path}: activation = {activation!r}: allowed: "
+            + ", ".join(repr(a) for a in _ACTIVATIONS)
+        )
+    lanes_at = payload.get("lanes_at")  # absent from files written before masking existed
+    in_rows = (
+        isinstance(lanes_at, int) and not isinstance(lanes_at, bool) and 0 <= lanes_at < obs[0]
+    )
+    if lanes_at is not None and not in_rows:
+        raise ValueError(
+            f"policy file {path}: lanes_at = {lanes_at!r}: not a row of the {obs[0]}-row "
+            "observation"
+        )
+    return PolicyShape(tuple(obs), payload["n_actions"], payload["hidden"], activation, lanes_at)
+
+
 def load_policy(path: str | Path, expect: PolicyShape | None = None) -> Actor:
     """Read a policy file; a clear ``ValueError`` if it is not one, or of another shape."""
     path = Path(path)
@@ -144,10 +178,7 @@ def load_policy(path: str | Path, expect: PolicyShape | None = None) -> Actor:
             f"policy file {path}: version {payload.get('version')!r}; this sumo-acl reads "
             f"version {POLICY_VERSION}"
         )
-    shape = PolicyShape(
-        tuple(payload["obs_shape"]), payload["n_actions"], payload["hidden"], payload["activation"],
-        payload.get("lanes_at"),  # absent from files written before masking existed
-    )  # fmt: skip
+    shape = _declared_layout(payload, path)
     if expect is not None and (shape.obs_shape, shape.n_actions) != (
         expect.obs_shape,
         expect.n_actions,
