@@ -145,8 +145,10 @@ if [[ "$SNAPSHOT_EPISODES" -gt 0 ]]; then  # RUN/evals.csv of each run, resumabl
         "$BIN" evaluate --scenario "$SCENARIO" --snapshots "$from" --backend "$backend" --episodes "$episodes" \
           --jobs "$JOBS" --no-progress >> "$EVALS/snapshots.log" 2>&1 \
           || { echo "FAILED: snapshots of $from"; return 1; }
-        if [[ "$from" != "$run" ]]; then
-          cp "$from/evals.csv" "$run/evals.csv.tmp" && mv "$run/evals.csv.tmp" "$run/evals.csv"
+        if [[ "$from" != "$run" ]]; then  # the curves and what made them (evals.toml)
+          for f in evals.toml evals.csv; do
+            cp "$from/$f" "$run/$f.tmp" && mv "$run/$f.tmp" "$run/$f"
+          done
         fi
       done
     done
