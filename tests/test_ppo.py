@@ -183,10 +183,10 @@ def test_policy_file_round_trip_and_bad_files(tmp_path: Path) -> None:
         ("obs_shape", [7, 0], "obs_shape = [7, 0]: not a list of positive integers"),
         ("obs_shape", "7x6", "obs_shape = '7x6': not a list of positive integers"),
         ("obs_shape", None, "obs_shape = None: not a list of positive integers"),
-        ("lanes_at", 7, "lanes_at = 7: not a row of the 7-row observation"),
-        ("lanes_at", -1, "lanes_at = -1: not a row of the 7-row observation"),
-        ("lanes_at", True, "lanes_at = True: not a row of the 7-row observation"),
-        ("lanes_at", "6", "lanes_at = '6': not a row of the 7-row observation"),
+        ("lanes_at", 41, "lanes_at = 41: not an index of the 42-value observation"),
+        ("lanes_at", -1, "lanes_at = -1: not an index of the 42-value observation"),
+        ("lanes_at", True, "lanes_at = True: not an index of the 42-value observation"),
+        ("lanes_at", "36", "lanes_at = '36': not an index of the 42-value observation"),
     ],
 )
 def test_a_policy_file_s_declared_layout_is_checked(
@@ -201,10 +201,10 @@ def test_a_policy_file_s_declared_layout_is_checked(
     with pytest.raises(ValueError) as err:
         load_policy(path)
     assert str(err.value) == f"policy file {path}: {message}"
-    payload["lanes_at"] = 6 if key != "obs_shape" else None  # a valid last row loads
-    if key == "lanes_at":
+    if key == "lanes_at":  # the last valid index loads: the last two values
+        payload["lanes_at"] = 40
         torch.save(payload, path)
-        assert load_policy(path).shape.lanes_at == 6
+        assert load_policy(path).shape.lanes_at == 40
 
 
 def test_an_invalid_slot_does_not_reach_the_update() -> None:

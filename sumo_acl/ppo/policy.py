@@ -147,12 +147,12 @@ def _declared_layout(payload: dict[str, Any], path: Path) -> PolicyShape:
             + ", ".join(repr(a) for a in _ACTIVATIONS)
         )
     lanes_at = payload.get("lanes_at")  # absent from files written before masking existed
-    in_rows = (
-        isinstance(lanes_at, int) and not isinstance(lanes_at, bool) and 0 <= lanes_at < obs[0]
-    )
-    if lanes_at is not None and not in_rows:
+    # The flat index of the lanes row's two values (left, right) in the observation.
+    size = math.prod(obs)
+    inside = isinstance(lanes_at, int) and not isinstance(lanes_at, bool)
+    if lanes_at is not None and not (inside and 0 <= lanes_at < size - 1):
         raise ValueError(
-            f"policy file {path}: lanes_at = {lanes_at!r}: not a row of the {obs[0]}-row "
+            f"policy file {path}: lanes_at = {lanes_at!r}: not an index of the {size}-value "
             "observation"
         )
     return PolicyShape(tuple(obs), payload["n_actions"], payload["hidden"], activation, lanes_at)
