@@ -25,7 +25,11 @@ def train_task(job: TrainJob) -> dict[str, Any]:
     )  # fmt: skip
     # Always resume: a retried task continues from its checkpoint, or starts over where an
     # earlier attempt died before its first one (the trainer clears that attempt's files).
-    trainer = Trainer(config, load_scenario(job.scenario), job.folder, resume=True, progress=False)
+    # (A first attempt has no folder yet: nothing to resume, and nothing to say about it.)
+    resume = Path(job.folder).exists()
+    trainer = Trainer(
+        config, load_scenario(job.scenario), job.folder, resume=resume, progress=False
+    )
     if trainer.notice:
         print(f"sumo-acl: {trainer.notice}", file=sys.stderr)
     result = asdict(trainer.run())
