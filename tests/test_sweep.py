@@ -90,6 +90,9 @@ def test_sweep_equals_the_sequential_commands_and_skips_when_done(
         saved = output.read_settings(evaluated / output.SETTINGS_FILE)
         # The run's network, as evaluate records it (run.toml names it relative to the run).
         assert (saved.method, saved.train_network) == (method, "cross4")
+        # In the run's scenario's traffic (paper.toml's steady), as evaluate records it; the
+        # sweeps before 2026-12-24 wrote "fixed" here.
+        assert saved.traffic == scenario.traffic.mode == "steady"
     again = run_sweep(config, progress=False)
     assert again.work_done == 0 and again.episodes == 0
     assert len(again.skipped) == 4

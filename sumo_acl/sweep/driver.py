@@ -186,13 +186,16 @@ def run_sweep(
 def _write(job: EvalJob, records: list[Any]) -> None:
     """The evaluation folder, exactly as ``sumo-acl evaluate`` writes it."""
     from sumo_acl.evaluation import output
+    from sumo_acl.scenario import load_scenario
 
+    # The shards ran in the run's own scenario: its traffic is the evaluation's.
+    traffic = load_scenario(job.run.scenario).traffic.mode
     settings = output.EvalSettings(
         policy=str(Path(job.run.folder, "policy.pt").resolve()), backend=job.backend,
         episodes=job.episodes, n_sv=job.n_sv, seed=job.seed, ssm=job.ssm,
         scenario=job.run.scenario, method=job.run.method, train_seed=job.run.seed,
         train_backend=job.run.backend,
-        train_network=output.run_info(Path(job.run.folder)).network,
+        train_network=output.run_info(Path(job.run.folder)).network, traffic=traffic,
     )  # fmt: skip
     output.write_evaluation(Path(job.folder), records, settings)
 
