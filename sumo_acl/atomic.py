@@ -10,7 +10,7 @@ import ctypes
 import os
 import shutil
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from pathlib import Path
 
 from sumo_acl.typedconfig import ConfigError
@@ -45,6 +45,11 @@ def atomic_write_text(path: Path, text: str) -> None:
     atomic_write(path, lambda tmp: tmp.write_text(text, newline=""))
 
 
+def is_temporary_of(name: str, targets: Collection[str]) -> bool:
+    """Whether ``name`` is the temporary an atomic write of one of ``targets`` leaves."""
+    return any(name.startswith(_prefix(Path(t))) for t in targets)
+
+
 def remove_leftovers(path: Path) -> None:
     """Delete the temporaries a write of ``path`` left when its process was killed mid-write."""
     for tmp in path.parent.glob(_prefix(path) + "*"):
@@ -66,6 +71,10 @@ def check_out(out: Path, holds: str, ours: Callable[[Path], bool]) -> None:
     names what such a folder holds, for the message.
     """
     out = Path(out)
+    if out.name in ("", ".", ".."):
+        raise ConfigError(f"--out {str(out)!r}: give a folder of its own, not {out.resolve()}")
+    if out.is_symlink():
+        raise ConfigError(f"--out {out}: a symbolic link; give the folder itself")
     existing = next(p for p in (out, *out.parents) if p.exists() or p == p.parent)
     if existing == out:
         if not out.is_dir():

@@ -35,6 +35,8 @@ class _Parser(argparse.ArgumentParser):
 def _network_generate(args: argparse.Namespace) -> int:
     from sumo_acl.netgen import JunctionSpec, generate, load_spec
 
+    check_out(args.out, "a network", ours=lambda _: True)  # generate decides what it replaces
+
     spec = load_spec(args.spec) if args.spec else JunctionSpec()
     overrides = {
         "name": args.name,
@@ -130,9 +132,9 @@ def _demo(args: argparse.Namespace) -> int:
     from sumo_acl.netgen import JunctionSpec, generate
     from sumo_acl.scenario import load_scenario
 
+    scenario = load_scenario(args.scenario)  # first: a bad scenario leaves nothing behind
     files = generate(JunctionSpec(), args.out / "network")
     print(f"generated the default junction network in {files.folder}")
-    scenario = load_scenario(args.scenario)
     scenario = dataclasses.replace(
         scenario, network=dataclasses.replace(scenario.network, dir=str(files.folder.resolve()))
     )

@@ -169,9 +169,18 @@ def missing_keys(cls: type, data: Mapping[str, Any], prefix: str = "") -> list[s
     return out
 
 
+#: The largest TOML file read (scenarios, specs and sweep files are a few kB).
+MAX_TOML_BYTES = 1 << 20
+
+
 def read_toml(path: str | Path) -> dict[str, Any]:
     """A TOML file's tables; every way it cannot be read is one error naming the file."""
     path = Path(path)
+    # A device or a pipe (/dev/zero, a FIFO) would be read without end, or wait for a writer.
+    if path.exists() and not path.is_dir() and not path.is_file():
+        raise ConfigError(f"{path}: not a regular file, so not a TOML file")
+    if path.is_file() and path.stat().st_size > MAX_TOML_BYTES:
+        raise ConfigError(f"{path}: {path.stat().st_size} bytes; a TOML file here is at most 1 MB")
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:

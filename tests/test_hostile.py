@@ -487,8 +487,20 @@ COMMANDS: dict[str, Callable[[str], list[str]]] = {
 OUT_CASES = [
     (command, kind)
     for command in COMMANDS
-    for kind in ("a file", "through a file", "/dev/null", "a foreign folder")
-    if not (kind == "a foreign folder" and command in ("compare", "network generate"))
+    for kind in (
+        "a file",
+        "through a file",
+        "/dev/null",
+        "a foreign folder",
+        "hidden files only",
+        "a symlink",
+        "a dangling symlink",
+        "empty",
+    )
+    if not (
+        kind in ("a foreign folder", "hidden files only")
+        and command in ("compare", "network generate")
+    )
 ]
 
 
@@ -501,24 +513,38 @@ def test_bad_out(
     foreign = tmp_path / "foreign"
     foreign.mkdir()
     (foreign / "notes.txt").write_text("keep me")
+    hidden = tmp_path / "repo"
+    (hidden / ".git").mkdir(parents=True)
+    (hidden / ".git" / "HEAD").write_text("ref: refs/heads/main\n")
+    (hidden / ".env").write_text("SECRET=1\n")
+    (tmp_path / "link").symlink_to(foreign)
+    (tmp_path / "dangling").symlink_to(tmp_path / "nowhere")
     out = {
         "a file": str(blocker),
         "through a file": str(blocker / "out"),
         "/dev/null": "/dev/null",
         "a foreign folder": str(foreign),
+        "hidden files only": str(hidden),
+        "a symlink": str(tmp_path / "link"),
+        "a dangling symlink": str(tmp_path / "dangling"),
+        "empty": "",
     }[kind]
     expected = {
         "a file": "exists and is not a folder",
         "through a file": "is a file, not a folder",
         "/dev/null": "exists and is not a folder",
         "a foreign folder": "holds other files than",
+        "hidden files only": "holds other files than",
+        "a symlink": "a symbolic link; give the folder itself",
+        "a dangling symlink": "a symbolic link; give the folder itself",
+        "empty": "--out '.': give a folder of its own",
     }[kind]
-    if command == "network generate":
-        expected = {"through a file": "is not a folder"}.get(kind, "--out")
-    if command == "train" and kind == "a foreign folder":
+    if command == "train" and kind in ("a foreign folder", "hidden files only"):
         expected = "not empty; pass --resume to continue it, or another --out"
     refused(COMMANDS[command](out), expected, capsys, tmp_path)
     assert blocker.read_text() == "mine" and (foreign / "notes.txt").read_text() == "keep me"
+    assert (hidden / ".git" / "HEAD").is_file() and (hidden / ".env").is_file()
+    assert sorted(p.name for p in hidden.iterdir()) == [".env", ".git"]  # no run.lock either
 
 
 # --- sweep files ----------------------------------------------------------------------------
@@ -583,7 +609,7 @@ def test_bad_sweep_files(
 
 # --- the env's Python API: refused calls, and the env usable afterwards -------------------
 
-RESET_OPTIONS: list[tuple[dict[str, Any], str]] = [
+RESET_OPTIONS: list[tuple[Any, str]] = [
     ({"n_sv": 7}, "reset option n_sv = 7: must be in 0..6"),
     ({"n_sv": -1}, "reset option n_sv = -1"),
     ({"n_sv": "3"}, "reset option n_sv = '3'"),
@@ -593,6 +619,8 @@ RESET_OPTIONS: list[tuple[dict[str, Any], str]] = [
     ({"task": 1}, "reset option task = 1"),
     ({"colour": "red"}, "reset options ['colour']: unknown"),
     ({"network": "elsewhere"}, "network"),
+    ([("n_sv", 2)], "reset options [('n_sv', 2)]: must be a dict (keys: n_sv, task, network)"),
+    ("n_sv=2", "reset options 'n_sv=2': must be a dict"),
 ]
 ACTIONS_BAD: list[Any] = [5, -1, 1.5, "a", None, np.array([1, 2]), [1], np.float64(1.0)]
 
@@ -612,9 +640,7 @@ def _usable(env: Any) -> None:
 
 
 @pytest.mark.parametrize(("options", "expected"), RESET_OPTIONS)
-def test_a_refused_reset_leaves_the_env_usable(
-    env: Any, options: dict[str, Any], expected: str
-) -> None:
+def test_a_refused_reset_leaves_the_env_usable(env: Any, options: Any, expected: str) -> None:
     with pytest.raises(ValueError, match=None) as err:
         env.reset(seed=0, options=options)
     assert expected in str(err.value) and "\n" not in str(err.value)
@@ -717,3 +743,81 @@ def test_a_failed_build_leaves_the_old_folder(tmp_path: Path) -> None:
     swap.commit()
     swap.discard()  # after commit: nothing
     assert sorted(p.name for p in out.iterdir()) == ["b"] and sorted(tmp_path.iterdir()) == [out]
+
+
+@pytest.fixture(scope="module")
+def two_runs(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path, Path]:
+    """A scenario file and two finished 3-episode runs of different methods."""
+    root = tmp_path_factory.mktemp("runs")
+    scenario_file = root / "tiny.toml"
+    scenario_file.write_text(dumps(load_scenario()))
+    folders = []
+    for method in ("rd-acppo-exp", "fixed-ppo"):
+        out = root / method
+        argv = ["train", "--scenario", str(scenario_file), "--method", method, "--episodes",
+                "3", "--eval-episodes", "0", "--no-progress", "--out", str(out)]  # fmt: skip
+        assert main(argv) == 0
+        folders.append(out)
+    return scenario_file, folders[0], folders[1]
+
+
+@pytest.mark.parametrize(
+    ("change", "expected"),
+    [
+        ("another method's", "another run's (its settings are not those of"),
+        ("another seed's", "another run's (its settings are not those of"),
+        ("an older one of another method", "does not fit this run (no 'weights')"),
+        ("a bare version", "not a run's checkpoint (no ppo, curriculum, episodes"),
+    ],
+)
+def test_a_checkpoint_of_another_run_is_refused(
+    two_runs: tuple[Path, Path, Path],
+    change: str,
+    expected: str,
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    scenario_file, exp, fixed = two_runs
+    run = tmp_path / "run"
+    shutil.copytree(exp, run)
+    (run / "run.lock").unlink(missing_ok=True)
+    argv = ["train", "--scenario", str(scenario_file), "--episodes", "6", "--eval-episodes",
+            "0", "--no-progress", "--out", str(run), "--resume"]  # fmt: skip
+    if change == "another seed's":
+        seed5 = tmp_path / "seed5"
+        assert main([*argv[:-3], "--out", str(seed5), "--seed", "5"]) == 0
+        shutil.copy2(seed5 / "checkpoint.pt", run / "checkpoint.pt")
+        shutil.rmtree(seed5)
+        capsys.readouterr()
+    elif change == "a bare version":
+        torch.save({"version": 2}, run / "checkpoint.pt")
+    else:
+        state = torch.load(fixed / "checkpoint.pt", weights_only=True)
+        if change.startswith("an older"):
+            del state["run"]  # as checkpoints before 2026-12-24
+            state["curriculum"] = {"rng": state["curriculum"]["rng"]}
+        torch.save(state, run / "checkpoint.pt")
+    before = (run / "metrics.csv").read_bytes()
+    refused(argv, expected, capsys, tmp_path / "nothing")
+    assert (run / "metrics.csv").read_bytes() == before
+
+
+def test_a_rollout_worker_s_error_is_one_line_without_its_traceback() -> None:
+    """Bad input met inside a rollout worker is said in its own words; any other error names
+    its type; neither quotes the worker's traceback (it was inside the one line)."""
+    import multiprocessing as mp
+
+    from sumo_acl.train.workers import WorkerPool
+
+    here, there = mp.Pipe()
+    there.send(("error", ("ValueError", "placement: 6 SVs do not fit", "Traceback (most...")))
+    with pytest.raises(ValueError) as err:
+        WorkerPool._receive(here)
+    assert str(err.value) == "placement: 6 SVs do not fit"
+    there.send(("error", ("ZeroDivisionError", "division by zero", "Traceback (most...")))
+    with pytest.raises(RuntimeError) as failed:
+        WorkerPool._receive(here)
+    assert str(failed.value) == (
+        "a training env failed: ZeroDivisionError: division by zero (train with --envs 1 to see "
+        "where)"
+    )

@@ -448,6 +448,10 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
 
         ``network`` is a junction family's member name: the env then draws no member itself.
         """
+        if options is not None and not isinstance(options, dict):
+            raise ValueError(
+                f"reset options {options!r}: must be a dict (keys: {', '.join(OPTION_KEYS)})"
+            )
         super().reset(seed=seed)
         name = (options or {}).get("network")
         if name is not None and name not in self._member_index:

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from sumo_acl.atomic import atomic_write_text
+from sumo_acl.atomic import atomic_write_text, is_temporary_of
 from sumo_acl.curriculum import METHODS
 from sumo_acl.envs import ENV_IDS
 from sumo_acl.evaluation.episodes import EpisodeRecord, SafetySummary, Summary, kept, summarize
@@ -166,9 +166,13 @@ def write_settings(path: Path, settings: EvalSettings) -> None:
 
 
 def is_evaluation_folder(folder: Path) -> bool:
-    """Whether ``folder`` holds nothing but an evaluation's files (and hidden temporaries)."""
-    names = {p.name for p in Path(folder).iterdir() if not p.name.startswith(".")}
-    return names <= {EPISODES_FILE, SUMMARY_FILE, SETTINGS_FILE}
+    """Whether ``folder`` holds nothing but an evaluation's files (and their temporaries).
+
+    Anything else, hidden entries such as ``.git`` included, makes it someone else's folder,
+    which ``evaluate`` must not replace.
+    """
+    files = (EPISODES_FILE, SUMMARY_FILE, SETTINGS_FILE)
+    return all(p.name in files or is_temporary_of(p.name, files) for p in Path(folder).iterdir())
 
 
 def write_evaluation(
@@ -186,10 +190,25 @@ def read_settings(path: Path) -> EvalSettings:
     """An ``eval.toml`` back as :class:`EvalSettings`."""
     data = read_toml(path)
     try:
-        data["n_sv"] = tuple(data["n_sv"])
-        return EvalSettings(**data)
-    except (KeyError, TypeError) as err:
+        settings = load(EvalSettings, data)
+    except ConfigError as err:
         raise ValueError(f"{path}: not an evaluation settings file ({err})") from None
+    wrong = [
+        f"{name} = {value!r}: allowed: {', '.join(map(repr, allowed))}"
+        for name, value, allowed in (
+            ("backend", settings.backend, tuple(ENV_IDS)),
+            ("traffic", settings.traffic, ("fixed", "steady")),
+            ("split", settings.split, ("test", "validation")),
+        )
+        if value not in allowed
+    ]
+    if settings.episodes < 1 or not settings.n_sv or not all(0 <= n <= 6 for n in settings.n_sv):
+        wrong.append(f"episodes = {settings.episodes}, n_sv = {list(settings.n_sv)}: out of range")
+    if settings.method is not None and settings.method.split(LEARNER_MARK)[0] not in METHODS:
+        wrong.append(f"method = {settings.method!r}: not a method")
+    if wrong:
+        raise ValueError(f"{path}: not an evaluation settings file ({wrong[0]})")
+    return settings
 
 
 @dataclass(frozen=True)
@@ -235,7 +254,15 @@ def run_info(folder: Path) -> RunInfo:
     config = folder / RUN_CONFIG_FILE
     if config.is_file():
         data = read_toml(config)
-        train, net = data.get("train", {}), data.get("network", {}).get("dir")
+        train, network = data.get("train", {}), data.get("network", {})
+        if not isinstance(train, dict) or not isinstance(network, dict):
+            raise ConfigError(f"{config}: [train] and [network] must be tables")
+        net = network.get("dir")
+        for key, kind in (("method", str), ("seed", int), ("backend", str), ("learner", str)):
+            if key in train and not isinstance(train[key], kind):
+                raise ConfigError(f"{config}: train.{key} = {train[key]!r}: not a {kind.__name__}")
+        if train.get("method") is not None and train["method"] not in METHODS:
+            raise ConfigError(f"{config}: train.method = {train['method']!r}: not a method")
         method = train.get("method")
         if method is not None and train.get("learner", "ours") != "ours":
             method = f"{method}{LEARNER_MARK}{train['learner']}"  # not pooled with ours

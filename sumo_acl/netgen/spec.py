@@ -59,7 +59,7 @@ DEFAULT_ARMS = (
 
 def check_network_name(name: str) -> None:
     """Raise ``ConfigError`` unless ``name`` can name a network (and its folder)."""
-    if not _NETWORK_NAME.match(name):
+    if not _NETWORK_NAME.fullmatch(name):  # fullmatch: "$" would let a final newline through
         raise ConfigError(
             f"name = {name!r}: must be letters, digits, '-' or '_', starting with a letter or digit"
         )

@@ -14,6 +14,8 @@ uninterrupted run ends. A run is reproducible from its seed for a given number o
 from __future__ import annotations
 
 import dataclasses
+import hashlib
+import json
 import math
 import os
 import shutil
@@ -27,7 +29,12 @@ from typing import Any
 import numpy as np
 import torch
 
-from sumo_acl.atomic import atomic_write_text, remove_leftovers, remove_leftovers_in
+from sumo_acl.atomic import (
+    atomic_write_text,
+    is_temporary_of,
+    remove_leftovers,
+    remove_leftovers_in,
+)
 from sumo_acl.curriculum import METHODS, make_curriculum
 from sumo_acl.curriculum.members import make_member_sampler
 from sumo_acl.envs import ENV_IDS
@@ -65,6 +72,11 @@ CONFIG_FILE = "run.toml"
 RUN_FILES = frozenset(
     {CHECKPOINT_FILE, POLICY_FILE, SNAPSHOT_DIR, SNAPSHOT_INDEX, CONFIG_FILE, METRICS_FILE,
      TENSORBOARD_DIR}
+)  # fmt: skip
+#: What every checkpoint holds.
+CHECKPOINT_KEYS = (
+    "ppo", "curriculum", "episodes", "steps", "wall_s", "workers", "complete", "faults",
+    "last_snapshot",
 )  # fmt: skip
 #: 2: the running episodes are kept per rollout worker (version 1 runs: start them again).
 CHECKPOINT_VERSION = 2
@@ -159,7 +171,7 @@ class Trainer:
             foreign = sorted(
                 p.name
                 for p in self.folder.iterdir()
-                if p.name not in RUN_FILES | {LOCK_FILE} and not p.name.startswith(".")
+                if p.name not in RUN_FILES | {LOCK_FILE} and not is_temporary_of(p.name, RUN_FILES)
             )
             if foreign and not (self.folder / LOCK_FILE).exists():
                 # No run ever wrote here: refused without taking the lock, which would leave
@@ -197,6 +209,12 @@ class Trainer:
             self._config_text = config_text
             self._resume_state = self._load_checkpoint(checkpoint) if resume else None
             if self._resume_state is not None:
+                made_by = self._resume_state.get("run")
+                if made_by is not None and made_by != run_identity(config_text):
+                    raise ValueError(
+                        f"checkpoint {checkpoint}: another run's (its settings are not those of "
+                        f"{self.folder / CONFIG_FILE}); train anew with another --out"
+                    )
                 self._resume_state = self._resume_to(self._resume_state, config.episodes)
             if resume:
                 self._remove_temporaries()
@@ -291,6 +309,9 @@ class Trainer:
             )
         if version != CHECKPOINT_VERSION:
             raise ValueError(f"checkpoint {path}: version {version!r} unknown")
+        missing = [k for k in CHECKPOINT_KEYS if k not in state]
+        if missing:
+            raise ValueError(f"checkpoint {path}: not a run's checkpoint (no {', '.join(missing)})")
         return state
 
     def run(self) -> TrainSummary:
@@ -350,17 +371,26 @@ class Trainer:
         last_snapshot = -1  # episodes at the latest snapshot; -1: none yet
         workers: list[dict[str, Any] | None] = [None] * cfg.envs
         if state is not None:
-            ppo.load_state_dict(state["ppo"])
-            curriculum.load_state_dict(state["curriculum"])
-            if sampler is not None:
-                sampler.load_state_dict(state["members"])
-            done, steps, wall_before = state["episodes"], state["steps"], state["wall_s"]
-            faults = state["faults"]
-            workers = [
-                w if w is None or w["obs"] is None else {**w, "obs": w["obs"].numpy()}
-                for w in state["workers"]
-            ]
-            last_snapshot = state["last_snapshot"]
+            try:
+                ppo.load_state_dict(state["ppo"])
+                curriculum.load_state_dict(state["curriculum"])
+                if sampler is not None:
+                    sampler.load_state_dict(state["members"])
+                done, steps = int(state["episodes"]), int(state["steps"])
+                wall_before, faults = float(state["wall_s"]), int(state["faults"])
+                workers = [
+                    w if w is None or w["obs"] is None else {**w, "obs": w["obs"].numpy()}
+                    for w in state["workers"]
+                ]
+                last_snapshot = int(state["last_snapshot"])
+                if len(workers) != cfg.envs:
+                    raise ValueError(f"{len(workers)} workers' states for {cfg.envs} workers")
+            except (KeyError, ValueError, TypeError, RuntimeError, AttributeError) as err:
+                detail = f"no {err.args[0]!r}" if isinstance(err, KeyError) else first_line(err)
+                raise ValueError(
+                    f"checkpoint {self.folder / CHECKPOINT_FILE}: does not fit this run "
+                    f"({detail}); is it another run's?"
+                ) from None
         outcomes: deque[bool] = deque(maxlen=TAIL_EPISODES)
         if state is not None:
             rows = read_metrics(self.folder / METRICS_FILE)[:done]
@@ -530,6 +560,9 @@ class Trainer:
                 **({"members": members} if members is not None else {}),
                 **({"last_rollout": last_rollout} if last_rollout is not None else {}),
                 "version": CHECKPOINT_VERSION,
+                # Which run this is (its settings but its episode count): a checkpoint copied
+                # into another run's folder is refused on resume.
+                "run": run_identity(self._config_text),
                 "ppo": ppo.state_dict(),
                 "curriculum": curriculum,
                 "episodes": done,
@@ -551,6 +584,19 @@ def _saved_workers(workers: list[dict[str, Any] | None]) -> list[dict[str, Any] 
         w if w is None or w["obs"] is None else {**w, "obs": torch.as_tensor(w["obs"])}
         for w in workers
     ]
+
+
+def run_identity(text: str) -> str:
+    """A digest of a ``run.toml``'s settings but its episode count and network folder's path.
+
+    The same for a run extended to more episodes, or moved with its network.
+    """
+    data = tomllib.loads(text)
+    data.get("train", {}).pop("episodes", None)
+    network = data.get("network", {})
+    if isinstance(network.get("dir"), str):
+        network["dir"] = Path(network["dir"]).name
+    return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()[:16]
 
 
 def settings_differ(stored: str, wanted: str, folder: Path) -> list[tuple[str, Any, Any]]:

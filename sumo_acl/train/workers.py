@@ -45,7 +45,7 @@ def _serve(
         pass
     except Exception as err:
         with contextlib.suppress(BrokenPipeError, OSError):
-            conn.send(("error", f"{type(err).__name__}: {err}\n{traceback.format_exc()}"))
+            conn.send(("error", (type(err).__name__, str(err), traceback.format_exc())))
     finally:
         if worker is not None:
             worker.close()
@@ -110,7 +110,12 @@ class WorkerPool:
         except EOFError:
             raise RuntimeError("a training env's subprocess died") from None
         if status == "error":
-            raise RuntimeError(f"a training env failed: {payload}")
+            kind, message, _ = payload
+            if kind in ("ValueError", "ConfigError", "FileNotFoundError"):
+                raise ValueError(message)  # bad input, said in the env's own words
+            raise RuntimeError(
+                f"a training env failed: {kind}: {message} (train with --envs 1 to see where)"
+            )
         return payload
 
     def collect(self, steps: int, plan: DrawPlan, actor: NumpyActor) -> list[RolloutPart]:
