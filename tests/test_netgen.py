@@ -206,7 +206,7 @@ def test_unwritable_output_folder(tmp_path: Path) -> None:
     blocker.write_text("not a folder")
     proc = run_cli("network", "generate", "--out", str(blocker / "net"))
     assert proc.returncode == 2
-    assert "is not a folder" in proc.stderr
+    assert "is a file, not a folder" in proc.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["file"]
 
 
