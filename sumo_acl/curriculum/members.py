@@ -58,7 +58,7 @@ class MemberSampler:
         self._index = {name: i for i, name in enumerate(self.names)}
 
     def probabilities(self) -> np.ndarray:
-        """The current draw distribution over :attr:`names`."""
+        """The current draw distribution over ``names``."""
         m = len(self.names)
         total = self.scores.sum()
         prioritized = self.scores / total if total > 0 else np.full(m, 1.0 / m)

@@ -113,7 +113,7 @@ class HighwayIntersectionEnv(IntersectionEnv):
     fast=True)``: ``scenario`` a :class:`~sumo_acl.scenario.Scenario` or a TOML path (default
     ``scenarios/paper.toml``); ``render_mode`` ``"rgb_array"`` (headless top-down frames, as
     the SUMO env's) or ``"human"`` (highway-env's pygame window; needs a display); ``fast``
-    our exact caches of highway-env's road hot paths (:mod:`sumo_acl.backends.fast_road`:
+    our exact caches of highway-env's road hot paths (``sumo_acl.backends.fast_road``:
     the same trajectories bit for bit), or ``False`` for highway-env's own code paths. Any
     number of instances may share a process.
 

@@ -71,7 +71,7 @@ class CurriculumOptions(gym.Wrapper[np.ndarray, np.int64, np.ndarray, np.int64])
 
     It also ends an episode that a simulator fault cut short as truncated, with the message in
     ``info["fault"]`` (SB3 would otherwise stop training on the exception), and counts the
-    episodes that ended, faults included, in :attr:`episodes_finished`. With
+    episodes that ended, faults included, in ``episodes_finished``. With
     ``terminal_timeouts`` a time-out is reported as terminated, so that SB3 does not bootstrap
     its value (``[ppo] bootstrap_timeouts = false``: the observed clock makes it a real end).
     """
@@ -201,7 +201,7 @@ class CurriculumCallback(BaseCallback):
     columns of ``sumo-acl train``; it logs the curriculum's probabilities and episode outcomes
     through SB3's logger (TensorBoard with ``tensorboard_log``). With ``max_episodes`` training
     stops at that many finished episodes. Episodes cut by a simulator fault are counted in
-    :attr:`faults` and reported to neither the curriculum nor the metrics.
+    ``faults`` and reported to neither the curriculum nor the metrics.
     """
 
     def __init__(
@@ -362,7 +362,7 @@ class PolicySnapshots(BaseCallback):
 
 
 def actor_from_sb3(policy: BasePolicy) -> Actor:
-    """Our :class:`~sumo_acl.ppo.Actor` with the weights of an SB3 one-hidden-layer MLP policy.
+    """Our :class:`~sumo_acl.ppo.policy.Actor` with the weights of an SB3 one-hidden-layer MLP policy.
 
     Its greedy actions are SB3's deterministic ones (the same layers, in the same order).
     Raises ``ValueError`` for other architectures; evaluate their ``.zip`` instead.

@@ -45,7 +45,7 @@ class PolicyShape:
     activation: str
     lanes_at: int | None = None
     """Flat index of the observation's lanes row when no-op lane changes are masked
-    (``[ppo] mask_actions``, :mod:`sumo_acl.ppo.masking`); None: every action may be picked."""
+    (``[ppo] mask_actions``, ``sumo_acl.ppo.masking``); None: every action may be picked."""
 
 
 class Actor(nn.Module):
