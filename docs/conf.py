@@ -18,7 +18,7 @@ sys.path[:0] = [str(ROOT), str(DOCS / "_ext")]
 
 project = "sumo-acl"
 author = "the sumo-acl maintainers"
-copyright = "2026, the sumo-acl maintainers"  # noqa: A001 (Sphinx's name)
+copyright = "2026, the sumo-acl maintainers"
 
 extensions = [
     "myst_parser",

@@ -6,7 +6,7 @@ the simulator reports (SUMO: front position, angle, length and width; highway-en
 heading, ``LENGTH`` and ``WIDTH``) and notes the first step at which the EV's rectangle
 overlaps another's. Its geometry (numpy, separating axes) shares no code with the env's.
 
-Used by the tests and by ``scripts/contact_audit.py``.
+Used by the tests and by ``scripts/studies/fidelity_audit.py``.
 """
 
 from __future__ import annotations

@@ -14,7 +14,7 @@ from sumo_acl.backends.fast_road import PREDICTION_TIMES
 #: Test scenes (N_sv = 6, the EV held back) in which SVs stood still until t_max: with
 #: highway-env's prediction and gap (the first six), without the rule that a vehicle does not
 #: yield to its follower (the next three), and without the rule for mutual leaders (the last
-#: three). Found with ``scripts/fidelity_audit.py gridlock`` on the code without each fix.
+#: three). Found with ``scripts/studies/fidelity_audit.py gridlock`` on the code without each fix.
 GRIDLOCK_SCENES = [
     4142281963, 2619864289, 4114688906, 2734756776, 3705019083, 3738533048,
     4246648469, 3184423533, 3005105722,

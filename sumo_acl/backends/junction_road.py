@@ -8,7 +8,7 @@ then takes the yielding SV as its leader (highway-env's leader search counts any
 within the lane's width / 2 + 1 m) and stops behind it, while the yielding SV keeps waiting
 for it: both stand still until the episode ends (``reports/reward3_highway_probe.md``). With
 the EV held back at N_sv = 6, some SV stood still for 8 s or more in 18 of 60 test scenes on
-highway-env and in none on SUMO (``scripts/fidelity_audit.py gridlock``).
+highway-env and in none on SUMO (``scripts/studies/fidelity_audit.py gridlock``).
 
 :class:`JunctionRoad` keeps highway-env's rules and adds two against that gridlock:
 

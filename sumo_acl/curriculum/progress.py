@@ -2,7 +2,7 @@
 
 Under a reward that prices collisions high, the learner's return falls with N_sv while it
 still collides on dense arms, so the paper's return-driven bandit (:mod:`.bandit`) moves to
-the easy arms and stays there (the report's Fig. 3, and `scripts/arm_shares.py`).
+the easy arms and stays there (the report's Fig. 3, and `scripts/studies/arm_shares.py`).
 Teacher-student curricula (Matiisen et al., 2017) instead sample where the return *changes*.
 This method keeps every piece of the paper's bandit (Eq. 2 mixing, Eq. 4 rescaling, Eq. 5
 importance-weighted growth, Eq. 6 target copies) and changes only the signal: after an

@@ -59,10 +59,11 @@ class GapSettings:
     never opens)."""
 
 
-#: The rule's thresholds tuned for steady traffic (``scripts/gap_search.py --traffic steady``,
-#: 40 trials on validation scenes, 2026-12-20; ``reports/2026-12-20-gap_search_steady.txt``):
-#: a short margin, and SVs more than 1.4 s from the box not waited for, since they brake for
-#: an EV in the junction and a gap free of all SVs to come never opens.
+#: The rule's thresholds tuned for steady traffic (``scripts/studies/gap_search.py --traffic
+#: steady``, 40 trials on validation scenes, 2026-12-20;
+#: ``reports/2026-12-20-gap_search_steady.txt``): a short margin, and SVs more than 1.4 s from the
+#: box not waited for, since they brake for an EV in the junction and a gap free of all SVs to come
+#: never opens.
 STEADY_TRAFFIC = {
     "margin": 0.17,  # s
     "sv_accel": 2.78,  # m/s^2

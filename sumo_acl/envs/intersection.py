@@ -199,7 +199,7 @@ def import_backend(module: str, package: str, requirement: str) -> Any:
 
 
 class Backend(Protocol):
-    """What the env needs of a simulator; failures raise :class:`~sumo_acl.sim.events.SimulatorFault`."""
+    """What the env needs of a simulator; failures raise :class:`.SimulatorFault`."""
 
     def reset(self, rng: np.random.Generator, n_sv: int, task: str) -> None:
         """Place the EV with ``task`` and exactly ``n_sv`` SVs."""

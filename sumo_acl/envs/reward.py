@@ -1,4 +1,4 @@
-"""The paper's reward (Eq. 8-9) as named terms, from a step's :class:`~sumo_acl.sim.events.StepEvents`."""
+"""The paper's reward (Eq. 8-9) as named terms, from a step's :class:`.StepEvents`."""
 
 from __future__ import annotations
 

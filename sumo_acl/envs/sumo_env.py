@@ -33,7 +33,7 @@ class SumoIntersectionEnv(IntersectionEnv):
     | 3   | decelerate  | target speed one rung down ``ego.target_speeds`` (0/4.5/9/13.5 m/s) |
     | 4   | accelerate  | target speed one rung up                                            |
 
-    What the EV can do, and cannot (measured with ``scripts/fidelity_audit.py physics`` over
+    What the EV can do, and cannot (measured with ``scripts/studies/fidelity_audit.py physics`` over
     250 random-policy episodes, and pinned by ``tests/test_fidelity.py``):
 
     * It ramps to its target at ``ego.accel`` / ``ego.decel`` (SUMO speed mode 6). The target
@@ -103,8 +103,8 @@ class SumoIntersectionEnv(IntersectionEnv):
     speed and heading, brakes (up to its emergency deceleration) to stop 1 m short of it, or
     keeps behind it where the EV drives along its path. Measured by paired runs (each of 300
     seeds at N_sv = 6 with the EV always accelerating, and again with it stopping before the
-    junction; ``scripts/fidelity_audit.py reaction``): of the collisions, those where the hit
-    SV drove on at its speed without the EV though it could have stopped were 1 of 52 (2%;
+    junction; ``scripts/studies/fidelity_audit.py reaction``): of the collisions, those where the
+    hit SV drove on at its speed without the EV though it could have stopped were 1 of 52 (2%;
     before: 31 of 81, 38%). SVs do not react to an EV that is still on its approach.
 
     ## Episode End
@@ -115,9 +115,9 @@ class SumoIntersectionEnv(IntersectionEnv):
     junction included. The backend tests this after every 0.1 s SUMO step from SUMO's positions
     and angles, the same rule as on highway-env (SUMO's own check, with its smaller
     passenger-car outline, is off). Measured with an independent rectangle recorder
-    (``scripts/fidelity_audit.py contacts``, 1,000 random-policy episodes at N_sv = 0..6): every
-    contact reported in the step it happened (before issue 13: of 147 contacts, 8 missed and 22
-    reported 1-18 steps late, and 1 collision reported without contact). Truncated on
+    (``scripts/studies/fidelity_audit.py contacts``, 1,000 random-policy episodes at N_sv =
+    0..6): every contact reported in the step it happened (before issue 13: of 147 contacts, 8
+    missed and 22 reported 1-18 steps late, and 1 collision reported without contact). Truncated on
     ``"timeout"`` at ``episode.t_max``. ``info["outcome"]`` names it on the final step.
     ``"offroad"`` cannot happen on SUMO: vehicles are always on a lane. With ``ssm=True`` the
     final step's info also has ``info["ssm"]``, a

@@ -113,8 +113,8 @@ def make_eval_env(
     return gym.make(env_id, **kwargs).unwrapped
 
 
-#: What :func:`~sumo_acl.evaluation.evaluate` runs: a trained actor (greedy), an SB3 model (deterministic), or any
-#: callable obs -> action.
+#: What :func:`~sumo_acl.evaluation.evaluate` runs: a trained actor (greedy), an SB3 model
+#: (deterministic), or any callable obs -> action.
 Policy: TypeAlias = "Actor | Callable[[np.ndarray], int] | Any"
 
 
@@ -286,9 +286,9 @@ class Summary:
     rates: dict[str, Rate]
     mean_success_time: float | None
     ttc: SafetySummary | None = None
-    """Minimum time-to-collision (threshold :data:`~sumo_acl.evaluation.episodes.TTC_CONFLICT_S`); None without SSM."""
+    """Minimum time-to-collision (threshold :data:`.TTC_CONFLICT_S`); None without SSM."""
     pet: SafetySummary | None = None
-    """Minimum post-encroachment time (threshold :data:`~sumo_acl.evaluation.episodes.PET_CONFLICT_S`); None without SSM."""
+    """Minimum post-encroachment time (threshold :data:`.PET_CONFLICT_S`); None without SSM."""
     hard_braking: float | None = None
     """Mean SVs per episode the EV made brake hard, over the episodes that measured it (None:
     none did)."""

@@ -362,7 +362,7 @@ class PolicySnapshots(BaseCallback):
 
 
 def actor_from_sb3(policy: BasePolicy) -> Actor:
-    """Our :class:`~sumo_acl.ppo.policy.Actor` with the weights of an SB3 one-hidden-layer MLP policy.
+    """Our :class:`.Actor` with the weights of an SB3 one-hidden-layer MLP policy.
 
     Its greedy actions are SB3's deterministic ones (the same layers, in the same order).
     Raises ``ValueError`` for other architectures; evaluate their ``.zip`` instead.

@@ -16,7 +16,7 @@ import math
 
 #: Duration of a lane change, s: a manoeuvre, not SUMO's former 3.5 m jump in one 0.1 s step;
 #: a little quicker than highway-env's former lane keeping (a median 1.9 s to within 0.1 m of
-#: the new lane, measured by ``scripts/fidelity_audit.py physics``).
+#: the new lane, measured by ``scripts/studies/fidelity_audit.py physics``).
 LANE_CHANGE_DURATION_S = 1.5
 #: Largest angle between the EV's heading and its lane during a lane change, rad
 #: (highway-env's controller clips its heading command at the same pi/4).

@@ -1,6 +1,6 @@
 """Ablate the learner's options in steady traffic, on validation scenes (never the test scenes).
 
-    .venv/bin/python scripts/learner_ablation.py [--episodes 10000] [--seeds 0 1]
+    .venv/bin/python scripts/studies/learner_ablation.py [--episodes 10000] [--seeds 0 1]
         [--workers 2] [--eval-episodes 100] [--variants baseline masked arrival+masked]
         [--traffic steady] [--out runs/ablation]
 

@@ -1,4 +1,6 @@
-"""Write ``run.toml`` and ``evals.toml`` into each committed fixed-track run folder of
+"""One-off (2026-12-24): give the committed fixed-track runs the run.toml and evals.toml missing.
+
+Write ``run.toml`` and ``evals.toml`` into each committed fixed-track run folder of
 ``results/sumo`` and ``results/highway``, so that ``sumo-acl evaluate --policy
 results/.../policy.pt`` tests the policy on the scenario it trained on (``scenarios/fixed.toml``)
 without being told, and ``evaluate --snapshots`` knows what made the ``evals.csv`` there.
@@ -10,7 +12,7 @@ track's scenario; its first lines say it was reconstructed. ``evals.toml`` is wh
 --snapshots`` writes for the commands that made their curves: the run's own backend, seed 0,
 N_sv 0..6, 50 episodes per N_sv on SUMO and 10 on highway-env.
 
-    .venv/bin/python scripts/fixed_track_settings.py
+    .venv/bin/python scripts/studies/fixed_track_settings.py
 """
 
 from __future__ import annotations
@@ -30,11 +32,12 @@ from sumo_acl.scenario import load_scenario
 from sumo_acl.train import TrainConfig
 from sumo_acl.train.trainer import run_config_text
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 EPISODES = {"sumo": 20000, "highway": 8000}
 #: Test episodes per N_sv of each backend's committed snapshot evaluations.
 CURVE_EPISODES = {"sumo": 50, "highway": 10}
 HEADER = (
+    # The script's path on that day, as the committed files say it.
     "# Reconstructed 2026-12-24 by scripts/fixed_track_settings.py: this run was committed\n"
     "# before run folders kept their run.toml; the scenario is scenarios/fixed.toml.\n"
 )

@@ -1,6 +1,6 @@
 """Score policies on the members of the junction family they trained on (never the held-out split).
 
-    .venv/bin/python scripts/family_validation.py --policy RUN/policy.pt [--policy ...]
+    .venv/bin/python scripts/studies/family_validation.py --policy RUN/policy.pt [--policy ...]
         [--scenario scenarios/family.toml] [--minor-episodes 60] [--other-episodes 20]
         [--jobs 2]
 
@@ -22,7 +22,7 @@ import statistics
 from collections import Counter
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 N_SV = tuple(range(7))
 
 

@@ -1,6 +1,6 @@
 """Tune the gap-acceptance rule's thresholds for a traffic mode, on validation scenes.
 
-    .venv/bin/python scripts/gap_search.py [--traffic steady] [--trials 30] [--episodes 40]
+    .venv/bin/python scripts/studies/gap_search.py [--traffic steady] [--trials 30] [--episodes 40]
         [--jobs 2] [--seed 0] [--check-episodes 100]
 
 Searches (Optuna's seeded TPE sampler) the rule's time margin around each SV's occupancy of the

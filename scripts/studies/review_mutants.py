@@ -3,8 +3,8 @@
 Each mutant is one wrong equation or wiring a reviewer tried; every one must make some test
 fail. Prints, per mutant, whether the tests killed it and the first failing test.
 
-    .venv/bin/python scripts/review_mutants.py            # each against the test files named
-    .venv/bin/python scripts/review_mutants.py --full     # each against the whole suite
+    .venv/bin/python scripts/studies/review_mutants.py         # each against the test files named
+    .venv/bin/python scripts/studies/review_mutants.py --full  # each against the whole suite
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,6 @@
 """Where a curriculum sent the training episodes: the share of episodes per N_sv in windows.
 
-    .venv/bin/python scripts/arm_shares.py results/sumo/rd-acppo-exp/seed*/ --window 5000
+    .venv/bin/python scripts/studies/arm_shares.py results/sumo/rd-acppo-exp/seed*/ --window 5000
 
 Reads each run folder's metrics.csv and prints, per window of episodes, the share (%) of its
 episodes at N_sv = 0..6 (mean over the runs given), then the last logged sampling

@@ -8,7 +8,7 @@ over N_sv = 0..6 minus the collision rate at N_sv = 6. Trials run in ``--jobs`` 
 processes (libsumo holds one simulation per process) sharing one SQLite study, so a stopped
 search resumes where it was. The summary goes to ``--summary`` (markdown).
 
-    .venv/bin/python scripts/reward_search.py --trials 24 --episodes 12000 --jobs 2
+    .venv/bin/python scripts/studies/reward_search.py --trials 24 --episodes 12000 --jobs 2
 
 ``--study reward`` (with ``--space first``) is the first search, in ``reports/reward_search.md``;
 the default ``reward2`` widens the collision prices, adds the entropy bonus, prunes on the
@@ -31,7 +31,7 @@ import sys
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 #: The search spaces: (low, high, log scale) of each [ours] value searched. "first" is the
 #: first search's; "wide" (the second) lets collisions cost up to ten times more (the first
 #: search's best trials sat at its alpha3 bound) and searches PPO's entropy bonus too.
@@ -202,7 +202,7 @@ def summary(args: argparse.Namespace) -> str:
     pruned = [t for t in trials if t.state == optuna.trial.TrialState.PRUNED]
     lines = [
         "# Reward search", "",
-        f"`scripts/reward_search.py --trials {args.trials} --episodes {args.episodes} "
+        f"`scripts/studies/reward_search.py --trials {args.trials} --episodes {args.episodes} "
         f"--jobs {args.jobs} --study {args.study} --space {args.space}"
         + (f" --backends {args.backends}" if getattr(args, "backends", "sumo") != "sumo" else "")
         + "`: Optuna TPE (seed "

@@ -1,9 +1,9 @@
 """Measure what the simulation does against what a car and a driver would do (issue 13).
 
-    PYTHONPATH=. .venv/bin/python scripts/fidelity_audit.py contacts --episodes 1000
-    PYTHONPATH=. .venv/bin/python scripts/fidelity_audit.py reaction --episodes 300
-    PYTHONPATH=. .venv/bin/python scripts/fidelity_audit.py physics --episodes 250
-    PYTHONPATH=. .venv/bin/python scripts/fidelity_audit.py small --episodes 500
+    PYTHONPATH=. .venv/bin/python scripts/studies/fidelity_audit.py contacts --episodes 1000
+    PYTHONPATH=. .venv/bin/python scripts/studies/fidelity_audit.py reaction --episodes 300
+    PYTHONPATH=. .venv/bin/python scripts/studies/fidelity_audit.py physics --episodes 250
+    PYTHONPATH=. .venv/bin/python scripts/studies/fidelity_audit.py small --episodes 500
 
 * ``contacts``: random-policy episodes at N_sv = episode % 7 on each backend; the rectangle
   recorder (``tests/contact_recorder.py``) finds the EV's first overlap in every 0.1 s step and
@@ -40,7 +40,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tests"))
 
 from contact_recorder import recording_highway, recording_sumo, run_checked
 
