@@ -1,12 +1,12 @@
 """Our PPO against stable-baselines3's PPO, both driven by the same curriculum, on the SUMO env.
 
-Both learners get the scenario's PPO settings (SB3's through ``sb3_ppo_kwargs``, see docs/use.md
-for the three it cannot express), one env, one torch thread, and the method's curriculum (by
-default RD-ACPPO (Exp)'s bandit; ``CurriculumCallback`` for SB3). Ours trains ``--episodes``
-episodes; SB3 then trains for the same number of env steps (rounded up to whole rollouts, as
-SB3 learns). Figures: env steps/s including updates, the median seconds of a PPO update, and
-each greedy policy's success on the test scenes (``--test-episodes`` per N_sv = 0..6, Wilson
-95%): one seed each, so the success figures are a sanity check, not a comparison of methods.
+Both learners get the scenario's PPO settings (SB3's through ``sb3_ppo_kwargs``, see
+docs/own-learner.md for the three it cannot express), one env, one torch thread, and the method's
+curriculum (by default RD-ACPPO (Exp)'s bandit; ``CurriculumCallback`` for SB3). Ours trains
+``--episodes`` episodes; SB3 then trains for the same number of env steps (rounded up to whole
+rollouts, as SB3 learns). Figures: env steps/s including updates, the median seconds of a PPO
+update, and each greedy policy's success on the test scenes (``--test-episodes`` per N_sv = 0..6,
+Wilson 95%): one seed each, so the success figures are a sanity check, not a comparison of methods.
 
     .venv/bin/python scripts/bench_train.py [--episodes 8000] [--method rd-acppo-exp] [--seed 0]
 """

@@ -28,6 +28,7 @@ sys.path.insert(0, str(ROOT / "scripts"))
 import readme_table  # noqa: E402  (a script, not a package)
 
 DOCS = ROOT / "docs"
+THIS = Path(__file__).resolve()
 README = ROOT / "README.md"
 DOC_FILES = [README, *sorted(p for p in DOCS.rglob("*.md") if "_build" not in p.parts)]
 SKIP_MARK = re.compile(r"^<!-- docs-test: skip \((?P<why>[^)]+)\) -->$")
@@ -41,10 +42,8 @@ BASH_SUBSTITUTIONS = [
     (r"(sumo-acl sweep\b.*)", r"\1 --help", "trains for hours on Ray: the parser answers"),
     (r"tensorboard --logdir \S+", "tensorboard --version", "a server that runs until stopped"),
     (r"(\.venv/bin/python scripts/[\w/]+\.py).*", r"\1 --help", "benchmarks: minutes each"),
-    (r"-m pytest -q tests/test_docs\.py", "-m pytest -q --collect-only tests/test_docs.py",
-     "this very file: collected, not run again"),  # fmt: skip
-    (r"sphinx-build -W -n -b html docs docs/_build/html", "sphinx-build --version",
-     "test_the_site_builds runs the build"),  # fmt: skip
+    (r"-m pytest -q tests/test_docs\.py", f"-m pytest -q --collect-only {THIS}", "this file"),
+    (r"sphinx-build -W .*", "sphinx-build --version", "test_the_site_builds runs the build"),
     (r"--count 48\b", "--count 2", "a family of 2 instead of 48 junctions"),
     (r"--count 6\b", "--count 1", "a held-out family of 1 instead of 6"),
 ]
@@ -52,7 +51,7 @@ BASH_SUBSTITUTIONS = [
 TRAIN_EPISODES = {"1000": "4", "8000": "2", "12000": "3", "20000": "2"}
 #: Flags appended to each command (argparse takes the last of a repeated flag).
 BUDGETS = {
-    "sumo-acl train": "--eval-episodes 1 --no-progress",
+    "sumo-acl train": "--no-progress",
     "sumo-acl evaluate": "--episodes 1 --n-sv 0 --no-progress",
     "sumo-acl reward-audit": "--episodes 1 --n-sv 0",
     "sumo-acl compare": "--no-trace",
@@ -60,7 +59,7 @@ BUDGETS = {
 #: Python blocks: (text, replacement): SB3's training budget and evaluation period.
 PYTHON_SUBSTITUTIONS = [("250_000", "2_048"), ("eval_freq=10_000", "eval_freq=500")]
 #: What a scratch copy of the repository holds (the package itself is found on PYTHONPATH).
-COPIED = ("networks", "reports", "results", "scenarios", "scripts", "tests")
+COPIED = ("networks", "reports", "results", "scenarios", "scripts")
 
 
 @dataclass(frozen=True)
@@ -106,7 +105,7 @@ def budgeted(code: str) -> str:
     """A bash block as it runs here: the substitutions, then the budgets."""
     out = []
     for line in _joined(code):
-        command, comment = _split_comment(line)
+        command, _ = _split_comment(line)
         if not command.strip():
             continue
         for pattern, replacement, _ in BASH_SUBSTITUTIONS:
@@ -119,6 +118,8 @@ def budgeted(code: str) -> str:
             else:
                 command += " --episodes 2"
             command = re.sub(r"--snapshot-every \d+", "--snapshot-every 2", command)
+            if "--eval-episodes" not in command:
+                command += " --eval-episodes 1"
         for what, flags in BUDGETS.items():
             if what in command and "--help" not in command:
                 command += " " + flags
@@ -177,6 +178,7 @@ def test_the_budgets_keep_every_command_and_shorten_the_long_ones() -> None:
         ".venv/bin/sumo-acl train --method fixed-ppo --episodes 8000 \\\n"
         "    --out runs/x   # a comment\n"
         "bash scripts/setup.sh && .venv/bin/sumo-acl train\n"
+        ".venv/bin/sumo-acl train --eval-episodes 0\n"
         ".venv/bin/sumo-acl evaluate --policy p.pt --episodes 200 --out runs/e\n"
         ".venv/bin/python scripts/bench_env.py --episodes 200   # --repeat 3\n"
     )
@@ -184,6 +186,7 @@ def test_the_budgets_keep_every_command_and_shorten_the_long_ones() -> None:
         ".venv/bin/sumo-acl train --method fixed-ppo --episodes 2 --out runs/x"
         " --eval-episodes 1 --no-progress",
         ".venv/bin/sumo-acl train --episodes 2 --eval-episodes 1 --no-progress",
+        ".venv/bin/sumo-acl train --eval-episodes 0 --episodes 2 --no-progress",
         ".venv/bin/sumo-acl evaluate --policy p.pt --episodes 200 --out runs/e"
         " --episodes 1 --n-sv 0 --no-progress",
         ".venv/bin/python scripts/bench_env.py --help",
@@ -238,6 +241,10 @@ def test_readme_is_a_front_door() -> None:
         ".venv/bin/ruff check . && .venv/bin/ruff format --check . && "
         ".venv/bin/python -m pytest -q\n"
     ) in text
+    # Its links into the site and the repository lead somewhere.
+    links = re.findall(r"\]\(([^)#]+)(?:#[^)]*)?\)", text)
+    local = [link for link in links if "://" not in link]
+    assert len(local) > 10 and all((ROOT / link).exists() for link in local), local
 
 
 def test_readme_table_is_the_one_made_from_tables_csv() -> None:
@@ -289,7 +296,9 @@ def _report_success_table() -> dict[str, dict[int, str]]:
         if row[0].startswith("*") and row[0].endswith("*"):
             continue  # the paper's row
         name = re.sub(r" \((\d+ seeds?|no training)\)$", "", row[0])
-        table[name.replace(" (reference)", " (no training)")] = dict(zip(n_svs, row[1:]))
+        table[name.replace(" (reference)", " (no training)")] = dict(
+            zip(n_svs, row[1:], strict=True)
+        )
     return table
 
 
@@ -308,7 +317,7 @@ def _generalization(text: str) -> dict[tuple[str, str, str], str]:
     header, *rows = _section_table(text, "Generalization: other networks")
     cells = {}
     for row in rows:
-        for column, cell in zip(header[1:], row[1:]):
+        for column, cell in zip(header[1:], row[1:], strict=True):
             other = re.fullmatch(r"(.*), (\w+) traffic", column)
             network, traffic = (other[1], other[2]) if other else (column, default)
             cells[(row[0], network, traffic)] = cell

@@ -1,4 +1,4 @@
-"""A newcomer's five first tasks, each run as docs/use.md shows it (with short budgets).
+"""A newcomer's five first tasks, each run as the docs show it (with short budgets).
 
 1. train on a T junction of one's own; 2. test a committed policy on both backends; 3. drive
 the SUMO env from Python; 4. use the bandit in one's own loop; 5. find what each observation
@@ -87,7 +87,7 @@ def test_drive_the_sumo_env_from_python() -> None:
 
 
 def test_the_bandit_in_one_s_own_loop() -> None:
-    """docs/use.md's loop: the sampling bandit moves at its syncs only."""
+    """docs/own-learner.md's loop: the sampling bandit moves at its syncs only."""
     import gymnasium as gym
 
     import sumo_acl  # noqa: F401
