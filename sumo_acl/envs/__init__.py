@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import gymnasium as gym
 
+#: Env id of the SUMO backend (:class:`~sumo_acl.envs.sumo_env.SumoIntersectionEnv`).
 SUMO_ENV_ID = "sumo_acl/SumoIntersection-v0"
+#: Env id of the highway-env backend
+#: (:class:`~sumo_acl.envs.highway_intersection.HighwayIntersectionEnv`).
 HIGHWAY_ENV_ID = "sumo_acl/HighwayIntersection-v0"
 
 #: Env id of each backend, by the name the CLI takes (``--backend``).
