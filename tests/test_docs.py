@@ -214,6 +214,13 @@ def test_every_script_the_pages_name_exists() -> None:
     assert not missing
 
 
+def test_every_dated_design_note_is_on_the_site() -> None:
+    """A design note written into reports/ (YYYY-MM-DD-name.md) gets its page in docs/design/."""
+    notes = sorted(p.name for p in (ROOT / "reports").glob("20[0-9][0-9]-*.md"))
+    design = "".join(p.read_text() for p in (DOCS / "design").glob("*.md"))
+    assert notes and [n for n in notes if f"reports/{n}" not in design] == []
+
+
 def test_the_site_builds_without_a_warning(tmp_path: Path) -> None:
     out = tmp_path / "html"
     done = subprocess.run(
