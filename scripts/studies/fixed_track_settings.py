@@ -37,9 +37,8 @@ EPISODES = {"sumo": 20000, "highway": 8000}
 #: Test episodes per N_sv of each backend's committed snapshot evaluations.
 CURVE_EPISODES = {"sumo": 50, "highway": 10}
 HEADER = (
-    # The script's path on that day, as the committed files say it.
-    "# Reconstructed 2026-12-24 by scripts/fixed_track_settings.py: this run was committed\n"
-    "# before run folders kept their run.toml; the scenario is scenarios/fixed.toml.\n"
+    "# Reconstructed 2026-12-24 by scripts/studies/fixed_track_settings.py: this run was\n"
+    "# committed before run folders kept their run.toml; the scenario is scenarios/fixed.toml.\n"
 )
 
 
