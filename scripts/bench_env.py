@@ -27,11 +27,13 @@ import os
 import platform
 import statistics
 import time
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 
 import sumo_acl
+from sumo_acl.scenario import load_scenario
 
 
 def machine() -> str:
@@ -107,6 +109,11 @@ def run_env(
     return scenes, reset_s, step_s, steps
 
 
+#: The scenario the env is timed against its floor in: the fixed track's, whose SVs are all
+#: placed at reset, the placements the floor replays (steady traffic's later arrivals are not).
+FLOOR_SCENARIO = Path(__file__).resolve().parent.parent / "scenarios" / "fixed.toml"
+
+
 def run_floor(scenes: list) -> tuple[float, int, float]:
     """The same simulation steps, commands and state reads, with no env around them.
 
@@ -132,7 +139,7 @@ def run_floor(scenes: list) -> tuple[float, int, float]:
     from sumo_acl.netgen import load_spec, network_files
     from sumo_acl.scenario import load_scenario
 
-    scenario = load_scenario()
+    scenario = load_scenario(FLOOR_SCENARIO)
     files = network_files(scenario.network.dir)
     cmd = _sumo_command(scenario, files.sumocfg, gui=False)
     # The env's simulation, vehicle types included; the loop below uses libsumo alone.
@@ -371,13 +378,15 @@ def main() -> None:
     # each is the figure least disturbed (as timeit takes the minimum).
     env_s = floor_s = math.inf
     for _ in range(args.repeat):
-        scenes, reset_s, run_s, env_steps = run_env(args.episodes, args.n_sv)
+        scenes, reset_s, run_s, env_steps = run_env(
+            args.episodes, args.n_sv, scenario=load_scenario(FLOOR_SCENARIO)
+        )
         env_s = min(env_s, run_s)
         run_s, floor_steps, load_s = run_floor(scenes)
         floor_s = min(floor_s, run_s)
     env_rate, floor_rate = env_steps / env_s, floor_steps / floor_s
     print(f"machine: {machine()}")
-    print(f"scene: default scenario, N_sv = {args.n_sv}, {args.episodes} episodes, "
+    print(f"scene: the fixed track's scenario, N_sv = {args.n_sv}, {args.episodes} episodes, "
           f"{env_steps} env steps of 1 s (10 SUMO steps)")  # fmt: skip
     print(f"best of {args.repeat} alternating runs of each")
     print(f"{'':34s}{'steps/s':>10s}{'ms/step':>10s}")

@@ -37,7 +37,7 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from bench_env import machine, run_env, run_floor
+from bench_env import FLOOR_SCENARIO, machine, run_env, run_floor
 
 from sumo_acl.envs import SUMO_ENV_ID
 from sumo_acl.envs.intersection import network_tasks
@@ -185,7 +185,9 @@ def main() -> None:
 
     rollout = load_scenario().ppo.rollout_steps
     step = worker_step_seconds(4 * rollout, args.seed)
-    scenes, _, env_s, env_steps = run_env(args.floor_episodes, 6)
+    scenes, _, env_s, env_steps = run_env(
+        args.floor_episodes, 6, scenario=load_scenario(FLOOR_SCENARIO)
+    )
     floor_s, floor_steps, _ = run_floor(scenes)
     update = update_seconds(args.seed)
     sizes = sorted({rollout // n for n in (1, 2, *PROJECTED_CORES)})

@@ -21,7 +21,7 @@ import sys
 from pathlib import Path
 
 from sumo_acl.atomic import FolderSwap
-from sumo_acl.evaluation.output import run_scenario
+from sumo_acl.evaluation.output import read_settings, run_info, run_scenario
 from sumo_acl.sweep.plan import EVAL_FILES
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -31,7 +31,7 @@ RUN_FILES = ("policy.pt", "snapshots.csv")
 def keep(sweep: Path, out: Path) -> tuple[int, int]:
     """Copy ``sweep``'s runs and evaluations into ``out``; returns (runs, evaluations) kept."""
     swap = FolderSwap(out)
-    runs = evals = 0
+    runs = evals = corrected = 0
     try:
         for config in sorted(sweep.rglob("run.toml")):
             src = config.parent
@@ -68,10 +68,37 @@ def keep(sweep: Path, out: Path) -> tuple[int, int]:
             for name in EVAL_FILES:
                 shutil.copy2(src / name, dest / name)
             evals += 1
+            corrected += _traffic_of_its_run(sweep, dest / "eval.toml")
         swap.commit()
     finally:
         swap.discard()
+    if corrected:
+        print(f"{corrected} eval.toml of the sweep's evaluations lacked the run's traffic or "
+              "training network (sweeps before 2026-12-24): set to the run's own")  # fmt: skip
     return runs, evals
+
+
+def _traffic_of_its_run(sweep: Path, settings: Path) -> int:
+    """Set a sweep evaluation's recorded traffic and training network to its run's; 1 if it
+    had to, else 0.
+
+    A sweep's evaluation runs in its run's scenario, but sweeps before 2026-12-24 wrote the
+    default "fixed" into eval.toml whatever that scenario's traffic was, and no training
+    network (which ``evaluate`` records, and the report groups by).
+    """
+    made = read_settings(settings)
+    if made.driver is not None or made.train_backend is None or made.method is None:
+        return 0
+    run = sweep / made.train_backend / made.method / f"seed{made.train_seed}"
+    scenario = run_scenario(run)
+    if scenario is None or made.network is not None:
+        return 0
+    text = settings.read_text()
+    fixed = text.replace(f'traffic = "{made.traffic}"', f'traffic = "{scenario.traffic.mode}"')
+    if made.train_network is None:
+        fixed += f'train_network = "{run_info(run).network}"\n'
+    settings.write_text(fixed)
+    return int(fixed != text)
 
 
 def main() -> int:

@@ -344,3 +344,27 @@ def test_the_generalization_report_is_what_its_evaluations_make(tmp_path: Path) 
     committed = _generalization((ROOT / "reports" / "generalization" / "report.md").read_text())
     rebuilt = _generalization((tmp_path / "report.md").read_text())
     assert len(committed) > 50 and rebuilt == committed
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("report", ["reports/report.md", "reports/fixed/report.md"])
+def test_each_track_s_report_is_what_its_committed_files_make(report: str, tmp_path: Path) -> None:
+    """The report's own "Built by" command, run again on the committed files (into a scratch
+    folder, without the trajectory figure), makes the same tables.csv: a committed evaluation
+    changed without the report rebuilt fails here."""
+    import shlex
+
+    text = (ROOT / report).read_text()
+    built_by = re.search(r"Built by:\n\n```bash\n(sumo-acl compare [^\n]+)\n```", text)
+    assert built_by is not None, f"{report} names no command"
+    argv = shlex.split(built_by[1])[1:]
+    out = argv.index("--out")
+    argv[out + 1] = str(tmp_path)
+    code = "import sys; from sumo_acl.cli import main; sys.exit(main(sys.argv[1:]))"
+    done = subprocess.run(
+        [sys.executable, "-c", code, *argv, "--no-trace"], cwd=ROOT, capture_output=True,
+        text=True, timeout=600,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    committed = (ROOT / report).parent / "tables.csv"
+    assert (tmp_path / "tables.csv").read_text() == committed.read_text()
