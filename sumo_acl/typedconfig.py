@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 import sys
 import types
 import typing
@@ -177,7 +178,7 @@ def read_toml(path: str | Path) -> dict[str, Any]:
     """A TOML file's tables; every way it cannot be read is one error naming the file."""
     path = Path(path)
     # A device or a pipe (/dev/zero, a FIFO) would be read without end, or wait for a writer.
-    if path.exists() and not path.is_dir() and not path.is_file():
+    if path.exists() and not path.is_dir() and not path.is_file() and str(path) != os.devnull:
         raise ConfigError(f"{path}: not a regular file, so not a TOML file")
     if path.is_file() and path.stat().st_size > MAX_TOML_BYTES:
         raise ConfigError(f"{path}: {path.stat().st_size} bytes; a TOML file here is at most 1 MB")

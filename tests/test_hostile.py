@@ -150,6 +150,7 @@ FLAGS: list[tuple[list[str], str]] = [
     (["sweep", "--config", "s.toml", "--ray-cpus", "0"], "argument --ray-cpus"),
     (["demo", "--seed", "-1"], "argument --seed"),
     (["describe", "--scenario", "nowhere.toml"], "nowhere.toml: no such file"),
+    (["describe", "--scenario", "/dev/zero"], "/dev/zero: not a regular file"),
     (["evaluate", "--driver", "keep", "--out", "/proc/self"], "a symbolic link"),
     (["evaluate", "--driver", "keep", "--out", "/proc/1"], "holds other files than"),
     (["train", "--out", "/proc/self/fd"], "--out /proc/self/fd"),
