@@ -146,6 +146,9 @@ def test_a_state_with_integer_weights_still_learns_in_floats() -> None:
     b = BanditCurriculum(0, init="equal", n_mab=1, alpha=0.1)
     state = {**b.state_dict(), "log_weights": [1] * 7, "target_log_weights": [1] * 7}
     b.load_state_dict(state)
+    # Both as floats at once (a later state_dict, a checkpoint, holds floats, not ints).
+    assert all(isinstance(w, float) for w in b.state_dict()["log_weights"])
+    assert all(isinstance(w, float) for w in b.state_dict()["target_log_weights"])
     b.r_min, b.r_max = 0.0, 10.0
     b.update(3, 10.0)  # r_norm = 1, p = 1/7: the target weight grows by 0.7, synced at once
     assert b.target_log_weights[3] == pytest.approx(1.7) and b.log_weights[3] == pytest.approx(1.7)
