@@ -9,6 +9,7 @@ import pytest
 import torch
 
 from sumo_acl.ppo import PPO, PolicyShape, Rollout, load_policy, save_policy
+from sumo_acl.ppo.policy import Actor
 from sumo_acl.scenario.schema import PpoSettings
 
 OBS = (7, 6)
@@ -201,10 +202,23 @@ def test_a_policy_file_s_declared_layout_is_checked(
     with pytest.raises(ValueError) as err:
         load_policy(path)
     assert str(err.value) == f"policy file {path}: {message}"
-    if key == "lanes_at":  # the last valid index loads: the last two values
-        payload["lanes_at"] = 40
-        torch.save(payload, path)
-        assert load_policy(path).shape.lanes_at == 40
+    if key == "lanes_at":  # the first and the last valid index load
+        for index in (0, 40):
+            payload["lanes_at"] = index
+            torch.save(payload, path)
+            assert load_policy(path).shape.lanes_at == index
+
+
+def test_the_smallest_layout_loads_and_a_folder_is_named(tmp_path: Path) -> None:
+    """One hidden unit and one action are a layout (the checks' lower ends); a folder given
+    for a policy file is said to be one."""
+    path = tmp_path / "policy.pt"
+    save_policy(Actor(PolicyShape(OBS, 1, 1, "relu"), torch.Generator().manual_seed(0)), path)
+    shape = load_policy(path).shape
+    assert (shape.n_actions, shape.hidden, shape.activation) == (1, 1, "relu")
+    with pytest.raises(ValueError) as err:
+        load_policy(tmp_path)
+    assert str(err.value) == f"policy file {tmp_path}: a folder; give its policy.pt"
 
 
 def test_an_invalid_slot_does_not_reach_the_update() -> None:
