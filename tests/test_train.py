@@ -393,3 +393,26 @@ def test_a_checkpoint_of_an_older_version_is_refused_in_one_line(
         torch.save({**state, "version": version}, path)
         with pytest.raises(ValueError, match=message):
             Trainer(config, scenario, tmp_path / "run", resume=True, progress=False)
+
+
+def test_a_run_that_fails_before_its_first_checkpoint_leaves_nothing(
+    scenario: Scenario, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Its files go (and its folder, if it made it): the same command then runs, not "not
+    empty; pass --resume" (a placement that cannot fit failed in the first rollout so)."""
+    from sumo_acl.train.workers import WorkerPool
+
+    def fails(self: WorkerPool) -> object:
+        raise ValueError("placement: 6 SVs do not fit")
+
+    config = TrainConfig("rd-acppo-exp", episodes=20, seed=5)
+    made, kept = tmp_path / "new", tmp_path / "empty"
+    kept.mkdir()
+    with monkeypatch.context() as patch:
+        patch.setattr(WorkerPool, "finish", fails)
+        for folder in (made, kept):
+            with pytest.raises(ValueError, match="do not fit"):
+                Trainer(config, scenario, folder, progress=False).run()
+    assert not made.exists() and list(kept.iterdir()) == []
+    rows = seed_columns(train(scenario, made, episodes=20))
+    assert rows == seed_columns(train(scenario, tmp_path / "again", episodes=20))

@@ -315,11 +315,36 @@ class Trainer:
         return state
 
     def run(self) -> TrainSummary:
-        """Train to the configured number of episodes (or finish a resumed run)."""
+        """Train to the configured number of episodes (or finish a resumed run).
+
+        A new run that fails or is interrupted before its first checkpoint removes what it
+        wrote (and its folder, if it made it): there is nothing to resume, and a rerun of the
+        same command must not find the folder taken.
+        """
+        fresh, made = self._resume_state is None, not self.folder.exists()
         try:
             return self._run()
+        except BaseException:
+            if fresh and not (self.folder / CHECKPOINT_FILE).exists():
+                self._remove_unstarted(made)
+            raise
         finally:
             self._lock.release()
+
+    def _remove_unstarted(self, made: bool) -> None:
+        """Delete the files of a run that never reached its first checkpoint."""
+        if not self.folder.is_dir():
+            return
+        for path in self.folder.iterdir():
+            if path.name in RUN_FILES or is_temporary_of(path.name, RUN_FILES):
+                if path.is_dir():
+                    shutil.rmtree(path, ignore_errors=True)
+                else:
+                    path.unlink(missing_ok=True)
+        self._lock.release()
+        (self.folder / LOCK_FILE).unlink(missing_ok=True)
+        if made and not any(self.folder.iterdir()):
+            self.folder.rmdir()
 
     def _extend_folder(self, done: int) -> None:
         """Take the run on to its new episode count: its ``run.toml``, no snapshot past ``done``.
