@@ -151,6 +151,8 @@ FLAGS: list[tuple[list[str], str]] = [
     (["demo", "--seed", "-1"], "argument --seed"),
     (["describe", "--scenario", "nowhere.toml"], "nowhere.toml: no such file"),
     (["describe", "--scenario", "/dev/zero"], "/dev/zero: not a regular file"),
+    (["network", "generate", "--name", "abc\n", "--out", "n"], "name = 'abc\\n': must be letters"),
+    (["demo", "--scenario", "missing.toml", "--out", "d"], "missing.toml: no such file"),
     (["evaluate", "--driver", "keep", "--out", "/proc/self"], "a symbolic link"),
     (["evaluate", "--driver", "keep", "--out", "/proc/1"], "holds other files than"),
     (["train", "--out", "/proc/self/fd"], "--out /proc/self/fd"),
@@ -823,3 +825,35 @@ def test_a_rollout_worker_s_error_is_one_line_without_its_traceback() -> None:
         "a training env failed: ZeroDivisionError: division by zero (train with --envs 1 to see "
         "where)"
     )
+
+
+@pytest.mark.parametrize(
+    ("line", "expected"),
+    [
+        ("method = 7", "train.method = 7: not a str"),
+        ('method = "ppo"', "train.method = 'ppo': not a method"),
+        ("seed = 'zero'", "train.seed = 'zero': not a int"),
+        ('train = "x"', "[train] and [network] must be tables"),
+    ],
+)
+def test_a_hand_edited_run_toml_is_one_line(
+    two_runs: tuple[Path, Path, Path],
+    line: str,
+    expected: str,
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """A run.toml edited by hand is named in one line, not written into eval.toml (C15, A3)."""
+    _, exp, _ = two_runs
+    run = tmp_path / "run"
+    shutil.copytree(exp, run)
+    text = (run / "run.toml").read_text()
+    if line.startswith("train ="):
+        text = re.sub(r"\[train\]\n(?:[^\[\n][^\n]*\n)*", 'train = "x"\n', text, count=1)
+    else:
+        key = line.split(" =")[0]
+        text = re.sub(rf"(?m)^{key} = .*$", line, text, count=1)
+    (run / "run.toml").write_text(text)
+    argv = ["evaluate", "--policy", str(run / "policy.pt"), "--episodes", "1", "--n-sv", "0",
+            "--no-progress", "--out", str(tmp_path / "e")]  # fmt: skip
+    refused(argv, expected, capsys, tmp_path / "nothing")
