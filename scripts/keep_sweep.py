@@ -21,8 +21,7 @@ import sys
 from pathlib import Path
 
 from sumo_acl.atomic import FolderSwap
-from sumo_acl.evaluation.output import read_settings, run_info, run_scenario
-from sumo_acl.sweep.plan import EVAL_FILES
+from sumo_acl.evaluation.output import EVAL_FILES, read_settings, run_info, run_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 RUN_FILES = ("policy.pt", "snapshots.csv")

@@ -36,6 +36,8 @@ else:  # pragma: no cover
 EPISODES_FILE = "episodes.csv"
 SUMMARY_FILE = "summary.csv"
 SETTINGS_FILE = "eval.toml"
+#: The files of an evaluation folder (``eval.toml`` written last marks it complete).
+EVAL_FILES = (EPISODES_FILE, SUMMARY_FILE, SETTINGS_FILE)
 EPISODE_COLUMNS = ("n_sv", "task", "seed", "outcome", "time", "return", "min_ttc", "min_pet",
                    "hard_braking")  # fmt: skip
 #: The columns of an episodes file written before the hard-braking measure: it still loads.
@@ -171,8 +173,9 @@ def is_evaluation_folder(folder: Path) -> bool:
     Anything else, hidden entries such as ``.git`` included, makes it someone else's folder,
     which ``evaluate`` must not replace.
     """
-    files = (EPISODES_FILE, SUMMARY_FILE, SETTINGS_FILE)
-    return all(p.name in files or is_temporary_of(p.name, files) for p in Path(folder).iterdir())
+    return all(
+        p.name in EVAL_FILES or is_temporary_of(p.name, EVAL_FILES) for p in Path(folder).iterdir()
+    )
 
 
 def write_evaluation(

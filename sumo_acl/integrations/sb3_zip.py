@@ -30,7 +30,7 @@ from torch import nn
 
 from sumo_acl.envs.intersection import ACTIONS
 from sumo_acl.envs.observation import observation_shape
-from sumo_acl.ppo.policy import first_line
+from sumo_acl.ppo.policy import check_policy_path, first_line
 from sumo_acl.scenario import load_scenario
 
 #: Activations a weights-only load rebuilds, by the class name SB3 writes in readable form.
@@ -55,10 +55,7 @@ def load_sb3_policy(
     if obs_shape is None:
         obs_shape = observation_shape(load_scenario().observation)
     path = Path(path)
-    if path.is_dir():
-        raise ValueError(f"policy file {path}: a folder; give its model .zip")
-    if not path.is_file():
-        raise FileNotFoundError(f"policy file {path}: not found")
+    check_policy_path(path, "model .zip")
     try:
         policy = _trusted(path) if trust_pickle else _from_weights(path, tuple(obs_shape))
     except _Refused as err:

@@ -158,13 +158,18 @@ def _declared_layout(payload: dict[str, Any], path: Path) -> PolicyShape:
     return PolicyShape(tuple(obs), payload["n_actions"], payload["hidden"], activation, lanes_at)
 
 
+def check_policy_path(path: Path, name: str) -> None:
+    """A one-line error unless ``path`` is a file: a folder is told to give its ``name``."""
+    if path.is_dir():
+        raise ValueError(f"policy file {path}: a folder; give its {name}")
+    if not path.is_file():
+        raise FileNotFoundError(f"policy file {path}: not found")
+
+
 def load_policy(path: str | Path, expect: PolicyShape | None = None) -> Actor:
     """Read a policy file; a clear ``ValueError`` if it is not one, or of another shape."""
     path = Path(path)
-    if path.is_dir():
-        raise ValueError(f"policy file {path}: a folder; give its policy.pt")
-    if not path.is_file():
-        raise FileNotFoundError(f"policy file {path}: not found")
+    check_policy_path(path, "policy.pt")
     try:
         payload = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as err:

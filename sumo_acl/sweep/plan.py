@@ -7,10 +7,8 @@ from pathlib import Path
 
 import torch
 
+from sumo_acl.evaluation.output import EVAL_FILES
 from sumo_acl.sweep.config import SweepConfig
-
-#: Files that make an evaluation folder complete (those of ``sumo-acl evaluate``).
-EVAL_FILES = ("episodes.csv", "summary.csv", "eval.toml")
 
 
 @dataclass(frozen=True)

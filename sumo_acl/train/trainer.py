@@ -207,10 +207,11 @@ class Trainer:
                 raise ValueError(self._not_empty())
             # Nothing is written until the envs are up: bad input leaves no folder behind.
             self._config_text = config_text
+            self._identity = run_identity(config_text)
             self._resume_state = self._load_checkpoint(checkpoint) if resume else None
             if self._resume_state is not None:
                 made_by = self._resume_state.get("run")
-                if made_by is not None and made_by != run_identity(config_text):
+                if made_by is not None and made_by != self._identity:
                     raise ValueError(
                         f"checkpoint {checkpoint}: another run's (its settings are not those of "
                         f"{self.folder / CONFIG_FILE}); train anew with another --out"
@@ -468,7 +469,7 @@ class Trainer:
                     "curriculum": curriculum.state_dict(),
                     **({"members": sampler.state_dict()} if sampler is not None else {}),
                     "episodes": done, "steps": steps, "faults": faults,
-                    "workers": _saved_workers(workers), "last_snapshot": last_snapshot,
+                    "workers": workers, "last_snapshot": last_snapshot,
                     "wall_s": wall_before + time.perf_counter() - start,
                 }  # fmt: skip
                 parts = pool.finish()
@@ -583,11 +584,20 @@ class Trainer:
         atomic_torch_save(
             {
                 **({"members": members} if members is not None else {}),
-                **({"last_rollout": last_rollout} if last_rollout is not None else {}),
+                **(
+                    {
+                        "last_rollout": {
+                            **last_rollout,
+                            "workers": _saved_workers(last_rollout["workers"]),
+                        }
+                    }
+                    if last_rollout is not None
+                    else {}
+                ),
                 "version": CHECKPOINT_VERSION,
                 # Which run this is (its settings but its episode count): a checkpoint copied
                 # into another run's folder is refused on resume.
-                "run": run_identity(self._config_text),
+                "run": self._identity,
                 "ppo": ppo.state_dict(),
                 "curriculum": curriculum,
                 "episodes": done,
