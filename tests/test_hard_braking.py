@@ -69,6 +69,27 @@ def test_an_sv_cut_off_by_the_ev_counts_and_not_when_the_ev_stays_back(backend: 
     assert record.hard_braking == 1
 
 
+@pytest.mark.parametrize("backend", list(BACKENDS))
+def test_a_reward_that_prices_hard_braking_counts_it_in_training(backend: str) -> None:
+    """``reward.hard_braking`` makes a training env (no info count asked) charge each SV."""
+    seed, _ = CUT_OFF[backend]
+    base = scene(36.7, 15.0, 7.6)
+    priced = dataclasses.replace(base, reward=dataclasses.replace(base.reward, hard_braking=-4.0))
+    env = gym.make(BACKENDS[backend], scenario=priced)
+    try:
+        options = {"n_sv": 1, "task": "straight"}
+        steps = run_episode(env, lambda obs: FASTER, seed=seed, options=options)
+        assert env.unwrapped.backend.braking is True
+    finally:
+        env.close()
+    charged = [s[4]["reward_terms"]["hard_braking"] for s in steps]
+    assert steps[-1][4]["outcome"] == "success" and "hard_braking" not in steps[-1][4]
+    assert sum(charged) == -4.0 and charged.count(-4.0) == 1  # one SV, charged once
+    assert [s[1] for s in steps] == pytest.approx(
+        [sum(s[4]["reward_terms"].values()) for s in steps]
+    )  # part of the reward
+
+
 def _near(sv: tuple[float, float], ego: tuple[float, float]) -> bool:
     # The SV's stopping distance from the speed limit at its comfortable deceleration.
     return math.hypot(sv[0] - ego[0], sv[1] - ego[1]) <= SPEED_LIMIT**2 / (2 * DECEL)

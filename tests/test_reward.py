@@ -23,8 +23,9 @@ SETTINGS = RewardSettings(
 T_MAX = 30.0
 
 
-def events(outcome: str | None, speed: float = 0.0, elapsed: float = 12.0, lc: bool = False):  # type: ignore[no-untyped-def]
-    return StepEvents(outcome, lc, speed, elapsed)  # type: ignore[arg-type]
+def events(outcome: str | None, speed: float = 0.0, elapsed: float = 12.0, lc: bool = False,  # type: ignore[no-untyped-def]
+           braked: int = 0):  # fmt: skip
+    return StepEvents(outcome, lc, speed, elapsed, braked)  # type: ignore[arg-type]
 
 
 def test_efficiency_both_readings() -> None:
@@ -80,6 +81,15 @@ def test_constant_terms_and_their_sum() -> None:
     assert tuple(t) == TERMS
 
 
+def test_hard_braking_costs_per_sv_braked_in_the_step_and_nothing_when_off() -> None:
+    priced = dataclasses.replace(SETTINGS, hard_braking=-3.0)
+    assert reward_terms(events(None, braked=2), 6, T_MAX, priced)["hard_braking"] == -6.0
+    assert reward_terms(events("success", braked=1), 6, T_MAX, priced)["hard_braking"] == -3.0
+    assert reward_terms(events(None), 6, T_MAX, priced)["hard_braking"] == 0.0
+    # The paper's reward (the default 0) leaves it out, however many SVs braked.
+    assert reward_terms(events(None, braked=3), 6, T_MAX, SETTINGS)["hard_braking"] == 0.0
+
+
 def test_the_paper_scenario_prices_every_outcome_in_the_right_direction() -> None:
     """The signs of scenarios/paper.toml's reward, and the ordering they must give.
 
@@ -113,7 +123,7 @@ def test_describe_terms_gives_each_term_with_the_scenario_s_constants() -> None:
 
     settings = RewardSettings(
         alpha1=0.5, alpha2=2.0, alpha3=-1.5, alpha4=-30.0, timeout=-4.0, offroad=-7.0,
-        lane_change=-0.3, living=0.25,
+        lane_change=-0.3, living=0.25, hard_braking=-2.5,
     )  # fmt: skip
     assert describe_terms(settings) == [
         ("success", "0.5 f N^2 + 2 on arriving (f = 1 - t/t_max, N = N_sv)"),
@@ -122,6 +132,7 @@ def test_describe_terms_gives_each_term_with_the_scenario_s_constants() -> None:
         ("offroad", "-7 on leaving the road"),
         ("lane_change", "-0.3 for each lane change made"),
         ("living", "0.25 each step that ends neither in a collision nor off the road"),
+        ("hard_braking", "-2.5 for each SV the EV makes brake harder than comfortable"),
     ]
     assert [t for t, _ in describe_terms(settings)] == list(TERMS)
     other = dataclasses.replace(settings, efficiency="elapsed", alpha2=-2.0, alpha4=0.0)

@@ -9,13 +9,14 @@ Each variant is ``scenarios/paper.toml`` in steady traffic (``traffic.mode = "st
 both): e.g. ``terminal`` a time-out ends the episode for the critic (``bootstrap_timeouts =
 false``: the observation carries the clock, so a time-out is a real end), ``scaled`` rewards
 over the running spread of the discounted return (``reward_scaling = "returns"``), ``masked``
-the lanes row and no-op lane changes masked, ``goal25`` the goal 25 m along the exit arm,
+the lanes row and no-op lane changes masked, ``brake5`` each SV the EV makes brake hard costs
+5 (``reward.hard_braking``), ``goal25`` the goal 25 m along the exit arm,
 ``literal`` the literal reading of the paper's "Exp". Each variant and seed trains with ``sumo-acl
 train`` (RD-ACPPO (Exp), ``--episodes``, no evaluation), then its greedy policy is tested with
 ``sumo-acl evaluate --split validation`` in the same traffic (``--eval-episodes`` per N_sv =
 0..6, evaluation seed 0). A finished run or evaluation is kept and reused. Prints per variant
-and seed the success % at each N_sv and the mean, and the mean collision %; then each variant's
-mean over seeds.
+and seed the success % at each N_sv and the mean, the mean and worst collision % and the SVs
+made to brake hard per episode; then each variant's mean over seeds.
 """
 
 from __future__ import annotations
@@ -50,6 +51,8 @@ VARIANTS: dict[str, dict[str, dict[str, object]]] = {
     "alpha02": {"curriculum": {"alpha": 0.02}},
     "alpha01": {"curriculum": {"alpha": 0.01}},
     "noclock": {"observation": {"clock": False}},
+    "brake5": {"reward": {"hard_braking": -5.0}},
+    "brake20": {"reward": {"hard_braking": -20.0}},
     "long": {},  # a name for runs of another --episodes count
 }
 
@@ -91,11 +94,15 @@ def finished(run: Path) -> bool:
         return False
 
 
-def success_rates(folder: Path) -> tuple[list[float], list[float]]:
-    """Success and collision % per N_sv from an evaluation folder's summary.csv."""
+def success_rates(folder: Path) -> tuple[list[float], list[float], list[float]]:
+    """Success %, collision % and SVs made to brake hard per episode, per N_sv (summary.csv)."""
     with (folder / "summary.csv").open() as f:
         rows = list(csv.DictReader(f))
-    return [100 * float(r["success"]) for r in rows], [100 * float(r["collision"]) for r in rows]
+    return (
+        [100 * float(r["success"]) for r in rows],
+        [100 * float(r["collision"]) for r in rows],
+        [float(r["hard_brakes"]) for r in rows],
+    )
 
 
 def main() -> None:
@@ -115,7 +122,7 @@ def main() -> None:
     parser.add_argument("--traffic", choices=("steady", "fixed"), default="steady")
     parser.add_argument("--out", type=Path, default=Path("runs/ablation"))
     args = parser.parse_args()
-    results: dict[str, list[tuple[list[float], list[float]]]] = {}
+    results: dict[str, list[tuple[list[float], list[float], list[float]]]] = {}
     for name in args.variants:
         scenario_file = args.out / name / "scenario.toml"
         scenario_file.parent.mkdir(parents=True, exist_ok=True)
@@ -137,19 +144,24 @@ def main() -> None:
     print(f"\n{args.traffic} traffic, validation scenes, {args.eval_episodes} episodes per N_sv; "
           f"{args.episodes} training episodes of RD-ACPPO (Exp)")  # fmt: skip
     print(f"{'variant':<10} {'seed':>4}  " + " ".join(f"{n:>5}" for n in range(7))
-          + f"  {'mean':>5}  {'coll.':>5}")  # fmt: skip
+          + f"  {'mean':>5}  {'coll.':>5}  {'max c':>5}  {'brake':>5}")  # fmt: skip
     for name, runs in results.items():
-        for seed, (success, collision) in zip(args.seeds, runs, strict=True):
+        for seed, (success, collision, braked) in zip(args.seeds, runs, strict=True):
             cells = " ".join(f"{x:5.1f}" for x in success)
             mean, coll = statistics.mean(success), statistics.mean(collision)
-            print(f"{name:<10} {seed:>4}  {cells}  {mean:5.1f}  {coll:5.1f}")
+            print(f"{name:<10} {seed:>4}  {cells}  {mean:5.1f}  {coll:5.1f}  "
+                  f"{max(collision):5.1f}  {statistics.mean(braked):5.2f}")  # fmt: skip
     print()
     for name, runs in results.items():
-        means = [statistics.mean(s) for s, _ in runs]
-        collisions = [statistics.mean(c) for _, c in runs]
+        means = [statistics.mean(s) for s, _, _ in runs]
+        collisions = [statistics.mean(c) for _, c, _ in runs]
+        # The targets' reading: collisions per N_sv as the mean over seeds, then the worst N_sv.
+        worst = max(statistics.mean(c[n] for _, c, _ in runs) for n in range(7))
+        braked = statistics.mean(statistics.mean(b) for _, _, b in runs)
         print(f"{name:<10} mean success over seeds {statistics.mean(means):5.1f} "
               f"(seeds {', '.join(f'{m:.1f}' for m in means)}), collisions "
-              f"{statistics.mean(collisions):.1f}")  # fmt: skip
+              f"{statistics.mean(collisions):.1f} (worst N_sv {worst:.1f}), hard brakes per "
+              f"episode {braked:.2f}")  # fmt: skip
 
 
 if __name__ == "__main__":

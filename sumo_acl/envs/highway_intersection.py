@@ -78,8 +78,9 @@ class HighwayIntersectionEnv(IntersectionEnv):
     ``info["reward_terms"]`` every step: success ``alpha1 f(t_c) N_sv^2 + alpha2`` with
     f(t_c) = 1 - t_c/t_max by default (``reward.efficiency``); collision
     ``alpha3 v_EV N_sv^2 + alpha4``; constants for time-out, off-road and each lane change
-    begun; ``living`` for every step that does not end in a collision or off the road.
-    Not a reward: with ``hard_braking=True`` (every evaluation), ``info["hard_braking"]``,
+    begun; ``living`` for every step that does not end in a collision or off the road; [ours]
+    ``reward.hard_braking`` for each SV the EV makes brake harder than comfortable (0: off).
+    With ``hard_braking=True`` (every evaluation), ``info["hard_braking"]``,
     the SVs the EV has made brake harder than comfortable so far in the episode
     (:mod:`sumo_acl.sim.braking`).
 
@@ -147,7 +148,7 @@ class HighwayIntersectionEnv(IntersectionEnv):
             self.junction,
             human=self.render_mode == "human",
             fast=self._fast,
-            braking=self.hard_braking,
+            braking=self._measure_braking,
         )
 
     def render(self) -> np.ndarray | None:

@@ -283,6 +283,8 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
                 + ", ".join(repr(m) for m in self.metadata["render_modes"])
             )
         self.scenario = resolve_scenario(scenario)
+        # The backend counts hard braking for the info or for a reward that prices it.
+        self._measure_braking = hard_braking or self.scenario.reward.hard_braking != 0.0
         self.render_mode = render_mode
         self.action_space = gym.spaces.Discrete(len(ACTIONS))
         # One network, or a family of them: then each reset draws a member (seeded), and

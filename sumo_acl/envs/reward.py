@@ -6,7 +6,7 @@ from sumo_acl.scenario.schema import RewardSettings
 from sumo_acl.sim.events import StepEvents
 
 #: Names of the reward terms, as they appear in ``info["reward_terms"]``.
-TERMS = ("success", "collision", "timeout", "offroad", "lane_change", "living")
+TERMS = ("success", "collision", "timeout", "offroad", "lane_change", "living", "hard_braking")
 
 
 def efficiency(elapsed: float, t_max: float, mode: str) -> float:
@@ -36,6 +36,8 @@ def reward_terms(
         "lane_change": settings.lane_change if events.lane_changed else 0.0,
         # Survival: every step that does not end in a crash or off the road.
         "living": settings.living if out not in ("collision", "offroad") else 0.0,
+        # [ours] Responsibility: the SVs this step made brake hard (counted once per episode).
+        "hard_braking": settings.hard_braking * events.hard_braking,
     }
 
 
@@ -52,6 +54,8 @@ def describe_terms(settings: RewardSettings) -> list[tuple[str, str]]:
         ("lane_change", f"{settings.lane_change:g} for each lane change made"),
         ("living", f"{settings.living:g} each step that ends neither in a collision nor off "
                    "the road"),
+        ("hard_braking", f"{settings.hard_braking:g} for each SV the EV makes brake harder "
+                         "than comfortable"),
     ]  # fmt: skip
 
 

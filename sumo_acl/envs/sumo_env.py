@@ -76,8 +76,9 @@ class SumoIntersectionEnv(IntersectionEnv):
     ``info["reward_terms"]`` every step: success ``alpha1 f(t_c) N_sv^2 + alpha2`` with
     f(t_c) = 1 - t_c/t_max by default (``reward.efficiency``); collision
     ``alpha3 v_EV N_sv^2 + alpha4``; constants for time-out, off-road and each lane change
-    begun; ``living`` for every step that does not end in a collision.
-    Not a reward: with ``hard_braking=True`` (every evaluation), ``info["hard_braking"]``,
+    begun; ``living`` for every step that does not end in a collision; [ours]
+    ``reward.hard_braking`` for each SV the EV makes brake harder than comfortable (0: off).
+    With ``hard_braking=True`` (every evaluation), ``info["hard_braking"]``,
     the SVs the EV has made brake harder than comfortable so far in the episode
     (:mod:`sumo_acl.sim.braking`).
 
@@ -159,7 +160,7 @@ class SumoIntersectionEnv(IntersectionEnv):
             self.junction,
             gui=self.render_mode == "human",
             ssm=self._ssm,
-            braking=self.hard_braking,
+            braking=self._measure_braking,
         )
 
     def step(self, action: Any) -> tuple[np.ndarray, SupportsFloat, bool, bool, dict[str, Any]]:

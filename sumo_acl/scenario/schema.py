@@ -248,6 +248,9 @@ class RewardSettings:
     """r_LC, on each lane change made."""
     living: float = 0.1
     """r_l, each step the EV survives."""
+    hard_braking: float = setting(0.0, le=0.0)
+    """[ours] Per SV the EV makes brake harder than comfortable (:mod:`sumo_acl.sim.braking`);
+    0 leaves the paper's reward (and saves counting them during training)."""
     efficiency: Efficiency = "remaining"
     """f(t_c): 'remaining' = 1 - t_c/t_max (finishing sooner pays), 'elapsed' = t_c/t_max."""
 
