@@ -16,6 +16,7 @@ if TYPE_CHECKING:
     from sumo_acl.scenario import Scenario
 
 EXIT_USAGE = 2
+OSM_HELP = "an OpenStreetMap file instead (converted with netconvert)"
 #: The demo's scripted EV slows down when an SV is closer than this, m.
 DEMO_SAFETY_GAP_M = 12.0
 
@@ -86,6 +87,62 @@ def parse_arms(text: str) -> list[dict[str, Any]]:
             ) from None
         arms.append({"name": parts[0], "angle": angle, "priority": priority})
     return arms
+
+
+def _real_net(args: argparse.Namespace, tmp: Path) -> Path:
+    """The network file a scan or import reads: NET, or the ``--osm`` file converted."""
+    from sumo_acl.netgen.real import convert_osm
+
+    if (args.net is None) == (args.osm is None):
+        raise UsageError("give a network file NET or --osm FILE.osm (one of them)")
+    if args.osm is None:
+        return Path(args.net)
+    net = tmp / f"{Path(args.osm).stem}.net.xml"
+    convert_osm(args.osm, net)
+    return net
+
+
+def _network_scan(args: argparse.Namespace) -> int:
+    import json
+    import tempfile
+
+    from sumo_acl.netgen.real import compass_names, read_real_net, scan
+
+    with tempfile.TemporaryDirectory() as tmp:
+        net = read_real_net(_real_net(args, Path(tmp)))
+    reports = scan(net)
+    if not reports:
+        raise UsageError(f"{args.net or args.osm}: no junction of three or more car roads")
+    if args.json:
+        print(json.dumps([r.as_dict() for r in reports], indent=1))
+        return 0
+    print(f"{'junction':<34} {'type':<18} {'arms':>4}  {'lanes in/out by arm':<28} "
+          f"{'approach m':<22} usable")  # fmt: skip
+    for r in reports:
+        names = compass_names([a.angle for a in r.arms])
+        lanes = " ".join(
+            f"{n}:{a.lanes_in}/{a.lanes_out}" for n, a in zip(names, r.arms, strict=True)
+        )
+        approach = " ".join(f"{a.approach:.0f}" for a in r.arms if a.in_edges)
+        verdict = "yes" if r.usable else f"no: {r.reason}"
+        print(f"{r.id:<34} {r.type:<18} {len(r.arms):>4}  {lanes:<28} {approach:<22} {verdict}")
+    usable = sum(r.usable for r in reports)
+    print(f"{usable} of {len(reports)} junctions usable; import one with: sumo-acl network import "
+          f"{args.net or '--osm ' + str(args.osm)} --junction ID --out DIR")  # fmt: skip
+    return 0
+
+
+def _network_import(args: argparse.Namespace) -> int:
+    import tempfile
+
+    from sumo_acl.netgen.importer import import_junction
+
+    check_out(args.out, "a network", ours=lambda folder: (folder / "source.toml").is_file())
+    with tempfile.TemporaryDirectory() as tmp:
+        net = _real_net(args, Path(tmp))
+        files = import_junction(net, args.junction, args.out, args.ego_arm, args.name)
+    print(f"junction {args.junction} of {net.name} written to {files.folder} (the EV's arm is S)")
+    return 0
 
 
 def _network_family(args: argparse.Namespace) -> int:
@@ -537,6 +594,27 @@ def build_parser() -> argparse.ArgumentParser:
                      "ego_arm, S)")  # fmt: skip
     gen.add_argument("--out", type=Path, required=True, help="output folder")
     gen.set_defaults(func=_network_generate)
+    scan_p = network_sub.add_parser(
+        "scan", help="list a real network's junctions the envs can use, and why not the others"
+    )
+    scan_p.add_argument("net", nargs="?", type=Path, metavar="NET",
+                        help="a SUMO network (.net.xml)")  # fmt: skip
+    scan_p.add_argument("--osm", type=Path, metavar="FILE.osm", help=OSM_HELP)
+    scan_p.add_argument("--json", action="store_true", help="JSON instead of a table")
+    scan_p.set_defaults(func=_network_scan)
+    imp = network_sub.add_parser(
+        "import", help="one junction of a real network as a network folder, with its geometry"
+    )
+    imp.add_argument("net", nargs="?", type=Path, metavar="NET", help="a SUMO network (.net.xml)")
+    imp.add_argument("--osm", type=Path, metavar="FILE.osm", help=OSM_HELP)
+    imp.add_argument("--junction", required=True, metavar="ID",
+                     help="the junction's id (network scan lists them)")  # fmt: skip
+    imp.add_argument("--ego-arm", metavar="ARM",
+                     help="the EV's arm by its compass name on the map, as network scan shows "
+                     "(default: the minor approach); it is named S in the folder")  # fmt: skip
+    imp.add_argument("--name", help="network name (default: the map's and the junction's)")
+    imp.add_argument("--out", type=Path, required=True, help="output folder")
+    imp.set_defaults(func=_network_import)
     fam = network_sub.add_parser(
         "family", help="draw junction specs from a family's ranges and generate each"
     )

@@ -626,6 +626,12 @@ class HighwayBackend:
         fast: bool = True,
         braking: bool = False,
     ) -> None:
+        if junction.source is not None:
+            raise ValueError(
+                f"network {junction.name!r} is an imported junction ({junction.source}): the "
+                "highway-env backend builds generated junctions only so far; use the SUMO "
+                "backend (--backend sumo)"
+            )
         self.scenario = scenario
         # Our exact caches of highway-env's hot paths, or its own road (for the benchmark and
         # the test that both give the same trajectories).

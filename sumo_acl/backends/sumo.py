@@ -54,7 +54,7 @@ import numpy as np
 
 from sumo_acl.netgen import JunctionSpec, Movement, movements, network_files
 from sumo_acl.netgen.layout import read_layout
-from sumo_acl.netgen.spec import in_edge, out_edge
+from sumo_acl.netgen.spec import arm_edges, arm_lanes, in_edge
 from sumo_acl.scenario.schema import Scenario
 from sumo_acl.sim.braking import hard_braking_limit, hard_braking_radius
 from sumo_acl.sim.contact import (
@@ -333,7 +333,11 @@ class SumoBackend:
         self._edge_length = {e: libsumo.lane.getLength(f"{e}_0") for e in self._edge_ids()}
         self._lanes_to = self._connected_lanes()
         self._drawer = PlacementDrawer(
-            scenario, self._lanes_to, self._edge_length, links_of(read_layout(files.net))
+            scenario,
+            self._lanes_to,
+            self._edge_length,
+            links_of(read_layout(files.net)),
+            {e: libsumo.lane.getMaxSpeed(f"{e}_0") for e in self._approaches()},
         )
         self._next_lane = self._lane_successors()
         self._lane_limit = {lane: libsumo.lane.getMaxSpeed(lane)
@@ -431,7 +435,11 @@ class SumoBackend:
         self._svs, self._ego_gone = [], False
 
     def _edge_ids(self) -> list[str]:
-        return [f(a.name) for a in self.spec.arms for f in (in_edge, out_edge)]
+        return arm_edges(self.spec)
+
+    def _approaches(self) -> list[str]:
+        """The approach edges (a one-way exit arm has none)."""
+        return [in_edge(a.name) for a in self.spec.arms if arm_lanes(self.spec, a)[0]]
 
     def _configure_types(self) -> None:
         traffic, ego = self.scenario.traffic, self.scenario.ego
@@ -456,8 +464,7 @@ class SumoBackend:
     def _connected_lanes(self) -> dict[tuple[str, str], tuple[int, ...]]:
         """Lanes of each approach edge that connect to each exit edge."""
         result: dict[tuple[str, str], list[int]] = {}
-        for arm in self.spec.arms:
-            edge = in_edge(arm.name)
+        for edge in self._approaches():
             for index in range(self._lane_count[edge]):
                 for link in libsumo.lane.getLinks(f"{edge}_{index}"):
                     to_edge = link[0].rsplit("_", 1)[0]
@@ -467,8 +474,7 @@ class SumoBackend:
     def _lane_successors(self) -> dict[tuple[str, str], str]:
         """(lane, exit edge) -> the next lane on the way to that exit (junction lanes too)."""
         out: dict[tuple[str, str], str] = {}
-        for arm in self.spec.arms:
-            edge = in_edge(arm.name)
+        for edge in self._approaches():
             for index in range(self._lane_count[edge]):
                 lane = f"{edge}_{index}"
                 for link in libsumo.lane.getLinks(lane):

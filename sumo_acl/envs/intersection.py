@@ -24,7 +24,7 @@ from sumo_acl.envs.reward import reward_terms
 from sumo_acl.netgen import JunctionSpec, check_network_files, load_spec, network_files
 from sumo_acl.netgen.family import FAMILY_FILE, members
 from sumo_acl.netgen.layout import read_layout
-from sumo_acl.netgen.spec import KINDS, ArmSpec, Movement, arm_tasks
+from sumo_acl.netgen.spec import KINDS, ArmSpec, Movement, arm_lanes, arm_tasks
 from sumo_acl.scenario import MAX_SV, Scenario, load_scenario
 from sumo_acl.sim.events import SimulatorFault, StepEvents
 from sumo_acl.typedconfig import ConfigError
@@ -44,7 +44,13 @@ class BackendMissingError(RuntimeError):
 
 
 def _check_start_speeds(scenario: Scenario, junction: JunctionSpec) -> None:
-    """Refuse start speeds above the network's limit (SUMO would refuse the insertion)."""
+    """Refuse start speeds above the network's limit (SUMO would refuse the insertion).
+
+    On an imported junction, whose roads have their map's limits, a start speed is lowered to
+    its lane's limit instead (:class:`sumo_acl.sim.placement.PlacementDrawer`).
+    """
+    if junction.source is not None:
+        return
     ego = scenario.ego
     starts = {
         f"ego.target_speeds[{ego.start_speed_index}] (the EV's start speed)": (
@@ -76,6 +82,11 @@ def ego_arm(junction: JunctionSpec, scenario: Scenario, folder: Path) -> ArmSpec
     name = scenario.network.ego_arm
     for arm in junction.arms:
         if arm.name == name:
+            if not arm_lanes(junction, arm)[0]:
+                raise ConfigError(
+                    f"network.ego_arm = {name!r}: a one-way exit of the network {folder}; "
+                    "the EV needs an approach"
+                )
             return arm
     raise ConfigError(
         f"network.ego_arm = {name!r}: the network {folder} has no such arm; its arms: "
@@ -88,8 +99,9 @@ def minor_arm(junction: JunctionSpec) -> ArmSpec:
 
     There the EV meets the junction's right of way, the paper's setting.
     """
-    low = min(arm.priority for arm in junction.arms)
-    return next(arm for arm in junction.arms if arm.priority == low)
+    entering = [arm for arm in junction.arms if arm_lanes(junction, arm)[0]]
+    low = min(arm.priority for arm in entering)
+    return next(arm for arm in entering if arm.priority == low)
 
 
 def resolve_ego_arm(scenario: Scenario) -> tuple[Scenario, str | None]:
@@ -178,7 +190,10 @@ def _network(scenario: Scenario) -> _Network:
     if scenario.observation.right_of_way or scenario.observation.arrival:
         layout = read_layout(files.net)
         yields_to, major = layout.yields_to(), layout.major_movements()
-        stop_radius = {e: junction.arm_length - n for e, n in layout.edge_length.items()}
+        if junction.source is None:  # straight arms: the arm's length less the edge's
+            stop_radius = {e: junction.arm_length - n for e, n in layout.edge_length.items()}
+        else:  # an imported junction's roads bend: where its lanes end
+            stop_radius = dict(layout.stop_radius)
     return _Network(
         scenario, junction, tasks, approach_frame(arm.angle, junction.arm_length),
         observation_space(scenario, junction), yields_to, major, stop_radius,

@@ -20,6 +20,7 @@ from sumo_acl.netgen.spec import (
     JunctionSpec,
     Movement,
     arm_direction,
+    arm_lanes,
     in_edge,
     movements,
     out_edge,
@@ -121,13 +122,16 @@ def check_network_files(files: NetworkFiles, spec: JunctionSpec) -> None:
         e.get("id"): [lane for lane in e.iter("lane") if lane.get("shape")]
         for e in net.iter("edge")
     }
-    expected = [f(a.name) for a in spec.arms for f in (in_edge, out_edge)]
-    broken = [e for e in expected if len(lanes.get(e, [])) != spec.lanes]
+    expected = {}
+    for arm in spec.arms:
+        lanes_in, lanes_out = arm_lanes(spec, arm)
+        expected.update({in_edge(arm.name): lanes_in, out_edge(arm.name): lanes_out})
+    broken = [f"{e} ({n} lanes)" for e, n in expected.items() if n and len(lanes.get(e, [])) != n]
     if broken:
         raise ValueError(
             f"network file {files.net}: does not match {files.spec.name}: edges "
-            f"{', '.join(broken)} missing or without {spec.lanes} lanes with shapes; "
-            "regenerate it with: sumo-acl network generate --spec SPEC --out DIR"
+            f"{', '.join(broken)} missing or without those lanes with shapes; "
+            f"{_remake(spec)}"
         )
     if net.find(f"junction[@id='{CENTRE_NODE}']") is None:
         raise ValueError(f"network file {files.net}: no centre junction {CENTRE_NODE!r}")
@@ -147,24 +151,30 @@ def check_network_files(files: NetworkFiles, spec: JunctionSpec) -> None:
     if unlinked:
         raise ValueError(
             f"network file {files.net}: no connection through the junction (with its internal "
-            f"lane) for the movements {', '.join(unlinked)}; regenerate it with: sumo-acl "
-            "network generate --spec SPEC --out DIR"
+            f"lane) for the movements {', '.join(unlinked)}; {_remake(spec)}"
         )
     routes = {r.get("id"): (r.get("edges") or "").split() for r in trees["routes"].iter("route")}
     wrong = [m.route_id for m in moves if routes.get(m.route_id) != list(m.edges)]
     if wrong:
         raise ValueError(
             f"network file {files.routes}: the routes {', '.join(wrong)} are missing or not "
-            "the movements' edges; regenerate it with: sumo-acl network generate --spec SPEC "
-            "--out DIR"
+            f"the movements' edges; {_remake(spec)}"
         )
+
+
+def _remake(spec: JunctionSpec) -> str:
+    """How to make the network's files again: generate it, or import it again."""
+    if spec.source is not None:
+        return f"import it again ({spec.source}) with: sumo-acl network import NET --junction ID"
+    return "regenerate it with: sumo-acl network generate --spec SPEC --out DIR"
 
 
 class NetworkBuildError(RuntimeError):
     """netconvert failed or built a network that lacks a movement."""
 
 
-def _write_xml(root: etree._Element, path: Path) -> None:
+def write_xml(root: etree._Element, path: Path) -> None:
+    """Write an XML tree with a declaration, indented."""
     etree.ElementTree(root).write(
         str(path), pretty_print=True, xml_declaration=True, encoding="UTF-8"
     )
@@ -194,19 +204,16 @@ def _plain_nodes(spec: JunctionSpec) -> etree._Element:
 
 def _plain_edges(spec: JunctionSpec) -> etree._Element:
     root = etree.Element("edges")
-    common = {
-        "numLanes": str(spec.lanes),
-        "speed": f"{spec.speed_limit:.2f}",
-        "width": f"{spec.lane_width:.2f}",
-    }
+    common = {"speed": f"{spec.speed_limit:.2f}", "width": f"{spec.lane_width:.2f}"}
     for arm in spec.arms:
+        lanes_in, lanes_out = arm_lanes(spec, arm)
         attrs = {**common, "priority": str(arm.priority)}
-        etree.SubElement(
-            root, "edge", id=in_edge(arm.name), **{"from": arm.name}, to=CENTRE_NODE, **attrs
-        )
-        etree.SubElement(
-            root, "edge", id=out_edge(arm.name), **{"from": CENTRE_NODE}, to=arm.name, **attrs
-        )
+        if lanes_in:
+            etree.SubElement(root, "edge", id=in_edge(arm.name), **{"from": arm.name},
+                             to=CENTRE_NODE, numLanes=str(lanes_in), **attrs)  # fmt: skip
+        if lanes_out:
+            etree.SubElement(root, "edge", id=out_edge(arm.name), **{"from": CENTRE_NODE},
+                             to=arm.name, numLanes=str(lanes_out), **attrs)  # fmt: skip
     return root
 
 
@@ -231,7 +238,8 @@ VEHICLE_TYPES = {
 }
 
 
-def _routes(moves: list[Movement]) -> etree._Element:
+def routes_xml(moves: list[Movement]) -> etree._Element:
+    """The routes file: the vehicle types, and one route per movement."""
     root = etree.Element("routes")
     for type_id, attrs in VEHICLE_TYPES.items():
         etree.SubElement(root, "vType", id=type_id, **attrs)
@@ -246,7 +254,8 @@ def _routes(moves: list[Movement]) -> etree._Element:
     return root
 
 
-def _sumocfg(files: NetworkFiles) -> etree._Element:
+def sumocfg_xml(files: NetworkFiles) -> etree._Element:
+    """The SUMO configuration: the net and the routes."""
     root = etree.Element("configuration")
     inputs = etree.SubElement(root, "input")
     etree.SubElement(inputs, "net-file", value=files.net.name)
@@ -257,11 +266,13 @@ def _sumocfg(files: NetworkFiles) -> etree._Element:
 _GENERATED_ON = re.compile(rb"<!-- generated on \S+ by ")
 
 
-def _run_netconvert(files: NetworkFiles) -> None:
+def run_netconvert(files: NetworkFiles, extra: tuple[str, ...] = ()) -> None:
+    """Build ``files.net`` from the plain nodes and edges (and ``extra`` options) in place."""
     cmd = [
         str(binary("netconvert")),
         "--node-files", files.nodes.name,
         "--edge-files", files.edges.name,
+        *extra,
         "--output-file", files.net.name,
         # Keep the junction centre at (0, 0): our world frame's origin.
         "--offset.disable-normalization",
@@ -298,7 +309,8 @@ def connected_movements(net_file: Path) -> set[tuple[str, str]]:
     }
 
 
-def _check_movements(files: NetworkFiles, moves: list[Movement]) -> None:
+def check_movements(files: NetworkFiles, moves: list[Movement]) -> None:
+    """Raise NetworkBuildError unless the built net connects every movement."""
     connected = connected_movements(files.net)
     missing = [m.route_id for m in moves if m.edges not in connected]
     if missing:
@@ -329,6 +341,11 @@ def generate(spec: JunctionSpec, out: str | Path) -> NetworkFiles:
     there are left alone.
     """
     out = Path(out)
+    if spec.source is not None:
+        raise ConfigError(
+            f"spec {spec.name!r} is of an imported junction ({spec.source}): its geometry is "
+            "the map's, not the spec's; import it again with: sumo-acl network import"
+        )
     tmp = _prepare_output(out)
     try:
         files = NetworkFiles(tmp)
@@ -338,12 +355,12 @@ def generate(spec: JunctionSpec, out: str | Path) -> NetworkFiles:
             "#   sumo-acl network generate --spec <this file> --out <this folder>\n"
         )
         files.spec.write_text(header + dumps(spec), encoding="utf-8")
-        _write_xml(_plain_nodes(spec), files.nodes)
-        _write_xml(_plain_edges(spec), files.edges)
-        _write_xml(_routes(moves), files.routes)
-        _write_xml(_sumocfg(files), files.sumocfg)
-        _run_netconvert(files)
-        _check_movements(files, moves)
+        write_xml(_plain_nodes(spec), files.nodes)
+        write_xml(_plain_edges(spec), files.edges)
+        write_xml(routes_xml(moves), files.routes)
+        write_xml(sumocfg_xml(files), files.sumocfg)
+        run_netconvert(files)
+        check_movements(files, moves)
         if not out.exists():
             os.rename(tmp, out)  # the whole folder appears at once
             return NetworkFiles(out)

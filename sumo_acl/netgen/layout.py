@@ -8,7 +8,8 @@ of guessing netconvert's rules.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from lxml import etree
@@ -43,6 +44,9 @@ class NetLayout:
     """Length of every normal (not junction-internal) edge, m."""
     connections: tuple[Connection, ...]
     """Every lane link from an approach edge to an exit edge."""
+    stop_radius: dict[str, float] = field(default_factory=dict)
+    """Per normal edge, the distance from the junction centre (the origin) to the middle of
+    its lanes' ends, m: an approach's stop line."""
 
     def yields_to(self) -> dict[tuple[str, str], frozenset[tuple[str, str]]]:
         """Per movement (approach edge, exit edge): the movements it must yield to.
@@ -77,6 +81,7 @@ def read_layout(net_file: str | Path) -> NetLayout:
     """Read edge lengths and lane connections from a ``.net.xml`` file."""
     root = etree.parse(str(net_file)).getroot()
     lengths: dict[str, float] = {}
+    radius: dict[str, float] = {}
     internal: dict[str, tuple[float, float]] = {}
     for edge in root.iterfind("edge"):
         lanes = edge.findall("lane")
@@ -85,6 +90,12 @@ def read_layout(net_file: str | Path) -> NetLayout:
                 internal[lane.get("id")] = (float(lane.get("speed")), float(lane.get("length")))
         elif lanes:
             lengths[edge.get("id")] = float(lanes[0].get("length"))
+            ends = [lane.get("shape", "").split()[-1:] for lane in lanes]
+            points = [tuple(map(float, e[0].split(",")[:2])) for e in ends if e]
+            if points:
+                x = sum(p[0] for p in points) / len(points)
+                y = sum(p[1] for p in points) / len(points)
+                radius[edge.get("id")] = math.hypot(x, y)
     links = [c for c in root.iterfind("connection")
              if not c.get("from", "").startswith(":") and c.get("via") is not None]  # fmt: skip
     # (internal-to-normal links repeat the normal ones)
@@ -108,7 +119,7 @@ def read_layout(net_file: str | Path) -> NetLayout:
                 frozenset(i for i, bit in enumerate(reversed(bits)) if bit == "1"),
             )
         )
-    return NetLayout(lengths, tuple(connections))
+    return NetLayout(lengths, tuple(connections), radius)
 
 
 def _link_table(

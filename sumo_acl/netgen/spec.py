@@ -25,7 +25,9 @@ STRAIGHT_TOLERANCE_DEG = 45.0
 #: Arms closer than this (degrees) would overlap at the junction.
 MIN_ARM_SEPARATION_DEG = 30.0
 
-_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9]*$")
+_NAME = re.compile(r"[A-Za-z][A-Za-z0-9]*")
+#: The most lanes an arm has in one direction.
+MAX_LANES = 4
 _NETWORK_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]*$")
 
 
@@ -39,12 +41,18 @@ class ArmSpec:
     """Direction from the junction centre to the arm's end, degrees counter-clockwise from east."""
     priority: int = setting(1, ge=1, le=100)
     """Road priority of the arm's edges; at a ``priority`` junction the highest pair is major."""
+    lanes_in: int | None = setting(None, ge=0, le=MAX_LANES)
+    """Lanes of the arm's approach (None: the junction's ``lanes``; 0: a one-way exit arm)."""
+    lanes_out: int | None = setting(None, ge=0, le=MAX_LANES)
+    """Lanes of the arm's exit (None: the junction's ``lanes``; 0: a one-way approach arm)."""
 
     def __post_init__(self) -> None:
-        if not _NAME.match(self.name):
+        if not _NAME.fullmatch(self.name):
             raise ConfigError(
                 f"arm name {self.name!r}: must be letters and digits, starting with a letter"
             )
+        if self.lanes_in == 0 and self.lanes_out == 0:
+            raise ConfigError(f"arm {self.name}: lanes_in and lanes_out are both 0 (no road)")
 
 
 #: East-west is the major road, as in highway-env's intersection and the paper's scene: the EV
@@ -71,7 +79,7 @@ class JunctionSpec:
 
     name: str = "cross4"
     """Network name (letters, digits, ``-`` and ``_``)."""
-    lanes: int = setting(2, ge=1, le=4)
+    lanes: int = setting(2, ge=1, le=MAX_LANES)
     """Lanes per direction on every arm."""
     lane_width: float = setting(3.5, ge=2.5, le=5.0)
     """Lane width, m."""
@@ -83,6 +91,13 @@ class JunctionSpec:
     """SUMO node type of the centre junction (an unsignalized one)."""
     arms: tuple[ArmSpec, ...] = DEFAULT_ARMS
     """The arms; four at right angles by default."""
+    source: str | None = None
+    """Where an imported junction comes from (``sumo-acl network import``); None: generated
+    from this spec. An imported network keeps its map's geometry, which the spec only sums up
+    (straight arms of ``arm_length`` it has not), so it cannot be generated again from it."""
+    absent_movements: tuple[str, ...] | None = None
+    """Movements (route ids ``ORIGIN_DESTINATION``) the junction does not allow: an imported
+    one's map has no connection for them (a banned turn). None: every arm to every other."""
 
     def __post_init__(self) -> None:
         check_network_name(self.name)
@@ -119,6 +134,23 @@ class Movement:
         return in_edge(self.origin), out_edge(self.destination)
 
 
+def arm_lanes(spec: JunctionSpec, arm: ArmSpec) -> tuple[int, int]:
+    """Lanes of the arm's approach and exit (0: that direction has no edge)."""
+    lanes_in = spec.lanes if arm.lanes_in is None else arm.lanes_in
+    lanes_out = spec.lanes if arm.lanes_out is None else arm.lanes_out
+    return lanes_in, lanes_out
+
+
+def arm_edges(spec: JunctionSpec) -> list[str]:
+    """Every edge of the network, arm by arm: the approach, then the exit, where they exist."""
+    out = []
+    for arm in spec.arms:
+        lanes_in, lanes_out = arm_lanes(spec, arm)
+        out += [in_edge(arm.name)] if lanes_in else []
+        out += [out_edge(arm.name)] if lanes_out else []
+    return out
+
+
 def in_edge(arm: str) -> str:
     """Id of the edge driving from the arm's end towards the junction."""
     return f"{arm}_in"
@@ -139,9 +171,14 @@ def turn_angle(origin: ArmSpec, destination: ArmSpec) -> float:
 def movements(spec: JunctionSpec) -> list[Movement]:
     """Every legal movement, in arm order: from each arm to each other arm."""
     result = []
+    absent = set(spec.absent_movements or ())
     for origin in spec.arms:
+        if arm_lanes(spec, origin)[0] == 0:
+            continue  # a one-way exit: nobody enters by it
         for destination in spec.arms:
-            if destination.name == origin.name:
+            if destination.name == origin.name or arm_lanes(spec, destination)[1] == 0:
+                continue
+            if f"{origin.name}_{destination.name}" in absent:
                 continue
             turn = turn_angle(origin, destination)
             kind: MovementKind

@@ -80,11 +80,15 @@ class PlacementDrawer:
         lanes_to: dict[tuple[str, str], tuple[int, ...]],
         edge_length: dict[str, float],
         links: Links,
+        edge_speed: dict[str, float] | None = None,
     ) -> None:
         self.scenario = scenario
         self.lanes_to = lanes_to
         self.edge_length = edge_length
         self.links = links
+        self.edge_speed = edge_speed or {}
+        """Speed limit of each approach edge where it may be below a start speed (an imported
+        junction's 30 km/h road): no vehicle starts faster than its lane allows."""
 
     def draw(
         self,
@@ -107,9 +111,13 @@ class PlacementDrawer:
             lanes = self.lanes_to[move.edges]
             lane = lanes[int(rng.integers(len(lanes)))]
             edge_length = self.edge_length[move.edges[0]]
-            d = float(rng.uniform(*distance))
+            # On an approach shorter than the range (an imported junction's), the range is cut
+            # to the road there is; a generated arm is longer than any range.
+            far = min(distance[1], edge_length - length)
+            d = float(rng.uniform(min(distance[0], far), far))
             pos = min(max(edge_length - d, length), edge_length)
             v = float(rng.uniform(*speed)) if isinstance(speed, tuple) else speed
+            v = min(v, self.edge_speed.get(move.edges[0], math.inf))
             if all(
                 p.movement.edges[0] != move.edges[0]
                 or p.lane != lane
@@ -117,10 +125,50 @@ class PlacementDrawer:
                 for p in taken
             ):
                 return Placement(vehicle, move, lane, pos, v)
+        # So many misses happen only where the approaches have little room (a real junction's
+        # short, one-lane arms): a place is drawn among the stretches still free instead.
+        free = self._free_stretches(moves, distance, length, taken)
+        if free:
+            weights = np.array([hi - lo for _, _, lo, hi in free])
+            move, lane, lo, hi = free[int(rng.choice(len(free), p=weights / weights.sum()))]
+            pos = float(rng.uniform(lo, hi))
+            v = float(rng.uniform(*speed)) if isinstance(speed, tuple) else speed
+            v = min(v, self.edge_speed.get(move.edges[0], math.inf))
+            return Placement(vehicle, move, lane, pos, v)
         raise RuntimeError(
             f"could not place {vehicle} {spacing} m from the others after {MAX_PLACEMENT_DRAWS} "
             "draws; lower traffic.min_spacing or widen traffic.spawn_distance"
         )
+
+    def _free_stretches(
+        self,
+        moves: list[Movement],
+        distance: tuple[float, float],
+        length: float,
+        taken: list[Placement],
+    ) -> list[tuple[Movement, int, float, float]]:
+        """Per movement and lane, the front-bumper positions ``min_spacing`` clear of ``taken``.
+
+        Each as (movement, lane, lowest, highest position); only stretches longer than 1 cm.
+        """
+        spacing = self.scenario.traffic.min_spacing
+        out = []
+        for move in moves:
+            edge = move.edges[0]
+            edge_length = self.edge_length[edge]
+            far = min(distance[1], edge_length - length)
+            near = min(distance[0], far)
+            for lane in self.lanes_to[move.edges]:
+                stretches = [(max(edge_length - far, length), edge_length - near)]
+                for p in taken:
+                    if p.movement.edges[0] != edge or p.lane != lane:
+                        continue
+                    cut = []
+                    for lo, hi in stretches:
+                        cut += [(lo, min(hi, p.pos - spacing)), (max(lo, p.pos + spacing), hi)]
+                    stretches = [(lo, hi) for lo, hi in cut if hi - lo > 0.01]
+                out += [(move, lane, lo, hi) for lo, hi in stretches]
+        return out
 
     def draw_ego(self, rng: np.random.Generator, moves: list[Movement], task: str) -> Placement:
         """The EV's placement on the scenario's ego arm, on a movement of kind ``task``."""
@@ -165,7 +213,8 @@ class PlacementDrawer:
             move = sv_moves[int(rng.integers(len(sv_moves)))]
             lanes = self.lanes_to[move.edges]
             lane = lanes[int(rng.integers(len(lanes)))]
-            speed = float(rng.uniform(*t.spawn_speed))
+            speed = min(float(rng.uniform(*t.spawn_speed)),
+                        self.edge_speed.get(move.edges[0], math.inf))  # fmt: skip
             ahead = [(p, v) for e, ln, p, v in present if e == move.edges[0] and ln == lane]
             if any(p - pos < t.min_spacing for p, _ in ahead):
                 continue  # that entry is taken: another draw
