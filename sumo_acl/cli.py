@@ -138,9 +138,17 @@ def _network_import(args: argparse.Namespace) -> int:
     from sumo_acl.netgen.importer import import_junction
 
     check_out(args.out, "a network", ours=lambda folder: (folder / "source.toml").is_file())
+    from sumo_acl.netgen.real import RealNetError
+
     with tempfile.TemporaryDirectory() as tmp:
         net = _real_net(args, Path(tmp))
-        files = import_junction(net, args.junction, args.out, args.ego_arm, args.name)
+        try:
+            files = import_junction(net, args.junction, args.out, args.ego_arm, args.name)
+        except RealNetError as err:
+            if args.osm is None:
+                raise
+            # Name the user's file, not the converted one in a folder that is gone.
+            raise RealNetError(str(err).replace(str(net), f"--osm {args.osm}")) from None
     print(f"junction {args.junction} of {net.name} written to {files.folder} (the EV's arm is S)")
     return 0
 
