@@ -228,6 +228,20 @@ def test_a_generated_spec_can_have_lanes_per_arm_and_a_one_way_arm(tmp_path: Pat
     assert counts == {"E_in": 2, "E_out": 2, "N_out": 1, "W_in": 1, "W_out": 2, "S_in": 2,
                       "S_out": 2}  # fmt: skip
     assert not any(m.origin == "N" for m in movements(spec))
+    import dataclasses
+
+    scenario = load_scenario()
+    scenario = dataclasses.replace(
+        scenario, network=dataclasses.replace(scenario.network, dir=str(files.folder))
+    )
+    with pytest.raises(ValueError, match="arms N, W have lanes of their own"):
+        gym.make(sumo_acl.HIGHWAY_ENV_ID, scenario=scenario)
+    env = gym.make(sumo_acl.SUMO_ENV_ID, scenario=scenario)  # SUMO builds them
+    try:
+        env.reset(seed=1, options={"n_sv": 3})
+        assert env.unwrapped.backend.placements[0].movement.origin == "S"
+    finally:
+        env.close()
 
 
 def test_highway_env_and_generate_refuse_an_imported_junction_in_one_line(

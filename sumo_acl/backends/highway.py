@@ -53,7 +53,7 @@ from sumo_acl.backends.junction_road import JunctionRoad, PathVehicle
 from sumo_acl.backends.turn_lane import TurnLane
 from sumo_acl.netgen import JunctionSpec, Movement, movements, network_files
 from sumo_acl.netgen.layout import NetLayout, read_layout
-from sumo_acl.netgen.spec import arm_direction, in_edge, out_edge
+from sumo_acl.netgen.spec import arm_direction, arm_lanes, in_edge, out_edge
 from sumo_acl.scenario.schema import Scenario
 from sumo_acl.sim.braking import hard_braking_limit, hard_braking_radius
 from sumo_acl.sim.contact import Outline, rectangles_overlap
@@ -631,6 +631,13 @@ class HighwayBackend:
                 f"network {junction.name!r} is an imported junction ({junction.source}): the "
                 "highway-env backend builds generated junctions only so far; use the SUMO "
                 "backend (--backend sumo)"
+            )
+        mixed = [a.name for a in junction.arms if arm_lanes(junction, a) != (junction.lanes,) * 2]
+        if mixed:
+            raise ValueError(
+                f"network {junction.name!r}: arms {', '.join(mixed)} have lanes of their own "
+                "(lanes_in, lanes_out); the highway-env backend builds every arm with the "
+                "junction's `lanes` so far; use the SUMO backend (--backend sumo)"
             )
         self.scenario = scenario
         # Our exact caches of highway-env's hot paths, or its own road (for the benchmark and
