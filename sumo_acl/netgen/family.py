@@ -61,6 +61,9 @@ class FamilySpec:
     major_share: float = setting(0.5, ge=0.0, le=1.0)
     """At ``priority`` junctions, the probability that the east-west road is major (priority
     2 against the EV's 1); otherwise all arms have equal priority."""
+    source: str | None = None
+    """A suite of imported real junctions: where they come from. Its members are not drawn
+    from the ranges above (which its file leaves out), so it cannot be generated again."""
 
     def __post_init__(self) -> None:
         check_network_name(self.name)  # members are named after it
@@ -138,6 +141,11 @@ def generate_family(
     family spec, count and seed.
     """
     out = Path(out)
+    if family.source is not None:
+        raise ConfigError(
+            f"family {family.name!r} is a suite of imported junctions ({family.source}), not "
+            "ranges to draw from; import its junctions again instead"
+        )
     check_out(out, "a junction family", ours=lambda folder: (folder / FAMILY_FILE).is_file())
     specs = draw_specs(family, count, seed)
     swap = FolderSwap(out)

@@ -1,0 +1,7 @@
+<?xml version='1.0' encoding='UTF-8'?>
+<connections>
+  <connection from="N_in" to="S_out" fromLane="0" toLane="0"/>
+  <connection from="S_in" to="N_out" fromLane="0" toLane="0"/>
+  <connection from="E_in" to="N_out" fromLane="0" toLane="0"/>
+  <connection from="E_in" to="S_out" fromLane="0" toLane="0"/>
+</connections>

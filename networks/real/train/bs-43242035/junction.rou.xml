@@ -1,0 +1,20 @@
+<?xml version='1.0' encoding='UTF-8'?>
+<routes>
+  <vType id="sv" vClass="passenger" carFollowModel="IDM" sigma="0" speedDev="0" color="0,0,1"/>
+  <vType id="ego" vClass="passenger" carFollowModel="IDM" sigma="0" speedDev="0" color="1,0,0"/>
+  <route id="W_S" edges="W_in S_out">
+    <param key="origin" value="W"/>
+    <param key="destination" value="S"/>
+    <param key="movement" value="right"/>
+  </route>
+  <route id="W_E" edges="W_in E_out">
+    <param key="origin" value="W"/>
+    <param key="destination" value="E"/>
+    <param key="movement" value="straight"/>
+  </route>
+  <route id="S_E" edges="S_in E_out">
+    <param key="origin" value="S"/>
+    <param key="destination" value="E"/>
+    <param key="movement" value="right"/>
+  </route>
+</routes>
