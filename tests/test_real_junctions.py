@@ -330,3 +330,59 @@ def test_the_ev_arm_is_long_enough_on_every_usable_junction(bs: object) -> None:
     for r in scan(bs):  # type: ignore[arg-type]
         if r.usable:
             assert max(a.approach for a in r.arms if a.in_edges) >= MIN_EGO_APPROACH
+
+
+REAL = Path(__file__).resolve().parents[1] / "networks" / "real"
+
+
+def test_the_committed_suite_has_both_types_and_parts_that_do_not_overlap() -> None:
+    from sumo_acl.netgen.family import load_family, members
+
+    parts = {part: members(REAL / part) for part in ("train", "heldout")}
+    assert sum(len(m) for m in parts.values()) >= 16 and len(parts["heldout"]) >= 4
+    seen: dict[str, str] = {}
+    kinds = set()
+    for part, folders in parts.items():
+        assert load_family(REAL / part / "family.toml").source is not None
+        for folder in folders:
+            source = tomllib.loads((folder / SOURCE_FILE).read_text())
+            key = f"{source['network']}:{source['junction']}"
+            assert key not in seen, f"{key} in both {seen.get(key)} and {part}"
+            seen[key] = part
+            assert "OpenStreetMap contributors" in source["attribution"]
+            spec = load_spec(folder / "spec.toml")
+            kinds.add((spec.junction_type, len(spec.arms)))
+    assert {t for t, _ in kinds} == {"priority", "right_before_left"}
+    assert {n for _, n in kinds} >= {3, 4}
+
+
+def test_a_committed_member_is_what_the_import_makes_again(tmp_path: Path) -> None:
+    """Byte for byte: the suite can be rebuilt from the maps on this machine."""
+    folder = sorted(p for p in (REAL / "heldout").iterdir() if p.is_dir())[0]
+    source = tomllib.loads((folder / SOURCE_FILE).read_text())
+    path = GAME / ("bs3d" if source["network"] == "bs.net.xml" else "A10KW") / source["network"]
+    again = import_junction(path, source["junction"], tmp_path / folder.name, name=folder.name)
+    for name in ("spec.toml", "junction.nod.xml", "junction.edg.xml", "junction.con.xml",
+                 "junction.net.xml", "junction.rou.xml", SOURCE_FILE):  # fmt: skip
+        assert (again.folder / name).read_bytes() == (folder / name).read_bytes(), name
+
+
+def test_the_sumo_env_trains_on_the_real_suite_as_a_family() -> None:
+    import dataclasses
+
+    scenario = load_scenario()
+    scenario = dataclasses.replace(
+        scenario, network=dataclasses.replace(scenario.network, dir=str(REAL / "train"))
+    )
+    env = gym.make(sumo_acl.SUMO_ENV_ID, scenario=scenario)
+    try:
+        names = set()
+        for seed in range(4):
+            _, info = env.reset(seed=seed, options={"n_sv": 4})
+            names.add(info["network"])
+            for _ in range(3):
+                obs, *_ = env.step(3)
+                assert np.all(np.isfinite(obs))
+        assert len(names) >= 2  # members drawn
+    finally:
+        env.close()
