@@ -234,27 +234,76 @@ def test_a_generated_spec_can_have_lanes_per_arm_and_a_one_way_arm(tmp_path: Pat
     scenario = dataclasses.replace(
         scenario, network=dataclasses.replace(scenario.network, dir=str(files.folder))
     )
-    with pytest.raises(ValueError, match="arms N, W have lanes of their own"):
-        gym.make(sumo_acl.HIGHWAY_ENV_ID, scenario=scenario)
-    env = gym.make(sumo_acl.SUMO_ENV_ID, scenario=scenario)  # SUMO builds them
-    try:
-        env.reset(seed=1, options={"n_sv": 3})
-        assert env.unwrapped.backend.placements[0].movement.origin == "S"
-    finally:
-        env.close()
+    assert _same_scene_on_both(scenario, seed=1, n_sv=3)[0].movement.origin == "S"
 
 
-def test_highway_env_and_generate_refuse_an_imported_junction_in_one_line(
-    imported: Path, capsys: pytest.CaptureFixture[str], tmp_path: Path
-) -> None:
+def _same_scene_on_both(scenario: object, seed: int, n_sv: int) -> list:  # type: ignore[type-arg]
+    """Reset both backends on one scene; their placements must be the same."""
+    placed = []
+    for env_id in (sumo_acl.SUMO_ENV_ID, sumo_acl.HIGHWAY_ENV_ID):
+        env = gym.make(env_id, scenario=scenario)
+        try:
+            env.reset(seed=seed, options={"n_sv": n_sv})
+            placed.append(env.unwrapped.backend.placements)
+            for _ in range(3):  # and it drives
+                assert np.all(np.isfinite(env.step(3)[0]))
+        finally:
+            env.close()
+    assert placed[0] == placed[1]
+    return placed[0]
+
+
+def _route_lengths_sumo(folder: Path) -> dict[str, float]:
+    """Each movement's length on SUMO: its approach lane, junction lanes and exit lane."""
+    root = etree.parse(str(folder / "junction.net.xml")).getroot()
+    length = {ln.get("id"): float(ln.get("length")) for ln in root.iter("lane")}
+    after = {f"{c.get('from')}_{c.get('fromLane')}": c.get("via") for c in root.iter("connection")
+             if c.get("from", "").startswith(":") and c.get("via")}  # fmt: skip
+    out = {}
+    for c in root.iter("connection"):
+        if c.get("from", "").startswith(":") or not c.get("via"):
+            continue
+        total, lane = length[f"{c.get('from')}_{c.get('fromLane')}"], c.get("via")
+        total += length[lane]
+        while lane in after:
+            lane = after[lane]
+            total += length[lane]
+        total += length[f"{c.get('to')}_{c.get('toLane')}"]
+        out[f"{c.get('from')}:{c.get('fromLane')}>{c.get('to')}:{c.get('toLane')}"] = total
+    return out
+
+
+def test_both_backends_build_the_imported_junction_alike(imported: Path) -> None:
+    """The same route lengths within 1%, and the same scene has the same SVs on both."""
     import dataclasses
 
     scenario = load_scenario()
     scenario = dataclasses.replace(
         scenario, network=dataclasses.replace(scenario.network, dir=str(imported))
     )
-    with pytest.raises(ValueError, match=r"imported junction .* use the SUMO backend"):
-        gym.make(sumo_acl.HIGHWAY_ENV_ID, scenario=scenario)
+    env = gym.make(sumo_acl.HIGHWAY_ENV_ID, scenario=scenario)
+    try:
+        backend = env.unwrapped.backend
+        net = backend.network
+        sumo_lengths = _route_lengths_sumo(imported)
+        checked = 0
+        for move in backend._moves:
+            for lane in backend._lanes_to[move.edges]:
+                route = backend._route(move, lane)
+                highway = sum(net.get_lane(index).length for index in route)
+                key = f"{move.edges[0]}:{lane}>{move.edges[1]}:{route[-1][2]}"
+                assert highway == pytest.approx(sumo_lengths[key], rel=0.01), key
+                checked += 1
+        assert checked >= len(backend._moves)
+    finally:
+        env.close()
+    for seed in range(3):
+        _same_scene_on_both(scenario, seed=seed, n_sv=6)
+
+
+def test_generate_refuses_an_imported_junction_in_one_line(
+    imported: Path, capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
     refused(["network", "generate", "--spec", str(imported / "spec.toml"), "--out",
              str(tmp_path / "g")], "imported junction", capsys, tmp_path)  # fmt: skip
 

@@ -300,6 +300,10 @@ def lane_box(lane: AbstractLane) -> Box:
     if type(lane) is CircularLane:
         cx, cy = lane.center.tolist()
         return cx - lane.radius, cx + lane.radius, cy - lane.radius, cy + lane.radius
+    points = getattr(lane, "points", None)  # a ShapeLane: its polyline's box
+    if isinstance(points, np.ndarray):
+        (x0, y0), (x1, y1) = points.min(axis=0).tolist(), points.max(axis=0).tolist()
+        return x0, x1, y0, y1
     return None
 
 

@@ -626,19 +626,6 @@ class HighwayBackend:
         fast: bool = True,
         braking: bool = False,
     ) -> None:
-        if junction.source is not None:
-            raise ValueError(
-                f"network {junction.name!r} is an imported junction ({junction.source}): the "
-                "highway-env backend builds generated junctions only so far; use the SUMO "
-                "backend (--backend sumo)"
-            )
-        mixed = [a.name for a in junction.arms if arm_lanes(junction, a) != (junction.lanes,) * 2]
-        if mixed:
-            raise ValueError(
-                f"network {junction.name!r}: arms {', '.join(mixed)} have lanes of their own "
-                "(lanes_in, lanes_out); the highway-env backend builds every arm with the "
-                "junction's `lanes` so far; use the SUMO backend (--backend sumo)"
-            )
         self.scenario = scenario
         # Our exact caches of highway-env's hot paths, or its own road (for the benchmark and
         # the test that both give the same trajectories).
@@ -659,13 +646,24 @@ class HighwayBackend:
                 "and DISPLAY is not set; use render_mode='rgb_array' for headless frames"
             )
         self.layout = read_layout(files.net)
-        self.network = build_network(junction, self.layout)
+        uniform = all(arm_lanes(junction, a) == (junction.lanes,) * 2 for a in junction.arms)
+        if junction.source is None and uniform:
+            self.network = build_network(junction, self.layout)
+        else:  # an imported junction's map geometry, or arms of their own lanes: SUMO's shapes
+            from sumo_acl.backends.shape_road import build_shape_network
+
+            priority = {a.name: arm_priority(junction, a.name) for a in junction.arms}
+            self.network = build_shape_network(junction, files.net, self.layout, priority)
         self._nearby = nearby_roads(self.network)
         self._moves = movements(junction)
         self._lanes_to = self.layout.lanes_to()
         self._connectors = connector_lanes(self.layout)
         self._drawer = PlacementDrawer(
-            scenario, self._lanes_to, self.layout.edge_length, links_of(self.layout)
+            scenario,
+            self._lanes_to,
+            self.layout.edge_length,
+            links_of(self.layout),
+            self.layout.edge_speed,
         )
         self.dt = scenario.episode.step_length
         self.frequency = round(1.0 / self.dt)

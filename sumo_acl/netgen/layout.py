@@ -44,6 +44,8 @@ class NetLayout:
     """Length of every normal (not junction-internal) edge, m."""
     connections: tuple[Connection, ...]
     """Every lane link from an approach edge to an exit edge."""
+    edge_speed: dict[str, float] = field(default_factory=dict)
+    """Speed limit of every normal edge (its first lane's), m/s."""
     stop_radius: dict[str, float] = field(default_factory=dict)
     """Per normal edge, the distance from the junction centre (the origin) to the middle of
     its lanes' ends, m: an approach's stop line."""
@@ -82,6 +84,7 @@ def read_layout(net_file: str | Path) -> NetLayout:
     root = etree.parse(str(net_file)).getroot()
     lengths: dict[str, float] = {}
     radius: dict[str, float] = {}
+    speeds: dict[str, float] = {}
     internal: dict[str, tuple[float, float]] = {}
     for edge in root.iterfind("edge"):
         lanes = edge.findall("lane")
@@ -90,6 +93,7 @@ def read_layout(net_file: str | Path) -> NetLayout:
                 internal[lane.get("id")] = (float(lane.get("speed")), float(lane.get("length")))
         elif lanes:
             lengths[edge.get("id")] = float(lanes[0].get("length"))
+            speeds[edge.get("id")] = float(lanes[0].get("speed"))
             ends = [lane.get("shape", "").split()[-1:] for lane in lanes]
             points = [tuple(map(float, e[0].split(",")[:2])) for e in ends if e]
             if points:
@@ -119,7 +123,7 @@ def read_layout(net_file: str | Path) -> NetLayout:
                 frozenset(i for i, bit in enumerate(reversed(bits)) if bit == "1"),
             )
         )
-    return NetLayout(lengths, tuple(connections), radius)
+    return NetLayout(lengths, tuple(connections), speeds, radius)
 
 
 def _link_table(
