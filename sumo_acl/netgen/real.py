@@ -357,50 +357,38 @@ class JunctionReport:
         }
 
 
-def _follow_upstream(net: RealNet, edge: Edge, wanted: float) -> tuple[list[str], float]:
-    """The approach ending with ``edge``: predecessors that continue it, up to ``wanted`` m."""
+def _follow(net: RealNet, edge: Edge, wanted: float, upstream: bool) -> list[str]:
+    """The road through ``edge`` followed away from the junction, up to ``wanted`` m.
+
+    Upstream (an approach ending with ``edge``: its predecessors, returned far to near) or
+    downstream (an exit starting with it: its successors, near to far); each next edge the one
+    connected to the last that continues it most nearly straight, within
+    :data:`CONTINUE_TOLERANCE_DEG`, through a node not yet passed.
+    """
     chain, total, seen = [edge.id], edge.length, {edge.to_node, edge.from_node}
     current = edge
     while total < wanted:
-        h_cur = start_heading(current.shape)
+        node = current.from_node if upstream else current.to_node
+        here = start_heading(current.shape) if upstream else end_heading(current.shape)
         best, best_turn = None, CONTINUE_TOLERANCE_DEG
-        for pred in net.incoming(current.from_node):
-            if pred.from_node in seen or not net.links(pred.id, current.id):
+        for other in net.incoming(node) if upstream else net.outgoing(node):
+            far = other.from_node if upstream else other.to_node
+            linked = (
+                net.links(other.id, current.id) if upstream else net.links(current.id, other.id)
+            )
+            if far in seen or not linked:
                 continue
-            h_pred = end_heading(pred.shape)
-            turn = abs(_turn(h_pred, h_cur))
+            there = end_heading(other.shape) if upstream else start_heading(other.shape)
+            turn = abs(_turn(there, here) if upstream else _turn(here, there))
             if turn <= best_turn:
-                best, best_turn = pred, turn
-        if best is None:
-            break
-        chain.insert(0, best.id)
-        total += best.length
-        seen.add(best.from_node)
-        current = best
-    return chain, total
-
-
-def _follow_downstream(net: RealNet, edge: Edge, wanted: float) -> tuple[list[str], float]:
-    """The exit starting with ``edge``: successors that continue it, up to ``wanted`` m."""
-    chain, total, seen = [edge.id], edge.length, {edge.from_node, edge.to_node}
-    current = edge
-    while total < wanted:
-        h_cur = end_heading(current.shape)
-        best, best_turn = None, CONTINUE_TOLERANCE_DEG
-        for succ in net.outgoing(current.to_node):
-            if succ.to_node in seen or not net.links(current.id, succ.id):
-                continue
-            h_succ = start_heading(succ.shape)
-            turn = abs(_turn(h_cur, h_succ))
-            if turn <= best_turn:
-                best, best_turn = succ, turn
+                best, best_turn = other, turn
         if best is None:
             break
         chain.append(best.id)
         total += best.length
-        seen.add(best.to_node)
+        seen.add(best.from_node if upstream else best.to_node)
         current = best
-    return chain, total
+    return chain[::-1] if upstream else chain
 
 
 #: A road is cut where it comes back towards the junction by more than this, m.
@@ -478,8 +466,8 @@ def junction_arms(net: RealNet, node: str) -> list[Arm]:
         ins, outs = edges["in"], edges["out"]
         if len(ins) > 1 or len(outs) > 1:
             raise RealNetError(f"junction {node}: parallel edges to {neighbour}")
-        in_chain = _follow_upstream(net, ins[0], APPROACH_WANTED)[0] if ins else []
-        out_chain = _follow_downstream(net, outs[0], EXIT_WANTED)[0] if outs else []
+        in_chain = _follow(net, ins[0], APPROACH_WANTED, upstream=True) if ins else []
+        out_chain = _follow(net, outs[0], EXIT_WANTED, upstream=False) if outs else []
         origin = (centre.x, centre.y)
         road_out = arm_road(net, out_chain, origin, EXIT_WANTED)
         road_in = tuple(reversed(arm_road(net, in_chain[::-1], origin, APPROACH_WANTED, True)))
