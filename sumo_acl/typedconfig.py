@@ -155,6 +155,26 @@ def load(cls: type[T], data: Mapping[str, Any]) -> T:
     return _build(cls, data, "")
 
 
+def check(obj: T, what: str) -> T:
+    """``obj`` (a dataclass tree built in code) held to the checks of a loaded file.
+
+    Errors start with ``what`` (e.g. "scenario"), then name the field as a file's would.
+    """
+    fields = {f.name: getattr(obj, f.name) for f in dataclasses.fields(obj)}  # type: ignore[arg-type]
+    # One level at a time, not dataclasses.asdict: a tuple of tables stays as it is loaded.
+    data = {k: _as_data(v) for k, v in fields.items()}
+    try:
+        return load(type(obj), data)
+    except ConfigError as err:
+        raise ConfigError(f"{what}: {err}") from None
+
+
+def _as_data(value: Any) -> Any:
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return {f.name: _as_data(getattr(value, f.name)) for f in dataclasses.fields(value)}
+    return value
+
+
 def missing_keys(cls: type, data: Mapping[str, Any], prefix: str = "") -> list[str]:
     """The settings of ``cls`` that ``data`` leaves out: a whole table by its name."""
     out: list[str] = []

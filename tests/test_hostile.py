@@ -857,3 +857,95 @@ def test_a_hand_edited_run_toml_is_one_line(
     argv = ["evaluate", "--policy", str(run / "policy.pt"), "--episodes", "1", "--n-sv", "0",
             "--no-progress", "--out", str(tmp_path / "e")]  # fmt: skip
     refused(argv, expected, capsys, tmp_path / "nothing")
+
+
+# --- round two (reports/2026-12-24-hostile-sweep.md) ---------------------------------------
+
+HUGE_VALUES = [
+    ("curriculum.lp_window", 99999999999999999999, "must be <= 10000000"),  # A7
+    ("curriculum.n_mab", 2**70, "must be <= 10000000"),
+    ("reward.alpha1", 1e308, "reward.alpha1 = 1e+308: must be <= 1000.0"),  # C3
+    ("reward.alpha3", -1e300, "reward.alpha3 = -1e+300: must be >= -1000.0"),
+    ("reward.hard_braking", -1e300, "must be >= -1000.0"),
+    ("ppo.entropy_coef", 1e300, "ppo.entropy_coef = 1e+300: must be <= 1.0"),  # C4
+    ("ppo.max_grad_norm", 1e300, "ppo.max_grad_norm = 1e+300: must be <= 100.0"),
+    ("observation.position_scale", 1e-300, "must be >= 1.0"),  # C5
+    ("observation.velocity_scale", 1e-300, "must be >= 0.1"),
+]
+
+
+@pytest.mark.parametrize(("name", "value", "expected"), HUGE_VALUES)
+def test_numbers_a_run_cannot_use_are_refused_at_load(
+    name: str, value: Any, expected: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Values that overflowed a window, a return, the weights or the observation (A7, C3-C5)."""
+    path = tmp_path / "scenario.toml"
+    path.write_text(_toml(_with(name, value)))
+    argv = ["evaluate", "--driver", "keep", "--scenario", str(path), "--episodes", "1",
+            "--n-sv", "0", "--no-progress", "--out", str(tmp_path / "out")]  # fmt: skip
+    refused(argv, f"{name} = ", capsys, tmp_path)
+    refused(["describe", "--scenario", str(path)], expected, capsys, tmp_path)
+
+
+BUILT_SCENARIOS = [
+    ("ppo", "gamma", 7.0, "scenario: ppo.gamma = 7.0: must be <= 1.0"),
+    ("reward", "alpha1", 1e308, "scenario: reward.alpha1 = 1e+308: must be <= 1000.0"),
+    ("traffic", "length", "x", "scenario: traffic.length = 'x': expected a number"),
+    ("observation", "position_scale", 1e-9, "scenario: observation.position_scale = 1e-09"),
+]
+
+
+@pytest.mark.parametrize("backend", sorted(ENV_IDS))
+@pytest.mark.parametrize(("table", "field", "value", "expected"), BUILT_SCENARIOS)
+def test_a_scenario_built_in_code_is_checked_as_a_file(
+    backend: str, table: str, field: str, value: Any, expected: str
+) -> None:
+    """C16: a Scenario given to gym.make gets the loader's checks (its bounds were unchecked)."""
+    scenario = load_scenario()
+    part = dataclasses.replace(getattr(scenario, table), **{field: value})
+    with pytest.raises(ValueError) as err:
+        gym.make(ENV_IDS[backend], scenario=dataclasses.replace(scenario, **{table: part}))
+    assert str(err.value).startswith(expected) and "\n" not in str(err.value)
+    gym.make(ENV_IDS[backend], scenario=scenario).close()  # the checked one still makes an env
+
+
+@pytest.mark.parametrize("backend", sorted(ENV_IDS))
+@pytest.mark.parametrize("episode", ["never reset", "finished"])
+def test_a_closed_env_says_it_is_closed(backend: str, episode: str) -> None:
+    """D12: every call after close() says the env is closed (step said "call reset() first")."""
+    env = gym.make(ENV_IDS[backend]).unwrapped
+    if episode == "finished":
+        env.reset(seed=0, options={"n_sv": 0})
+        done = False
+        while not done:
+            *_, terminated, truncated, _ = env.step(4)
+            done = terminated or truncated
+    env.close()
+    for call in (lambda: env.step(1), lambda: env.reset(seed=0), lambda: env.reset(options=[1])):
+        with pytest.raises(RuntimeError, match=r"^the env is closed; make a new one$"):
+            call()
+
+
+def test_a_sumo_env_dropped_without_close_frees_the_simulation() -> None:
+    """D13: libsumo runs one simulation per process; a dropped env no longer holds it."""
+    from sumo_acl.envs import SUMO_ENV_ID
+
+    def dropped() -> None:
+        env = gym.make(SUMO_ENV_ID)
+        env.reset(seed=0, options={"n_sv": 1})
+        env.step(1)
+
+    dropped()
+    cycle = gym.make(SUMO_ENV_ID)
+    cycle.reset(seed=0)
+    cycle.unwrapped.me = cycle  # freed only by the garbage collector
+    del cycle
+    env = gym.make(SUMO_ENV_ID)
+    try:
+        _usable(env)
+        with pytest.raises(RuntimeError, match="already has one open; close that env first"):
+            gym.make(SUMO_ENV_ID)  # an open env still holds it
+        _usable(env)
+    finally:
+        env.close()
+    gym.make(SUMO_ENV_ID).close()

@@ -39,11 +39,13 @@ remove and re-add vehicles instead of reloading the simulation (measured in
 from __future__ import annotations
 
 import contextlib
+import gc
 import itertools
 import math
 import os
 import sys
 import tempfile
+import weakref
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -127,7 +129,28 @@ SV_BRAKING_SPEED_MODE = SV_SPEED_MODE & ~4
 #: One vehicle's subscribed values, by libsumo variable id.
 Subscribed = dict[int, Any]
 
-_owner: SumoBackend | None = None
+#: The backend that owns the process's simulation, held weakly: an env dropped without
+#: ``close()`` must not keep the one simulation libsumo allows from every later env.
+_owner: weakref.ref[SumoBackend] | None = None
+_running = False
+"""Whether libsumo has a simulation started and not closed (maybe by a dropped backend)."""
+
+
+def _claim_simulation() -> None:
+    """Make way for a new simulation: refused while an open backend lives, else closed."""
+    global _running
+    if _owner is not None and _owner() is not None:
+        gc.collect()  # a dropped env in a reference cycle is not freed until collected
+    if _owner is not None and _owner() is not None:
+        raise RuntimeError(
+            "libsumo runs one simulation per process and this process already has one "
+            "open; close that env first, or run parallel envs in subprocesses "
+            "(e.g. gymnasium.vector.AsyncVectorEnv)"
+        )
+    if _running:  # left by a backend that was dropped without close()
+        with contextlib.suppress(*_LIBSUMO_ERRORS):
+            libsumo.close()
+        _running = False
 
 
 @contextlib.contextmanager
@@ -303,12 +326,7 @@ class SumoBackend:
         braking: bool = False,
     ) -> None:
         global _owner
-        if _owner is not None:
-            raise RuntimeError(
-                "libsumo runs one simulation per process and this process already has one "
-                "open; close that env first, or run parallel envs in subprocesses "
-                "(e.g. gymnasium.vector.AsyncVectorEnv)"
-            )
+        _claim_simulation()
         self.scenario = scenario
         files = network_files(scenario.network.dir)
         self.spec = junction
@@ -326,7 +344,7 @@ class SumoBackend:
         self._command = _sumo_command(scenario, files.sumocfg, gui, ssm)
         self._sumocfg = files.sumocfg
         self._start()
-        _owner = self
+        _owner = weakref.ref(self)
         self._closed = False
         self._moves = movements(self.spec)
         self._lane_count = {e: libsumo.edge.getLaneNumber(e) for e in self._edge_ids()}
@@ -414,9 +432,11 @@ class SumoBackend:
     # -- set-up ---------------------------------------------------------------------------
 
     def _start(self) -> None:
+        global _running
         try:
             with _captured_stderr() as stderr:
                 libsumo.start(self._command)
+                _running = True
             self._configure_types()
         except _LIBSUMO_ERRORS:
             raise SimulationError(
@@ -1079,11 +1099,12 @@ class SumoBackend:
 
     def close(self) -> None:
         """End the simulation; safe to call more than once."""
-        global _owner
+        global _owner, _running
         if self._closed:
             return
         self._closed = True
-        if _owner is self:
+        if _owner is not None and _owner() is self:
             _owner = None
         with contextlib.suppress(*_LIBSUMO_ERRORS):  # already gone after a fault
             libsumo.close()
+        _running = False

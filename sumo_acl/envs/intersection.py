@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import dataclasses
 from pathlib import Path
-from typing import Any, Protocol, SupportsFloat
+from typing import Any, Protocol, SupportsFloat, cast
 
 import gymnasium as gym
 import numpy as np
@@ -27,7 +27,7 @@ from sumo_acl.netgen.layout import read_layout
 from sumo_acl.netgen.spec import KINDS, ArmSpec, Movement, arm_tasks
 from sumo_acl.scenario import MAX_SV, Scenario, load_scenario
 from sumo_acl.sim.events import SimulatorFault, StepEvents
-from sumo_acl.typedconfig import ConfigError
+from sumo_acl.typedconfig import ConfigError, check
 
 TASKS: tuple[str, ...] = KINDS
 ACTIONS = ("lane_left", "keep", "lane_right", "slower", "faster")
@@ -257,9 +257,13 @@ def observation_space(scenario: Scenario, junction: JunctionSpec) -> gym.spaces.
 
 
 def resolve_scenario(scenario: Scenario | str | Path | None) -> Scenario:
-    """A Scenario from an object, a TOML path, or None for ``scenarios/paper.toml``."""
+    """A Scenario from an object, a TOML path, or None for ``scenarios/paper.toml``.
+
+    An object built in code gets the checks of a loaded file (its bounds are not checked when
+    it is made).
+    """
     if isinstance(scenario, Scenario):
-        return scenario
+        return check(scenario, "scenario")
     return load_scenario(scenario)
 
 
@@ -380,9 +384,13 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
     @property
     def backend(self) -> Backend:
         """The simulator backend (raises once the env is closed)."""
+        self._check_open()
+        return cast(Backend, self._backend)
+
+    def _check_open(self) -> None:
+        """Raise RuntimeError once the env is closed."""
         if self._backend is None:
-            raise RuntimeError("the env is closed")
-        return self._backend
+            raise RuntimeError("the env is closed; make a new one")
 
     def _parse_options(self, options: dict[str, Any] | None) -> tuple[int, str]:
         options = dict(options or {})
@@ -450,6 +458,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
 
         ``network`` is a junction family's member name: the env then draws no member itself.
         """
+        self._check_open()  # first: a closed env builds no member's backend
         if options is not None and not isinstance(options, dict):
             raise ValueError(
                 f"reset options {options!r}: must be a dict (keys: {', '.join(OPTION_KEYS)})"
@@ -486,6 +495,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
 
     def step(self, action: Any) -> tuple[np.ndarray, SupportsFloat, bool, bool, dict[str, Any]]:
         """Apply one action for the action period."""
+        self._check_open()  # a closed env says so, not "call reset()"
         if self._done:
             raise RuntimeError("step() called on a finished episode; call reset() first")
         # A plain int in range is the common case, and cheap to tell; the rest is checked fully.

@@ -15,6 +15,11 @@ from sumo_acl.typedconfig import ConfigError, setting
 
 #: Rows of the observation after the EV's: the paper's maximum number of SVs.
 MAX_SV = 6
+#: The largest size of a reward constant (the search's widest is 291): far larger ones overflow a
+#: return to inf (alpha3 * v * N_sv^2 is up to 1440 times the constant).
+MAX_REWARD = 1000.0
+#: Episodes of a curriculum window or copy period at most: more than any run trains.
+MAX_EPISODES = 10_000_000
 
 Efficiency = Literal["remaining", "elapsed"]
 Activation = Literal["tanh", "relu"]
@@ -193,9 +198,9 @@ class EpisodeSettings:
 class ObservationSettings:
     """Scales, frame and extra rows (clock, right of way, arrival, lanes) of the observation."""
 
-    position_scale: float = setting(100.0, gt=0.0)
-    """x and y are divided by this, m."""
-    velocity_scale: float = setting(20.0, gt=0.0)
+    position_scale: float = setting(100.0, ge=1.0, le=10_000.0)
+    """x and y are divided by this, m (from 1 m: a smaller scale blows the rows up to inf)."""
+    velocity_scale: float = setting(20.0, ge=0.1, le=1000.0)
     """vx and vy are divided by this, m/s."""
     frame: Frame = "world"
     """SV rows' x, y, vx, vy: "world" (the paper's), "ego" (minus the EV's; heading stays), or
@@ -232,23 +237,23 @@ class ObservationSettings:
 class RewardSettings:
     """Reward terms of the paper's Eq. (8)-(9)."""
 
-    alpha1: float = 1.5
+    alpha1: float = setting(1.5, ge=-MAX_REWARD, le=MAX_REWARD)
     """Success: weight of f(t_c) * N_sv^2."""
-    alpha2: float = 10.0
+    alpha2: float = setting(10.0, ge=-MAX_REWARD, le=MAX_REWARD)
     """Success: constant part."""
-    alpha3: float = -0.05
+    alpha3: float = setting(-0.05, ge=-MAX_REWARD, le=MAX_REWARD)
     """Collision: weight of v_EV * N_sv^2 (per m/s)."""
-    alpha4: float = -10.0
+    alpha4: float = setting(-10.0, ge=-MAX_REWARD, le=MAX_REWARD)
     """Collision: constant part."""
-    timeout: float = -5.0
+    timeout: float = setting(-5.0, ge=-MAX_REWARD, le=MAX_REWARD)
     """r_TO, on a time-out."""
-    offroad: float = -10.0
+    offroad: float = setting(-10.0, ge=-MAX_REWARD, le=MAX_REWARD)
     """r_OfR, on leaving the road."""
-    lane_change: float = -0.2
+    lane_change: float = setting(-0.2, ge=-MAX_REWARD, le=MAX_REWARD)
     """r_LC, on each lane change made."""
-    living: float = 0.1
+    living: float = setting(0.1, ge=-MAX_REWARD, le=MAX_REWARD)
     """r_l, each step the EV survives."""
-    hard_braking: float = setting(0.0, le=0.0)
+    hard_braking: float = setting(0.0, ge=-MAX_REWARD, le=0.0)
     """[ours] Per SV the EV makes brake harder than comfortable (:mod:`sumo_acl.sim.braking`);
     0 leaves the paper's reward (and saves counting them during training)."""
     efficiency: Efficiency = "remaining"
@@ -279,9 +284,9 @@ class PpoSettings:
     """Env steps (over all envs) per update."""
     minibatch_size: int = setting(256, ge=1, le=1_000_000)
     """Samples per gradient step."""
-    entropy_coef: float = setting(0.01, ge=0.0)
+    entropy_coef: float = setting(0.01, ge=0.0, le=1.0)
     """Entropy bonus weight."""
-    max_grad_norm: float = setting(0.5, gt=0.0)
+    max_grad_norm: float = setting(0.5, gt=0.0, le=100.0)
     """Gradient clipping norm (each network)."""
     activation: Activation = "tanh"
     """Hidden-layer activation."""
@@ -306,18 +311,18 @@ class CurriculumSettings:
 
     eta: float = setting(0.2, ge=0.0, le=1.0)
     """Uniform-exploration mix of the sampling distribution."""
-    n_mab: int = setting(1000, ge=1)
+    n_mab: int = setting(1000, ge=1, le=MAX_EPISODES)
     """Episodes between copies of the target bandit's weights into the sampling bandit."""
     alpha: float = setting(0.002, gt=0.0, lt=1.0)
     """Growth rate of the importance weights."""
-    k0: float = setting(1.0, gt=0.0)
+    k0: float = setting(1.0, gt=0.0, le=100.0)
     """Rescaling constant applied to R_min."""
-    k1: float = setting(1.0, gt=0.0)
+    k1: float = setting(1.0, gt=0.0, le=100.0)
     """Rescaling constant applied to R_max."""
     exp_reading: ExpReading = "literal"
     """The paper's "Exp" initial weights (rd-acppo-exp, rd-acppo-lp): w_i = e^{-2i} inside the
     softmax ("literal") or w_i = -2i, so that p_i is proportional to e^{-2i} ("log")."""
-    lp_window: int = setting(100, ge=1)
+    lp_window: int = setting(100, ge=1, le=MAX_EPISODES)
     """rd-acppo-lp: returns per window of an arm's learning progress (two windows compared)."""
     manual_schedule: tuple[tuple[int, int], ...] = (
         (0, 0),
