@@ -104,18 +104,12 @@ class FolderSwap:
     def __init__(self, out: Path) -> None:
         self.out = Path(out)
         self.out.parent.mkdir(parents=True, exist_ok=True)
-        _remove_dead_builds(self.out)
-        self.tmp = Path(
-            tempfile.mkdtemp(prefix=f".{self.out.name}.new-{os.getpid()}-", dir=self.out.parent)
-        )
+        self.tmp = build_folder(self.out, "new")
         self.committed = False
 
     def commit(self) -> None:
         """Put the built folder in ``out``'s place; the old one (if any) is removed."""
         self.committed = True
-        umask = os.umask(0)
-        os.umask(umask)
-        self.tmp.chmod(0o777 & ~umask)  # mkdtemp's 0700 would hide the folder from other users
         if not self.out.exists():
             os.rename(self.tmp, self.out)
             return
@@ -132,12 +126,22 @@ class FolderSwap:
             shutil.rmtree(self.tmp, ignore_errors=True)
 
 
-def _remove_dead_builds(out: Path) -> None:
-    """Delete what builds of ``out`` by processes no longer alive left (a killed command's)."""
-    for tmp in out.parent.glob(f".{out.name}.new-*-*"):
-        pid = tmp.name.removeprefix(f".{out.name}.new-").split("-")[0]
+def build_folder(out: Path, kind: str) -> Path:
+    """A new hidden folder ``.OUT.KIND-PID-*`` beside ``out`` to build it in.
+
+    What builds of ``out`` by processes no longer alive left (a killed command's) is deleted
+    first. The folder gets a new folder's permissions: mkdtemp's 0700 would hide it, once
+    renamed into place, from other users.
+    """
+    for tmp in out.parent.glob(f".{out.name}.{kind}-*-*"):
+        pid = tmp.name.removeprefix(f".{out.name}.{kind}-").split("-")[0]
         if pid.isdigit() and not _alive(int(pid)):
             shutil.rmtree(tmp, ignore_errors=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.{kind}-{os.getpid()}-", dir=out.parent))
+    umask = os.umask(0)
+    os.umask(umask)
+    tmp.chmod(0o777 & ~umask)
+    return tmp
 
 
 def _alive(pid: int) -> bool:

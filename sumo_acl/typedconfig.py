@@ -160,19 +160,10 @@ def check(obj: T, what: str) -> T:
 
     Errors start with ``what`` (e.g. "scenario"), then name the field as a file's would.
     """
-    fields = {f.name: getattr(obj, f.name) for f in dataclasses.fields(obj)}  # type: ignore[arg-type]
-    # One level at a time, not dataclasses.asdict: a tuple of tables stays as it is loaded.
-    data = {k: _as_data(v) for k, v in fields.items()}
     try:
-        return load(type(obj), data)
+        return load(type(obj), dataclasses.asdict(obj))  # type: ignore[call-overload]
     except ConfigError as err:
         raise ConfigError(f"{what}: {err}") from None
-
-
-def _as_data(value: Any) -> Any:
-    if dataclasses.is_dataclass(value) and not isinstance(value, type):
-        return {f.name: _as_data(getattr(value, f.name)) for f in dataclasses.fields(value)}
-    return value
 
 
 def missing_keys(cls: type, data: Mapping[str, Any], prefix: str = "") -> list[str]:

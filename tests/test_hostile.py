@@ -156,7 +156,13 @@ FLAGS: list[tuple[list[str], str]] = [
     (["evaluate", "--driver", "keep", "--out", "/proc/self"], "a symbolic link"),
     (["evaluate", "--driver", "keep", "--out", "/proc/1"], "holds other files than"),
     (["train", "--out", "/proc/self/fd"], "--out /proc/self/fd"),
-]
+    # C17: more arms than a junction here has, and arms the junction eats up
+    (["network", "generate", "--arms", ",".join(f"A{i}:{30 * i}" for i in range(12)), "--out",
+      "n"], "arms: 12 given; a junction here has at most 8"),
+    (["network", "generate", "--arms", ",".join(f"A{i}:{45 * i}" for i in range(8)),
+      "--arm-length", "30", "--out", "n"], "m of it (at least 10 m needed)"),
+    (["network", "generate", "--name", "n" * 300, "--out", "n"], "300 characters; at most 64"),
+]  # fmt: skip
 
 
 @pytest.mark.parametrize(("argv", "expected"), FLAGS, ids=[" ".join(a) or "-" for a, _ in FLAGS])
@@ -282,6 +288,9 @@ def test_bad_scenario_files(
         ("network.dir", "nowhere", "nowhere: no such folder"),
         ("ego.start_speed_index", 9, "start_speed_index"),
         ("traffic.spawn_speed", [4.0, 15.0], "above the network's speed limit"),
+        # C6: a start range wholly beyond the 89 m approaches was clamped without a word
+        ("traffic.spawn_distance", [90.0, 95.0], "every start lies beyond arm E's approach"),
+        ("ego.start_distance", [89.5, 95.0], "ego.start_distance = [89.5, 95.0]: every start"),
     ],
 )
 def test_scenario_values_that_only_the_network_or_other_fields_refuse(
@@ -319,8 +328,15 @@ def _spec_cases() -> list[tuple[str, Any]]:
         [{"name": "E", "angle": "x"}, {"name": "W", "angle": 180.0}],
         [{"name": "E", "angle": 0.0, "priority": 0}, {"name": "W", "angle": 180.0}],
         [{"name": "E", "angle": 0.0, "speed": 3}, {"name": "W", "angle": 180.0}],
+        # D5: a name with a final newline passed the check ("$" matches before it)
+        [
+            {"name": "E\n", "angle": 0.0},
+            {"name": "W", "angle": 180.0},
+            {"name": "S", "angle": 270.0},
+        ],
+        [{"name": f"A{i}", "angle": 30.0 * i} for i in range(12)],  # C17: over MAX_ARMS
     ]
-    return cases + [("arms", a) for a in arms]
+    return cases + [("name", "n" * 300)] + [("arms", a) for a in arms]  # D6: a 300-char name
 
 
 SPEC_CASES = _spec_cases()
@@ -363,7 +379,16 @@ NETWORK_CASES = [
     ("spec.toml", "lanes = 'two'\n", "spec.toml"),
     ("spec.toml", None, "missing spec.toml"),
     ("junction.net.xml", None, "missing junction.net.xml"),
-]
+    # A6: the sumocfg loads another network than the one checked
+    ("junction.sumocfg", "s/junction.net.xml/..\\/other\\/junction.net.xml/",
+     "<net-file> is '../other/junction.net.xml', expected 'junction.net.xml'"),
+    ("junction.sumocfg", "s/ *<route-files[^>]*>//", "<route-files> is None"),
+    # C10: spec.toml out of step with the net SUMO drives on
+    ("spec.toml", "s/arm_length = 100.0/arm_length = 120.0/", "arm E 100.00 m long, spec 120 m"),
+    ("spec.toml", "s/speed_limit = 13.89/speed_limit = 11.0/", "speed 13.89, spec speed_limit 11"),
+    ("spec.toml", 's/junction_type = "priority"/junction_type = "allway_stop"/',
+     "junction type 'priority', spec 'allway_stop'"),
+]  # fmt: skip
 
 
 @pytest.mark.parametrize(("file", "content", "expected"), NETWORK_CASES)
@@ -375,6 +400,12 @@ def test_bad_network_files(file: str, content: str | None, expected: str, tmp_pa
     elif content == "no connections":  # parses; SUMO 1.28 died of SIGSEGV on it
         text = (network / file).read_text()
         (network / file).write_text(re.sub(r"\s*<connection [^>]*/>", "", text))
+    elif content.startswith("s/"):  # an edit, as sed's s/pattern/replacement/
+        pattern, replacement = re.split(r"(?<!\\)/", content[2:])[:2]
+        text = (network / file).read_text()
+        edited = re.sub(pattern, replacement.replace("\\/", "/"), text)
+        assert edited != text, content
+        (network / file).write_text(edited)
     else:
         (network / file).write_text(content)
     before = files_under(tmp_path)
@@ -949,3 +980,76 @@ def test_a_sumo_env_dropped_without_close_frees_the_simulation() -> None:
     finally:
         env.close()
     gym.make(SUMO_ENV_ID).close()
+
+
+FAMILY_SPEC_CASES = [
+    ("speed_limit = [10.0, 13.89]", "speed_limit = [0.001, 0.004]",
+     "speed_limit[0] = 0.001: must be >= 1.0"),  # C8: the draw rounded to 0.0 m/s
+    ('name = "heldout"', f'name = "{"f" * 300}"', "300 characters; at most 59"),  # D6
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("old", "new", "expected"), FAMILY_SPEC_CASES)
+def test_bad_family_specs(
+    old: str, new: str, expected: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    text = (ROOT / "networks" / "families" / "heldout.toml").read_text()
+    assert old in text
+    (tmp_path / "family.toml").write_text(text.replace(old, new))
+    argv = ["network", "family", "--spec", str(tmp_path / "family.toml"), "--count", "2",
+            "--out", str(tmp_path / "f")]  # fmt: skip
+    refused(argv, expected, capsys, tmp_path)
+
+
+@pytest.mark.parametrize("change", ["deleted", "foreign", "duplicated", "edited", "no header"])
+def test_a_family_folder_that_is_not_what_it_draws(
+    change: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """C9: a family with a member deleted, added, copied over another or edited trained on
+    what was there; family.toml (its count and seed) says which members it has."""
+    family = tmp_path / "fam"
+    shutil.copytree(ROOT / "networks" / "families" / "heldout", family)
+    expected = {
+        "deleted": "members heldout-002 missing (family.toml draws 6)",
+        "foreign": "cross4 not its members",
+        "duplicated": "heldout-001/spec.toml: not the member family.toml draws",
+        "edited": "heldout-001/spec.toml: not the member family.toml draws",
+        "no header": "family.toml: no first line saying its members' count and seed",
+    }[change]
+    if change == "deleted":
+        shutil.rmtree(family / "heldout-002")
+    elif change == "foreign":
+        shutil.copytree(ROOT / "networks" / "cross4", family / "cross4")
+    elif change == "duplicated":
+        shutil.rmtree(family / "heldout-001")
+        shutil.copytree(family / "heldout-000", family / "heldout-001")
+    elif change == "edited":
+        spec = family / "heldout-001" / "spec.toml"
+        spec.write_text(re.sub(r"(?m)^lanes = \d", "lanes = 4", spec.read_text()))
+    else:
+        record = family / "family.toml"
+        record.write_text(record.read_text().split("\n", 1)[1])
+    argv = ["train", "--network", str(family), "--episodes", "1", "--eval-episodes", "0",
+            "--no-progress", "--out", str(tmp_path / "run")]  # fmt: skip
+    refused(argv, expected, capsys, tmp_path)
+
+
+def test_a_killed_network_generate_is_cleared_and_folders_are_readable(tmp_path: Path) -> None:
+    """B11: the hidden build a killed generate leaves is removed by the next one; the folders
+    it makes have a new folder's mode (mkdtemp's 0700 hid them from other users)."""
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    left = tmp_path / f".n.tmp-{dead.pid}-abc"
+    left.mkdir()
+    (left / "junction.nod.xml").write_text("<nodes/>")
+    alive = tmp_path / f".n.tmp-{os.getpid()}-xyz"  # a build under way: left alone
+    alive.mkdir()
+    umask = os.umask(0o022)
+    try:
+        assert main(["network", "generate", "--out", str(tmp_path / "n")]) == 0
+        assert main(["network", "family", "--count", "1", "--out", str(tmp_path / "f")]) == 0
+    finally:
+        os.umask(umask)
+    assert sorted(p.name for p in tmp_path.iterdir()) == [alive.name, "f", "n"]
+    for folder in (tmp_path / "n", tmp_path / "f", tmp_path / "f" / "family-000"):
+        assert folder.stat().st_mode & 0o777 == 0o755, folder

@@ -6,6 +6,7 @@ A backend owns the simulator; this class holds the MDP that is the same on every
 from __future__ import annotations
 
 import dataclasses
+import math
 from pathlib import Path
 from typing import Any, Protocol, SupportsFloat, cast
 
@@ -24,7 +25,7 @@ from sumo_acl.envs.reward import reward_terms
 from sumo_acl.netgen import JunctionSpec, check_network_files, load_spec, network_files
 from sumo_acl.netgen.family import FAMILY_FILE, members
 from sumo_acl.netgen.layout import read_layout
-from sumo_acl.netgen.spec import KINDS, ArmSpec, Movement, arm_tasks
+from sumo_acl.netgen.spec import KINDS, ArmSpec, Movement, arm_tasks, in_edge
 from sumo_acl.scenario import MAX_SV, Scenario, load_scenario
 from sumo_acl.sim.events import SimulatorFault, StepEvents
 from sumo_acl.typedconfig import ConfigError, check
@@ -58,6 +59,33 @@ def _check_start_speeds(scenario: Scenario, junction: JunctionSpec) -> None:
                 f"{what} = {speed} m/s: above the network's speed limit "
                 f"{junction.speed_limit} m/s ({junction.name}); lower it or use a faster network"
             )
+
+
+def _check_start_distances(
+    scenario: Scenario, junction: JunctionSpec, approach: dict[str, float]
+) -> None:
+    """Refuse a start range that lies wholly beyond an approach (``approach``: edge -> m).
+
+    A start farther than the approach is long starts the vehicle at its far end; a range
+    of which no part lies on the arm would start every vehicle there, unlike what it says.
+    """
+    ego_arm = scenario.network.ego_arm
+    ranges = {
+        "ego.start_distance": (scenario.ego.start_distance, [ego_arm]),
+        "traffic.spawn_distance": (
+            scenario.traffic.spawn_distance,
+            [a.name for a in junction.arms if a.name != ego_arm],
+        ),
+    }
+    for what, (distance, arms) in ranges.items():
+        for arm in arms:
+            length = approach.get(in_edge(arm), math.inf)
+            if distance[0] > length:
+                raise ValueError(
+                    f"{what} = {list(distance)}: every start lies beyond arm {arm}'s approach, "
+                    f"{length:.1f} m before the stop line on {junction.name}; lower its first "
+                    "value (starts past an approach begin at its far end)"
+                )
 
 
 def network_tasks(scenario: Scenario) -> tuple[str, ...]:
@@ -173,10 +201,11 @@ def _network(scenario: Scenario) -> _Network:
     check_network_files(files, junction)
     _check_start_speeds(scenario, junction)
     arm = ego_arm(junction, scenario, files.folder)
+    layout = read_layout(files.net)
+    _check_start_distances(scenario, junction, layout.edge_length)
     tasks = arm_tasks(junction, arm.name)
     yields_to, major, stop_radius = {}, frozenset(), {}
     if scenario.observation.right_of_way or scenario.observation.arrival:
-        layout = read_layout(files.net)
         yields_to, major = layout.yields_to(), layout.major_movements()
         stop_radius = {e: junction.arm_length - n for e, n in layout.edge_length.items()}
     return _Network(
@@ -263,6 +292,9 @@ def resolve_scenario(scenario: Scenario | str | Path | None) -> Scenario:
     it is made).
     """
     if isinstance(scenario, Scenario):
+        if isinstance(scenario.network.dir, Path):  # a Path where a file has a string: welcome
+            network = dataclasses.replace(scenario.network, dir=str(scenario.network.dir))
+            scenario = dataclasses.replace(scenario, network=network)
         return check(scenario, "scenario")
     return load_scenario(scenario)
 

@@ -6,16 +6,18 @@ when netconvert succeeded and every movement is connected, so a failure leaves n
 
 from __future__ import annotations
 
+import math
 import os
 import re
 import shutil
 import subprocess
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 from lxml import etree
 
+from sumo_acl.atomic import build_folder
+from sumo_acl.netgen.layout import read_layout
 from sumo_acl.netgen.spec import (
     JunctionSpec,
     Movement,
@@ -129,8 +131,11 @@ def check_network_files(files: NetworkFiles, spec: JunctionSpec) -> None:
             f"{', '.join(broken)} missing or without {spec.lanes} lanes with shapes; "
             "regenerate it with: sumo-acl network generate --spec SPEC --out DIR"
         )
-    if net.find(f"junction[@id='{CENTRE_NODE}']") is None:
+    centre = net.find(f"junction[@id='{CENTRE_NODE}']")
+    if centre is None:
         raise ValueError(f"network file {files.net}: no centre junction {CENTRE_NODE!r}")
+    _check_inputs(files, trees["sumocfg"])
+    _check_against_spec(files, spec, net, centre)
     # Every movement through the junction: a connection with an internal lane that exists
     # (SUMO 1.28 crashes on a route whose edges no connection joins), and its route.
     internal = {
@@ -157,6 +162,68 @@ def check_network_files(files: NetworkFiles, spec: JunctionSpec) -> None:
             f"network file {files.routes}: the routes {', '.join(wrong)} are missing or not "
             "the movements' edges; regenerate it with: sumo-acl network generate --spec SPEC "
             "--out DIR"
+        )
+
+
+#: How far a network's arm length and speed limit may be from its spec's (the files write
+#: two decimals), m and m/s.
+SPEC_TOLERANCE = 0.011
+
+
+def _check_inputs(files: NetworkFiles, config: etree._Element) -> None:
+    """The sumocfg must load this folder's net and routes: they are the files checked here."""
+    for tag, path in (("net-file", files.net), ("route-files", files.routes)):
+        entry = config.find(f"input/{tag}")
+        value = None if entry is None else entry.get("value")
+        if value != path.name:
+            raise ValueError(
+                f"network file {files.sumocfg}: <{tag}> is {value!r}, expected {path.name!r} "
+                "(SUMO would load another network than the one checked); regenerate it with: "
+                "sumo-acl network generate --spec SPEC --out DIR"
+            )
+
+
+def _check_against_spec(
+    files: NetworkFiles, spec: JunctionSpec, net: etree._Element, centre: etree._Element
+) -> None:
+    """The net's junction type, arm lengths and speed limits must be its spec's.
+
+    The envs take these from spec.toml (goals, the observation's bounds, the placement's
+    speeds) while SUMO drives on the net: out of step, either would be silently wrong.
+    """
+    differences = []
+    if centre.get("type") != spec.junction_type:
+        differences.append(f"junction type {centre.get('type')!r}, spec {spec.junction_type!r}")
+    for arm in spec.arms:
+        end = net.find(f"junction[@id='{arm.name}']")
+        try:
+            length = math.hypot(float(end.get("x", "")), float(end.get("y", "")))  # type: ignore[union-attr]
+        except (AttributeError, ValueError):
+            differences.append(f"no end junction {arm.name!r}")
+            continue
+        if abs(length - spec.arm_length) > SPEC_TOLERANCE:
+            differences.append(f"arm {arm.name} {length:.2f} m long, spec {spec.arm_length:g} m")
+    edges = {f(a.name) for a in spec.arms for f in (in_edge, out_edge)}
+    for edge in net.iter("edge"):
+        if edge.get("id") not in edges:
+            continue
+        speeds = {lane.get("speed") for lane in edge.iter("lane")}
+        for speed in speeds:
+            try:
+                off = abs(float(speed or "") - spec.speed_limit) > SPEC_TOLERANCE
+            except ValueError:
+                off = True
+            if off:
+                differences.append(
+                    f"edge {edge.get('id')} speed {speed}, spec speed_limit {spec.speed_limit:g}"
+                )
+                break
+    if differences:
+        more = f" and {len(differences) - 3} more" if len(differences) > 3 else ""
+        raise ValueError(
+            f"network file {files.net}: does not match {files.spec.name}: "
+            f"{'; '.join(differences[:3])}{more}; regenerate it with: sumo-acl network "
+            "generate --spec SPEC --out DIR"
         )
 
 
@@ -298,7 +365,21 @@ def connected_movements(net_file: Path) -> set[tuple[str, str]]:
     }
 
 
-def _check_movements(files: NetworkFiles, moves: list[Movement]) -> None:
+#: The shortest arm edge left beside the junction netconvert builds, m: room for two cars
+#: (SUMO cannot depart a vehicle on an edge shorter than it).
+MIN_EDGE_M = 10.0
+
+
+def _check_movements(files: NetworkFiles, spec: JunctionSpec, moves: list[Movement]) -> None:
+    lengths = read_layout(files.net).edge_length
+    short = {e: n for e, n in lengths.items() if n < MIN_EDGE_M}
+    if short:
+        edge, length = min(short.items(), key=lambda item: item[1])
+        raise NetworkBuildError(
+            f"arm_length = {spec.arm_length:g}: the junction leaves edge {edge} {length:.2f} m "
+            f"of it (at least {MIN_EDGE_M:g} m needed); lengthen the arms, or give fewer arms "
+            "or lanes"
+        )
     connected = connected_movements(files.net)
     missing = [m.route_id for m in moves if m.edges not in connected]
     if missing:
@@ -317,7 +398,7 @@ def _prepare_output(out: Path) -> Path:
         raise ConfigError(f"--out {out}: {parent} is not a folder")
     try:
         parent.mkdir(parents=True, exist_ok=True)
-        return Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=parent))
+        return build_folder(out, "tmp")
     except OSError as err:
         raise ConfigError(f"--out {out}: cannot write there ({err.strerror})") from None
 
@@ -343,7 +424,7 @@ def generate(spec: JunctionSpec, out: str | Path) -> NetworkFiles:
         _write_xml(_routes(moves), files.routes)
         _write_xml(_sumocfg(files), files.sumocfg)
         _run_netconvert(files)
-        _check_movements(files, moves)
+        _check_movements(files, spec, moves)
         if not out.exists():
             os.rename(tmp, out)  # the whole folder appears at once
             return NetworkFiles(out)

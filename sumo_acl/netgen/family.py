@@ -10,6 +10,7 @@ member; a three-arm member is a T whose stem is the EV's arm.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -18,13 +19,15 @@ import numpy as np
 from sumo_acl.atomic import FolderSwap, check_out
 from sumo_acl.netgen.build import SPEC_FILE, NetworkFiles, generate, network_files
 from sumo_acl.netgen.spec import (
+    MAX_NAME,
     MIN_ARM_SEPARATION_DEG,
     ArmSpec,
     JunctionSpec,
     JunctionType,
     check_network_name,
+    load_spec,
 )
-from sumo_acl.typedconfig import ConfigError, dumps, load_file, setting
+from sumo_acl.typedconfig import ConfigError, check, dumps, load_file, setting
 
 #: The arms other than the EV's, by arm count: name and nominal angle, degrees.
 ARM_LAYOUTS: dict[int, tuple[tuple[str, float], ...]] = {
@@ -35,6 +38,10 @@ ARM_LAYOUTS: dict[int, tuple[tuple[str, float], ...]] = {
 EGO_ARM = ("S", 270.0)
 #: The family spec's file name in a generated family folder.
 FAMILY_FILE = "family.toml"
+#: The first line of a generated family.toml: how many members were drawn with which seed.
+_HEADER = re.compile(r"# Junction family \(sumo-acl\): (\d+) members drawn with seed (\d+)\.")
+#: Room a member's name takes after the family's: ``-`` and its number (``--count`` <= 10000).
+_MEMBER_SUFFIX = len("-0000")
 
 
 @dataclass(frozen=True)
@@ -53,9 +60,9 @@ class FamilySpec:
     """Range of the lane width, m (uniform)."""
     arm_length: tuple[float, float] = setting((60.0, 150.0), ge=30.0, le=1000.0)
     """Range of the arm length, m (uniform)."""
-    speed_limit: tuple[float, float] = setting((10.0, 13.89), gt=0.0, le=40.0)
-    """Range of the speed limit, m/s (uniform); the default scenario's start speeds (EV 9 m/s,
-    SVs up to 10 m/s) need at least 10."""
+    speed_limit: tuple[float, float] = setting((10.0, 13.89), ge=1.0, le=40.0)
+    """Range of the speed limit, m/s (uniform; from 1 m/s, as the draw is rounded to 0.01 m/s);
+    the default scenario's start speeds (EV 9 m/s, SVs up to 10 m/s) need at least 10."""
     junction_types: tuple[JunctionType, ...] = ("priority", "right_before_left", "allway_stop")
     """Junction types drawn from, with equal probability."""
     major_share: float = setting(0.5, ge=0.0, le=1.0)
@@ -63,6 +70,11 @@ class FamilySpec:
     2 against the EV's 1); otherwise all arms have equal priority."""
 
     def __post_init__(self) -> None:
+        if len(self.name) > MAX_NAME - _MEMBER_SUFFIX:
+            raise ConfigError(
+                f"name = {self.name[:20]!r}...: {len(self.name)} characters; at most "
+                f"{MAX_NAME - _MEMBER_SUFFIX} (members are named NAME-000)"
+            )
         check_network_name(self.name)  # members are named after it
         for key in ("arms", "lanes", "lane_width", "arm_length", "speed_limit"):
             lo, hi = getattr(self, key)
@@ -113,17 +125,16 @@ def draw_specs(family: FamilySpec, count: int, seed: int) -> list[JunctionSpec]:
             for (name, angle), j in zip(others, jitter, strict=True)
         ]
         arms.append(ArmSpec(*EGO_ARM))
-        specs.append(
-            JunctionSpec(
-                name=f"{family.name}-{i:03d}",
-                lanes=lanes,
-                lane_width=round(lane_width, 2),
-                arm_length=round(arm_length, 1),
-                speed_limit=round(speed_limit, 2),
-                junction_type=junction_type,
-                arms=tuple(arms),
-            )
+        spec = JunctionSpec(
+            name=f"{family.name}-{i:03d}",
+            lanes=lanes,
+            lane_width=round(lane_width, 2),
+            arm_length=round(arm_length, 1),
+            speed_limit=round(speed_limit, 2),
+            junction_type=junction_type,
+            arms=tuple(arms),
         )
+        specs.append(check(spec, f"family member {spec.name}"))  # a rounded draw stays in range
     return specs
 
 
@@ -159,8 +170,48 @@ def generate_family(
 
 
 def members(folder: str | Path) -> list[Path]:
-    """The member network folders of a generated family folder, in name order."""
+    """The member network folders of a generated family folder, in name order.
+
+    The members must be those its ``family.toml`` draws (count and seed in its first line):
+    a member deleted, added, copied or edited by hand is refused in one line, since training
+    or testing on it would silently be on another family.
+    """
     folder = Path(folder)
-    if not (folder / FAMILY_FILE).is_file():
+    record = folder / FAMILY_FILE
+    if not record.is_file():
         raise FileNotFoundError(f"{folder}: no {FAMILY_FILE}; not a generated junction family")
-    return sorted(p for p in folder.iterdir() if p.is_dir() and (p / SPEC_FILE).is_file())
+    drawn = _HEADER.match(_first_line(record))
+    if drawn is None:
+        raise ConfigError(
+            f"{record}: no first line saying its members' count and seed; regenerate the "
+            "family with: sumo-acl network family --spec FAMILY_TOML --count N --seed S"
+        )
+    count, seed = int(drawn[1]), int(drawn[2])
+    regenerate = (
+        f"regenerate it with: sumo-acl network family --spec {record} --count {count} "
+        f"--seed {seed} --out {folder}"
+    )
+    expected = draw_specs(load_family(record), count, seed)
+    found = sorted(p for p in folder.iterdir() if p.is_dir() and (p / SPEC_FILE).is_file())
+    names = {spec.name for spec in expected}
+    missing = sorted(names - {p.name for p in found})
+    foreign = [p.name for p in found if p.name not in names]
+    wrong = [f"members {', '.join(missing)} missing"] if missing else []
+    wrong += [f"{', '.join(foreign)} not its members"] if foreign else []
+    if wrong:
+        raise ConfigError(
+            f"{folder}: {'; '.join(wrong)} ({FAMILY_FILE} draws {count}); {regenerate}"
+        )
+    for spec in expected:
+        if load_spec(folder / spec.name / SPEC_FILE) != spec:
+            raise ConfigError(
+                f"{folder / spec.name / SPEC_FILE}: not the member {FAMILY_FILE} draws (edited "
+                f"or copied); {regenerate}"
+            )
+    return found
+
+
+def _first_line(path: Path) -> str:
+    """The first line of a text file (a generated file's header)."""
+    with path.open(encoding="utf-8", errors="replace") as f:
+        return f.readline()

@@ -24,9 +24,14 @@ MovementKind = Literal["left", "straight", "right"]
 STRAIGHT_TOLERANCE_DEG = 45.0
 #: Arms closer than this (degrees) would overlap at the junction.
 MIN_ARM_SEPARATION_DEG = 30.0
+#: The most arms a junction has: each arm widens the junction, which eats its arms from the
+#: centre (12 arms of 30 m left approaches of 0.13 m, on which SUMO cannot depart a car).
+MAX_ARMS = 8
 
-_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9]*$")
-_NETWORK_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]*$")
+_NAME = re.compile(r"[A-Za-z][A-Za-z0-9]*")
+_NETWORK_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_-]*")
+#: The longest network or arm name: a folder and file name, and a part of SUMO ids.
+MAX_NAME = 64
 
 
 @dataclass(frozen=True)
@@ -41,9 +46,11 @@ class ArmSpec:
     """Road priority of the arm's edges; at a ``priority`` junction the highest pair is major."""
 
     def __post_init__(self) -> None:
-        if not _NAME.match(self.name):
+        # fullmatch: "$" would let a final newline through
+        if not _NAME.fullmatch(self.name) or len(self.name) > MAX_NAME:
             raise ConfigError(
-                f"arm name {self.name!r}: must be letters and digits, starting with a letter"
+                f"arm name {self.name!r}: must be letters and digits, starting with a letter "
+                f"(at most {MAX_NAME})"
             )
 
 
@@ -63,6 +70,8 @@ def check_network_name(name: str) -> None:
         raise ConfigError(
             f"name = {name!r}: must be letters, digits, '-' or '_', starting with a letter or digit"
         )
+    if len(name) > MAX_NAME:  # a folder's name; the system's limit is 255 bytes
+        raise ConfigError(f"name = {name[:20]!r}...: {len(name)} characters; at most {MAX_NAME}")
 
 
 @dataclass(frozen=True)
@@ -88,6 +97,10 @@ class JunctionSpec:
         check_network_name(self.name)
         if len(self.arms) < 3:
             raise ConfigError(f"arms: {len(self.arms)} given; a junction needs at least 3 arms")
+        if len(self.arms) > MAX_ARMS:
+            raise ConfigError(
+                f"arms: {len(self.arms)} given; a junction here has at most {MAX_ARMS}"
+            )
         names = [a.name for a in self.arms]
         if len(set(names)) != len(names) or "C" in names:
             raise ConfigError(f"arms: names {names} must be unique and not 'C' (the centre)")

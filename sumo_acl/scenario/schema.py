@@ -80,7 +80,8 @@ class TrafficSettings:
     n_sv_max: int = setting(MAX_SV, ge=0, le=MAX_SV)
     """Most SVs drawn when a reset does not name ``n_sv``."""
     spawn_distance: tuple[float, float] = setting((5.0, 60.0), ge=0.0)
-    """Range of an SV's start, m of its front bumper before the stop line."""
+    """Range of an SV's start, m of its front bumper before the stop line (a start beyond an
+    approach begins at its far end; a range wholly beyond one is refused)."""
     spawn_speed: tuple[float, float] = setting((4.0, 10.0), ge=0.0, le=40.0)
     """Range of an SV's start speed, m/s."""
     min_spacing: float = setting(12.0, ge=0.0, le=100.0)
@@ -110,7 +111,8 @@ class EgoSettings:
     """The ego vehicle (EV) and how the five actions drive it."""
 
     start_distance: tuple[float, float] = setting((30.0, 60.0), ge=0.0)
-    """Range of the EV's start, m of its front bumper before the stop line."""
+    """Range of the EV's start, m of its front bumper before the stop line (as
+    ``traffic.spawn_distance``: clamped to the approach, refused wholly beyond it)."""
     target_speeds: tuple[float, ...] = setting((0.0, 4.5, 9.0, 13.5), ge=0.0, le=40.0)
     """Speed ladder, m/s: accelerate/decelerate move the target one rung up/down."""
     start_speed_index: int = setting(2, ge=0)
