@@ -479,8 +479,6 @@ def _compare(args: argparse.Namespace) -> int:
         trace_policy=args.trace_policy, trace=not args.no_trace, scenario=args.scenario,
         timings=args.timings, command=command, track=args.track,
     )  # fmt: skip
-    if args.timings is not None and not args.timings.is_file():
-        raise FileNotFoundError(f"--timings {args.timings}: not found")
     # The report folder may hold other files (design notes beside the report): each file of
     # the report is written atomically, report.md last.
     check_out(args.out, "a report", ours=lambda _: True)

@@ -1053,3 +1053,157 @@ def test_a_killed_network_generate_is_cleared_and_folders_are_readable(tmp_path:
     assert sorted(p.name for p in tmp_path.iterdir()) == [alive.name, "f", "n"]
     for folder in (tmp_path / "n", tmp_path / "f", tmp_path / "f" / "family-000"):
         assert folder.stat().st_mode & 0o777 == 0o755, folder
+
+
+@pytest.fixture(scope="module")
+def an_evaluation(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A small evaluation folder (the keep driver, highway-env, N_sv 0 and 1, 2 episodes)."""
+    out = tmp_path_factory.mktemp("evals") / "keep"
+    argv = ["evaluate", "--driver", "keep", "--backend", "highway", "--episodes", "2", "--n-sv",
+            "0,1", "--no-progress", "--out", str(out)]  # fmt: skip
+    assert main(argv) == 0
+    return out
+
+
+EPISODE_EDITS = [
+    ("n_sv 99", lambda rows: [rows[0], "99" + rows[1][1:], *rows[2:]],
+     "line 2: n_sv = 99: must be in 0..6"),
+    ("exploded", lambda rows: [rows[0], re.sub(r",(success|collision|timeout|offroad),",
+     ",exploded,", rows[1]), *rows[2:]], "line 2: outcome = 'exploded'"),
+    ("duplicated", lambda rows: [*rows, rows[-1]], "3 episodes at N_sv = 1 (1 seeds twice)"),
+    ("time nan", lambda rows: [rows[0], re.sub(r"^((?:[^,]*,){4})[^,]*", r"\1nan", rows[1]),
+     *rows[2:]], "line 2: time = nan, return = "),
+    ("cut", lambda rows: [*rows[:-1], rows[-1][:9]], "line 5 is cut short"),
+    ("a row gone", lambda rows: rows[:-1], "1 episodes at N_sv = 1; its eval.toml says 2"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("kind", "edit", "expected"), EPISODE_EDITS, ids=[k for k, *_ in EPISODE_EDITS]
+)
+def test_compare_refuses_a_hand_edited_episodes_csv(
+    kind: str,
+    edit: Callable[[list[str]], list[str]],
+    expected: str,
+    an_evaluation: Path,
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """C11: compare reported nonsense rows (n_sv 99, outcome 'exploded', duplicates, nan)."""
+    folder = tmp_path / "e"
+    shutil.copytree(an_evaluation, folder)
+    rows = (folder / "episodes.csv").read_text().splitlines()
+    (folder / "episodes.csv").write_text("\n".join(edit(rows)) + "\n")
+    refused(["compare", str(folder), "--no-trace", "--out", str(tmp_path / "r")],
+            f"episodes.csv: {expected}", capsys, tmp_path)  # fmt: skip
+
+
+METRICS_EDITS = [
+    ("cut mid-line", lambda t: t[: t.rstrip("\n").rfind(",") ], "line 4 is cut short"),  # A4
+    ("nan return", lambda t: re.sub(r"(?m)^(0,0,\d,\w+,\w+,)[^,]*", r"\1nan", t),
+     "line 2: return = 'nan': must be a finite number"),  # C13
+    ("1e309 return", lambda t: re.sub(r"(?m)^(0,0,\d,\w+,\w+,)[^,]*", r"\g<1>1e309", t),
+     "line 2: return = '1e309': must be a finite number"),
+    ("not gzip", None, "metrics.csv.gz: cannot read it as a metrics file (not gzip"),  # D7
+    ("another header", lambda t: "a,b,c\n" + t.split("\n", 1)[1], "not a metrics file"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("kind", "edit", "expected"), METRICS_EDITS, ids=[k for k, *_ in METRICS_EDITS]
+)
+def test_compare_refuses_a_broken_metrics_csv(
+    kind: str,
+    edit: Callable[[str], str] | None,
+    expected: str,
+    two_runs: tuple[Path, Path, Path],
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """A4, C13, D7: a torn row was a TypeError, nan and 1e309 went into the curves, a
+    metrics.csv.gz that is not gzip named no file."""
+    run = tmp_path / "run"
+    shutil.copytree(two_runs[1], run)
+    metrics = run / "metrics.csv"
+    if edit is None:
+        metrics.unlink()
+        (run / "metrics.csv.gz").write_bytes(b"not gzip at all")
+    else:
+        metrics.write_text(edit(metrics.read_text()))
+    refused(["compare", str(run), "--no-trace", "--out", str(tmp_path / "r")], expected, capsys,
+            tmp_path)  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("flag", "value", "expected"),
+    [
+        ("--timings", "a folder", "--timings {}: a folder, not a file"),  # D8
+        ("--timings", "train 12 s\n", "line 1 'train 12 s' is not 'what was timed: N s'"),  # C14
+        ("--timings", "train: 12 s\nreport: soon\n", "line 2 'report: soon'"),
+        ("--trace-policy", "not a policy", "--trace-policy: policy file"),  # B10
+    ],
+)
+def test_compare_checks_its_options_before_it_writes(
+    flag: str,
+    value: str,
+    expected: str,
+    an_evaluation: Path,
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """B10: compare wrote tables.csv before a bad --trace-policy or --timings failed it."""
+    given = tmp_path / "given"
+    if value == "a folder":
+        given.mkdir()
+    else:
+        given.write_text(value)
+    argv = ["compare", str(an_evaluation), flag, str(given), "--out", str(tmp_path / "r")]
+    refused([*argv, *(["--no-trace"] if flag == "--timings" else [])],
+            expected.format(given), capsys, tmp_path)  # fmt: skip
+
+
+@pytest.mark.parametrize("change", ["seed", "scenario"])
+def test_compare_refuses_to_pool_evaluations_of_other_settings(
+    change: str, an_evaluation: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """C12: evaluations of one driver with another evaluation seed or scenario were pooled."""
+    for name in ("a", "b"):
+        shutil.copytree(an_evaluation, tmp_path / "evals" / name)
+    settings = tmp_path / "evals" / "b" / "eval.toml"
+    text = settings.read_text()
+    if change == "seed":
+        text = re.sub(r"(?m)^seed = 0$", "seed = 5", text)
+    else:
+        text = re.sub(r'(?m)^scenario = ".*"$', 'scenario = "/elsewhere/other.toml"', text)
+    settings.write_text(text)
+    refused(["compare", str(tmp_path / "evals"), "--no-trace", "--out", str(tmp_path / "r")],
+            f"with another {'evaluation seed' if change == 'seed' else 'scenario'} would share "
+            "one cell", capsys, tmp_path)  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("change", "expected"),
+    [
+        ("deleted", "metrics.csv: no such file"),
+        ("another header", "metrics.csv: not a metrics file"),
+    ],
+)
+def test_a_resume_whose_metrics_csv_is_broken(
+    change: str,
+    expected: str,
+    two_runs: tuple[Path, Path, Path],
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """D2: a resume over a deleted or foreign metrics.csv said a raw errno or a wrong count."""
+    scenario_file, exp, _ = two_runs
+    run = tmp_path / "run"
+    shutil.copytree(exp, run)
+    (run / "run.lock").unlink(missing_ok=True)
+    if change == "deleted":
+        (run / "metrics.csv").unlink()
+    else:
+        (run / "metrics.csv").write_text("a,b,c\n1,2,3\n")
+    argv = ["train", "--scenario", str(scenario_file), "--episodes", "3", "--eval-episodes",
+            "0", "--no-progress", "--out", str(run), "--resume"]  # fmt: skip
+    refused(argv, expected, capsys, tmp_path / "nothing")

@@ -22,6 +22,7 @@ from sumo_acl.curriculum import METHODS
 from sumo_acl.envs import ENV_IDS
 from sumo_acl.evaluation.episodes import EpisodeRecord, SafetySummary, Summary, kept, summarize
 from sumo_acl.evaluation.paper import LEARNER_MARK
+from sumo_acl.scenario.schema import MAX_SV as MAX_N_SV
 from sumo_acl.sim.events import OUTCOMES
 from sumo_acl.typedconfig import ConfigError, dumps, load, read_toml
 
@@ -107,13 +108,61 @@ def write_episodes(path: Path, records: Sequence[EpisodeRecord]) -> None:
     atomic_write_text(path, _csv_text(EPISODE_COLUMNS, rows))
 
 
-def read_episodes(path: Path) -> list[EpisodeRecord]:
-    """The records of an ``episodes.csv`` (one without ``hard_braking``: None there)."""
-    with open(path, newline="") as f:
-        reader = csv.DictReader(f)
-        if tuple(reader.fieldnames or ()) not in (EPISODE_COLUMNS, OLD_EPISODE_COLUMNS):
-            raise ValueError(f"{path}: not an episodes file (columns {reader.fieldnames})")
-        return [_record(r) for r in reader]
+def read_episodes(path: Path, settings: EvalSettings | None = None) -> list[EpisodeRecord]:
+    """The records of an ``episodes.csv`` (one without ``hard_braking``: None there).
+
+    Each row is checked, and with ``settings`` (its ``eval.toml``) the rows must be the
+    episodes it says were run: each N_sv's, as many, each seed once. A hand-edited or torn
+    file is one error naming it and the line.
+    """
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            reader = csv.DictReader(f)
+            if tuple(reader.fieldnames or ()) not in (EPISODE_COLUMNS, OLD_EPISODE_COLUMNS):
+                raise ValueError(f"{path}: not an episodes file (columns {reader.fieldnames})")
+            records = [_checked_record(path, line, r) for line, r in enumerate(reader, start=2)]
+    except (UnicodeDecodeError, csv.Error) as err:
+        raise ValueError(f"{path}: not an episodes file ({err})") from None
+    if settings is not None:
+        _check_episodes_of(path, records, settings)
+    return records
+
+
+def _checked_record(path: Path, line: int, r: dict[str, Any]) -> EpisodeRecord:
+    if None in r or None in r.values():
+        raise ValueError(f"{path}: line {line} is cut short or has extra fields")
+    try:
+        record = _record(r)
+    except ValueError as err:
+        raise ValueError(f"{path}: line {line}: {err}") from None
+    problem = ""
+    if record.outcome not in OUTCOMES:
+        problem = f"outcome = {record.outcome!r}: allowed: {', '.join(OUTCOMES)}"
+    elif not 0 <= record.n_sv <= MAX_N_SV:
+        problem = f"n_sv = {record.n_sv}: must be in 0..{MAX_N_SV}"
+    elif record.task not in ("left", "straight", "right"):
+        problem = f"task = {record.task!r}: allowed: 'left', 'straight', 'right'"
+    elif not (math.isfinite(record.time) and record.time >= 0 and math.isfinite(record.ret)):
+        problem = f"time = {r['time']}, return = {r['return']}: must be finite (time >= 0)"
+    if problem:
+        raise ValueError(f"{path}: line {line}: {problem}")
+    return record
+
+
+def _check_episodes_of(
+    path: Path, records: Sequence[EpisodeRecord], settings: EvalSettings
+) -> None:
+    """The records must be the episodes ``settings`` ran: per N_sv as many, each seed once."""
+    for n in sorted({r.n_sv for r in records} | set(settings.n_sv)):
+        seeds = [r.seed for r in records if r.n_sv == n]
+        expected = settings.episodes if n in settings.n_sv else 0
+        if len(seeds) != expected or len(set(seeds)) != len(seeds):
+            twice = len(seeds) - len(set(seeds))
+            raise ValueError(
+                f"{path}: {len(seeds)} episodes at N_sv = {n}"
+                + (f" ({twice} seeds twice)" if twice else "")
+                + f"; its {SETTINGS_FILE} says {expected}: not the evaluation it ran"
+            )
 
 
 def _record(r: dict[str, str]) -> EpisodeRecord:

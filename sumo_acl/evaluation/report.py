@@ -14,11 +14,13 @@ import io
 import math
 import os
 import platform
+import re
 import time
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -42,6 +44,7 @@ from sumo_acl.evaluation.efficiency import THRESHOLDS, Curve, curve, efficiency_
 from sumo_acl.evaluation.episodes import PET_CONFLICT_S, TTC_CONFLICT_S
 from sumo_acl.evaluation.output import (
     EPISODES_FILE,
+    RUN_CONFIG_FILE,
     SETTINGS_FILE,
     atomic_write_text,
     read_episodes,
@@ -127,7 +130,10 @@ def discover(paths: Iterable[Path]) -> tuple[list[EvalResult], list[RunResult]]:
                         f"{folder}: an evaluation on {read.split} scenes (for tuning); the "
                         "report takes test evaluations only"
                     )
-                evals[folder] = EvalResult(folder, read, read_episodes(folder / EPISODES_FILE))
+                episodes = folder / EPISODES_FILE
+                if not episodes.is_file():
+                    raise FileNotFoundError(f"{episodes}: missing beside its {SETTINGS_FILE}")
+                evals[folder] = EvalResult(folder, read, read_episodes(episodes, read))
         for found in sorted({m.parent.resolve() for m in path.rglob(METRICS_FILE + "*")}):
             metrics = metrics_path(found)  # a plain metrics.csv first, else the gzipped one
             if metrics is not None and found not in runs:
@@ -533,8 +539,15 @@ def _scenario_traffic(path: Path | None) -> str:
 def build_report(paths: Sequence[Path], out: Path, options: CompareOptions) -> Path:
     """Write ``report.md``, ``tables.csv`` and the figures into ``out``; returns the report."""
     start = time.perf_counter()
+    # Everything the report reads is checked before it writes anything.
+    timings = read_timings(options.timings) if options.timings is not None else []
     evals, runs = discover(paths)
     track = options.track or _scenario_traffic(options.scenario)
+    if options.trace:
+        trace_policy = options.trace_policy or _trace_policy(evals, runs)
+        if trace_policy is not None:
+            _trace_actor(trace_policy, options)
+    _check_cells(evals)
     # Tests on other networks (evaluate --network) or in the other traffic go to the
     # generalization table only: the main tables are the track's own setting.
     on_networks = [e for e in evals if e.settings.network or e.settings.traffic != track]
@@ -665,7 +678,7 @@ def build_report(paths: Sequence[Path], out: Path, options: CompareOptions) -> P
 
     md += _figures(evals, runs, out, options)
     md += REPRODUCIBILITY
-    md += _timings(evals, runs, options, time.perf_counter() - start)
+    md += _timings(evals, runs, timings, time.perf_counter() - start)
     report = out / REPORT_FILE
     atomic_write_text(report, "\n".join(md).rstrip("\n") + "\n")
     return report
@@ -802,19 +815,29 @@ def _learning(
     ]  # fmt: skip
 
 
-def _trace(policy: Path, out: Path, options: CompareOptions) -> list[str]:
-    from sumo_acl.envs import SUMO_ENV_ID
+def _trace_actor(policy: Path, options: CompareOptions) -> tuple[Any, Any]:
+    """The trace's scenario and policy (a policy file that does not fit it is one error)."""
     from sumo_acl.envs.intersection import ACTIONS
     from sumo_acl.envs.observation import observation_shape
-    from sumo_acl.evaluation.trace import find_episode
-    from sumo_acl.netgen import load_spec, network_files
     from sumo_acl.ppo import load_policy
     from sumo_acl.ppo.policy import PolicyShape
     from sumo_acl.scenario import load_scenario
 
     scenario = load_scenario(options.scenario)
     shape = PolicyShape(observation_shape(scenario.observation), len(ACTIONS), 0, "")
-    actor = load_policy(policy, expect=shape)
+    try:
+        return scenario, load_policy(policy, expect=shape)
+    except (ValueError, FileNotFoundError) as err:
+        flag = "--trace-policy" if options.trace_policy is not None else "the trace's policy"
+        raise ValueError(f"{flag}: {err}") from None
+
+
+def _trace(policy: Path, out: Path, options: CompareOptions) -> list[str]:
+    from sumo_acl.envs import SUMO_ENV_ID
+    from sumo_acl.evaluation.trace import find_episode
+    from sumo_acl.netgen import load_spec, network_files
+
+    scenario, actor = _trace_actor(policy, options)
     extent = load_spec(network_files(scenario.network.dir).spec).arm_length
     trace = find_episode(actor, SUMO_ENV_ID, scenario, TRACE_N_SV, TRACE_TASK)
     what = (f"{TRACE_TASK} turn among {TRACE_N_SV} SVs on SUMO, env seed {trace.seed}: "
@@ -862,13 +885,62 @@ REPRODUCIBILITY = [
 ]
 
 
+#: A line of a ``--timings`` file: what was timed, then its seconds.
+_TIMING = re.compile(r"\S.*: \d+(\.\d+)? s")
+
+
+def read_timings(path: Path) -> list[str]:
+    """The ``step: N s`` lines of a ``--timings`` file; a file of anything else is refused."""
+    if not path.is_file():
+        what = "a folder, not a file" if path.is_dir() else "not found"
+        raise FileNotFoundError(f"--timings {path}: {what}")
+    if path.stat().st_size > MAX_TIMINGS_BYTES:
+        raise ValueError(f"--timings {path}: over {MAX_TIMINGS_BYTES} bytes; not a timings file")
+    try:
+        lines = [line.strip() for line in path.read_text(encoding="utf-8").splitlines()]
+    except UnicodeDecodeError:
+        raise ValueError(f"--timings {path}: not UTF-8 text") from None
+    for number, line in enumerate(lines, start=1):
+        if line and not _TIMING.fullmatch(line):
+            raise ValueError(
+                f"--timings {path}: line {number} {line[:40]!r} is not 'what was timed: N s'"
+            )
+    return [line for line in lines if line]
+
+
+#: The largest ``--timings`` file read (a line per step of a study).
+MAX_TIMINGS_BYTES = 1 << 16
+
+
+def _check_cells(evals: Sequence[EvalResult]) -> None:
+    """Evaluations that share a cell must differ only in their training seed.
+
+    Another evaluation seed tests other scenes, and another scenario file another scene: pooled,
+    the cell would mix experiments. A run's own run.toml is the scenario it trained on, so it
+    is not compared by name.
+    """
+    cells: dict[tuple[Any, ...], EvalResult] = {}
+    for e in evals:
+        s = e.settings
+        key = (e.train_backend, s.backend, e.method, s.network, s.traffic, s.train_network)
+        first = cells.setdefault(key, e)
+        names = {Path(x.settings.scenario).name for x in (first, e)}
+        for what, differs in (
+            ("evaluation seed", first.settings.seed != s.seed),
+            ("scenario", len(names) > 1 and RUN_CONFIG_FILE not in names),
+        ):
+            if differs:
+                raise ValueError(
+                    f"{first.folder} and {e.folder}: evaluations of {e.method} with another "
+                    f"{what} would share one cell of the report; compare them apart"
+                )
+
+
 def _timings(
-    evals: Sequence[EvalResult], runs: Sequence[RunResult], options: CompareOptions, wall: float
+    evals: Sequence[EvalResult], runs: Sequence[RunResult], timings: Sequence[str], wall: float
 ) -> list[str]:
     md = ["## Wall-clock times", ""]
-    if options.timings is not None:
-        md += [f"- {line.strip()}" for line in options.timings.read_text().splitlines()
-               if line.strip()]  # fmt: skip
+    md += [f"- {line}" for line in timings]
     for backend in backend_order(r.backend for r in runs):
         chosen = [r for r in runs if r.backend == backend]
         walls = [r.wall_s for r in chosen]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import gzip
+import math
 import os
 import sys
 from collections import deque
@@ -40,11 +41,61 @@ def metrics_row(
     }  # fmt: skip
 
 
-def read_metrics(path: str | Path) -> list[dict[str, str]]:
-    """The rows of a run's ``metrics.csv`` (or gzipped ``metrics.csv.gz``) as dicts of strings."""
-    opener: Any = gzip.open if str(path).endswith(".gz") else open
-    with opener(path, "rt", newline="") as f:
-        return list(csv.DictReader(f))
+#: Columns of whole numbers at least 0, and of finite numbers.
+_COUNT_COLUMNS = ("episode", "env", "length", "step")
+_NUMBER_COLUMNS = ("return", "time", "wall_s", *(f"prob_{i}" for i in range(N_ARMS)))
+
+
+def read_metrics(path: str | Path, rows: int | None = None) -> list[dict[str, str]]:
+    """The rows of a run's ``metrics.csv`` (or gzipped ``metrics.csv.gz``) as dicts of strings.
+
+    Each row is checked (every column there, numbers finite, N_sv and outcome known), the
+    first ``rows`` only where given (a resume drops the rest, which a kill may have cut): a
+    broken file is one error naming it and the line.
+    """
+    path = Path(path)
+    opener: Any = gzip.open if path.name.endswith(".gz") else open
+    try:
+        with opener(path, "rt", newline="", encoding="utf-8") as f:
+            reader = csv.DictReader(f)
+            header = tuple(reader.fieldnames or ())
+            read = list(reader)
+    except FileNotFoundError:
+        raise FileNotFoundError(f"{path}: no such file") from None
+    except (OSError, UnicodeDecodeError, EOFError, csv.Error) as err:
+        kind = "not gzip" if isinstance(err, gzip.BadGzipFile) else type(err).__name__
+        raise ValueError(f"{path}: cannot read it as a metrics file ({kind}: {err})") from None
+    if header != COLUMNS:
+        raise ValueError(f"{path}: not a metrics file (columns {list(header)[:4]}...; expected "
+                         f"{', '.join(COLUMNS[:4])}, ...)")  # fmt: skip
+    for line, row in enumerate(read[:rows] if rows is not None else read, start=2):
+        _check_row(path, line, row)
+    return read
+
+
+def _check_row(path: Path, line: int, row: dict[str, Any]) -> None:
+    """One row of a metrics file, or a ValueError naming the file, the line and the value."""
+    from sumo_acl.sim.events import OUTCOMES
+
+    if None in row or None in row.values():
+        raise ValueError(f"{path}: line {line} is cut short or has extra fields (a torn write?)")
+    problem = ""
+    if row["outcome"] not in OUTCOMES:
+        problem = f"outcome = {row['outcome']!r}: allowed: {', '.join(OUTCOMES)}"
+    elif not _whole(row["n_sv"]) or int(row["n_sv"]) >= N_ARMS:
+        problem = f"n_sv = {row['n_sv']!r}: must be in 0..{N_ARMS - 1}"
+    for column in _COUNT_COLUMNS:
+        if not problem and not _whole(row[column]):
+            problem = f"{column} = {row[column]!r}: must be a whole number"
+    for column in _NUMBER_COLUMNS:
+        try:
+            value = float(row[column])
+        except ValueError:
+            value = math.nan
+        if not problem and not math.isfinite(value):
+            problem = f"{column} = {row[column]!r}: must be a finite number"
+    if problem:
+        raise ValueError(f"{path}: line {line}: {problem}")
 
 
 def metrics_path(folder: Path) -> Path | None:
@@ -166,3 +217,8 @@ class Progress:
     def close(self) -> None:
         """End the bar."""
         self._bar.close()
+
+
+def _whole(text: str) -> bool:
+    """Whether ``text`` is a whole number at least 0 in ASCII digits."""
+    return text.isascii() and text.isdigit()

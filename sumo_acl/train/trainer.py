@@ -182,7 +182,7 @@ class Trainer:
             if resume and not checkpoint.exists():
                 self._restart = self._files_of_unstarted_run(config_text)
                 kept = self.folder / METRICS_FILE
-                rows = len(read_metrics(kept)) if kept.exists() else 0
+                rows = len(read_metrics(kept, rows=0)) if kept.exists() else 0
                 self.notice = (
                     f"--resume: no checkpoint in {self.folder}; starting the run from the "
                     f"beginning" + (f" (dropping {rows} episode rows)" if rows else "")
@@ -419,7 +419,7 @@ class Trainer:
                 ) from None
         outcomes: deque[bool] = deque(maxlen=TAIL_EPISODES)
         if state is not None:
-            rows = read_metrics(self.folder / METRICS_FILE)[:done]
+            rows = read_metrics(self.folder / METRICS_FILE, rows=done)[:done]
             outcomes.extend(r["outcome"] == "success" for r in rows)
             if state["complete"]:
                 return TrainSummary(done, steps, wall_before, _rate(outcomes), faults, self.folder)
