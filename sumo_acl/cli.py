@@ -266,12 +266,20 @@ def _evaluate_snapshots(args: argparse.Namespace) -> int:
         raise UsageError("--out: --snapshots writes RUN_DIR/evals.csv; give no --out")
     if args.split != "test":
         raise UsageError("--split: --snapshots tests on the test scenes only")
+    # Flags that do nothing here are refused, not ignored: the snapshots are our policy files,
+    # and their curves count outcomes only.
+    if args.trust_pickle:
+        raise UsageError("--trust-pickle: --snapshots tests the run's own policy files, not .zip")
+    if args.no_ssm:
+        raise UsageError("--no-ssm: --snapshots measures no surrogate safety measures anyway")
     from sumo_acl.evaluation.output import run_scenario
 
     n_sv = parse_n_sv(args.n_sv)
-    # The run's own scenario (its run.toml), unless --scenario names another.
+    # The run's own scenario (its run.toml), unless --scenario names another; then --network,
+    # --traffic and --ego-arm as for a policy (evals.toml keys the results by all of them).
     own = None if args.scenario is not None else run_scenario(args.snapshots)
     scenario = own if own is not None else load_scenario(args.scenario)
+    scenario = overridden(scenario, args.network, args.traffic, args.ego_arm)
     print(f"evaluating the snapshots of {args.snapshots} on {args.backend}: N_sv "
           f"{','.join(map(str, n_sv))}, {args.episodes} episodes each, seed {args.seed}, "
           f"{args.jobs} process(es)")  # fmt: skip

@@ -1207,3 +1207,59 @@ def test_a_resume_whose_metrics_csv_is_broken(
     argv = ["train", "--scenario", str(scenario_file), "--episodes", "3", "--eval-episodes",
             "0", "--no-progress", "--out", str(run), "--resume"]  # fmt: skip
     refused(argv, expected, capsys, tmp_path / "nothing")
+
+
+@pytest.mark.parametrize(
+    ("change", "expected"),
+    [
+        ("a broken snapshot", "policy file"),  # B7: evals.toml was left behind
+        ("garbage index", "snapshots.csv: line 2 'garbage' is not 'episode,step,wall_s,file'"),
+        ("another header", "snapshots.csv: not a snapshots index"),  # D1
+        ("--no-ssm", "--no-ssm: --snapshots measures no surrogate safety measures"),  # C2
+        ("--trust-pickle", "--trust-pickle: --snapshots tests the run's own policy files"),
+    ],
+)
+def test_evaluate_snapshots_refusals_leave_the_run_as_it_was(
+    change: str,
+    expected: str,
+    two_runs: tuple[Path, Path, Path],
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    run = tmp_path / "run"
+    shutil.copytree(two_runs[1], run)
+    index = run / "snapshots.csv"
+    flags: list[str] = []
+    if change == "a broken snapshot":
+        first = index.read_text().splitlines()[1].split(",")[-1]
+        (run / first).write_text("not a policy")
+    elif change == "garbage index":
+        index.write_text("episode,step,wall_s,file\ngarbage\n")
+    elif change == "another header":
+        index.write_text("a,b\n1,2\n")
+    else:
+        flags = [change]
+    argv = ["evaluate", "--snapshots", str(run), "--backend", "highway", "--episodes", "1",
+            "--n-sv", "0", "--no-progress", *flags]  # fmt: skip
+    refused(argv, expected, capsys, tmp_path)
+
+
+def test_evaluate_snapshots_keys_its_results_by_network_and_traffic(
+    two_runs: tuple[Path, Path, Path], tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """C2: --network, --traffic and --ego-arm were ignored with --snapshots."""
+    run = tmp_path / "run"
+    shutil.copytree(two_runs[1], run)
+    other = tmp_path / "nets" / "other"
+    shutil.copytree(ROOT / "networks" / "cross4", other)
+    argv = ["evaluate", "--snapshots", str(run), "--backend", "highway", "--episodes", "1",
+            "--n-sv", "0", "--no-progress"]  # fmt: skip
+    assert main([*argv, "--network", str(other), "--traffic", "fixed"]) == 0
+    made = (run / "evals.toml").read_text()
+    assert 'network = "other"' in made
+    capsys.readouterr()
+    refused([*argv, "--traffic", "fixed"], "network = 'other' there, 'cross4' here", capsys,
+            tmp_path)  # fmt: skip
+    refused([*argv, "--network", str(other)], "made with other settings (scenario = ", capsys,
+            tmp_path)  # fmt: skip
+    assert (run / "evals.toml").read_text() == made

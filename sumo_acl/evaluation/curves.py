@@ -174,8 +174,6 @@ def evaluate_snapshots(
                 f"{out}: made with other settings ({listed}); delete it and {sidecar.name} to "
                 "evaluate anew"
             )
-    else:
-        atomic_write_text(sidecar, snapshot_settings_text(wanted))
     have = {p.episode for p in points}
     todo = [
         _Job(
@@ -194,19 +192,21 @@ def evaluate_snapshots(
     ]
     if not todo:
         return out
+
+    def keep(result: list[CurvePoint]) -> None:
+        if not points:  # the first points: what made them goes beside them, not before
+            atomic_write_text(sidecar, snapshot_settings_text(wanted))
+        points.extend(result)
+        _write(out, points)
+        if on_snapshot is not None:
+            on_snapshot(result[0].episode)
+
     if jobs == 1:
-        results = map(_run, todo)
-        for result in results:
-            points += result
-            _write(out, points)
-            if on_snapshot is not None:
-                on_snapshot(result[0].episode)
+        for result in map(_run, todo):
+            keep(result)
         return out
     # spawn: a forked child would inherit this process's torch threads and any SUMO.
     with mp.get_context("spawn").Pool(min(jobs, len(todo))) as pool:
         for result in pool.imap_unordered(_run, todo):
-            points += result
-            _write(out, points)
-            if on_snapshot is not None:
-                on_snapshot(result[0].episode)
+            keep(result)
     return out

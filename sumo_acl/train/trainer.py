@@ -67,6 +67,7 @@ POLICY_FILE = "policy.pt"
 #: Policy snapshots during training, ``snapshots/policy_EPISODE.pt``, indexed in snapshots.csv.
 SNAPSHOT_DIR = "snapshots"
 SNAPSHOT_INDEX = "snapshots.csv"
+SNAPSHOT_HEADER = "episode,step,wall_s,file"
 CONFIG_FILE = "run.toml"
 #: Everything a run writes into its folder (besides hidden temporaries and its lock).
 RUN_FILES = frozenset(
@@ -677,17 +678,32 @@ def write_snapshot_index(path: Path, rows: list[tuple[int, int, float, str]]) ->
     """Write a ``snapshots.csv`` whole (atomically) from :func:`read_snapshot_index`'s rows."""
     atomic_write_text(
         path,
-        "episode,step,wall_s,file\n"
+        SNAPSHOT_HEADER
+        + "\n"
         + "".join(f"{e},{st},{w:.3f},{SNAPSHOT_DIR}/{n}\n" for e, st, w, n in rows),
     )
 
 
 def read_snapshot_index(path: Path) -> list[tuple[int, int, float, str]]:
     """Rows of a ``snapshots.csv``: (episodes trained, env steps, wall s, policy file name)."""
+    try:
+        lines = path.read_text(encoding="utf-8").splitlines()
+    except UnicodeDecodeError:
+        raise ValueError(f"{path}: not a snapshots index (not UTF-8 text)") from None
+    if not lines or lines[0] != SNAPSHOT_HEADER:
+        raise ValueError(f"{path}: not a snapshots index (its first line is not {SNAPSHOT_HEADER})")
     rows = []
-    for line in path.read_text().splitlines()[1:]:
-        episode, step, wall, file = line.split(",")
-        rows.append((int(episode), int(step), float(wall), Path(file).name))
+    for number, line in enumerate(lines[1:], start=2):
+        try:
+            episode, step, wall, file = line.split(",")
+            row = (int(episode), int(step), float(wall), Path(file).name)
+        except ValueError:
+            raise ValueError(
+                f"{path}: line {number} {line[:40]!r} is not 'episode,step,wall_s,file'"
+            ) from None
+        if min(row[0], row[1]) < 0 or not math.isfinite(row[2]) or not row[3].endswith(".pt"):
+            raise ValueError(f"{path}: line {number} {line[:40]!r}: out of range")
+        rows.append(row)
     return rows
 
 
