@@ -497,12 +497,14 @@ def _compare(args: argparse.Namespace) -> int:
 
 def _sweep(args: argparse.Namespace) -> int:
     from sumo_acl.sweep.config import load_sweep
-    from sumo_acl.sweep.driver import import_ray, run_sweep, summary_lines
+    from sumo_acl.sweep.driver import check_reachable, import_ray, run_sweep, summary_lines
 
     import_ray()  # first: without Ray, say how to install it before reading anything
     config = load_sweep(args.config)
     if args.ray_cpus is not None and args.ray_address:
         raise ConfigError("--ray-cpus: for local Ray only; a cluster has the CPUs it has")
+    if args.ray_address:
+        check_reachable(args.ray_address)  # ray.init would wait minutes where nothing listens
     where = args.ray_address or "local Ray on this machine"
     if args.ray_cpus is not None:
         where += f", {args.ray_cpus} CPU(s)"

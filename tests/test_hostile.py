@@ -156,6 +156,9 @@ FLAGS: list[tuple[list[str], str]] = [
     (["evaluate", "--driver", "keep", "--out", "/proc/self"], "a symbolic link"),
     (["evaluate", "--driver", "keep", "--out", "/proc/1"], "holds other files than"),
     (["train", "--out", "/proc/self/fd"], "--out /proc/self/fd"),
+    # D9: the reward audit on a junction family named no family
+    (["reward-audit", "--scenario", str(ROOT / "scenarios" / "family.toml"), "--episodes", "1",
+      "--backend", "highway"], "a junction family; the gap drivers (and the reward audit)"),
     # C17: more arms than a junction here has, and arms the junction eats up
     (["network", "generate", "--arms", ",".join(f"A{i}:{30 * i}" for i in range(12)), "--out",
       "n"], "arms: 12 given; a junction here has at most 8"),
@@ -619,6 +622,13 @@ SWEEP_CASES = [
     (("SCENARIO", "bad.toml"), "[ppo]\ngamma = 7.0\n", "ppo.gamma = 7.0"),
     (("checkpoint_every = 1", 'checkpoint_every = 1\nhighway_methods = ["rd-acppo-lp"]'), None,
      "train.highway_methods"),
+    # D10: the same run twice, an out that is a file, an unbounded episode count
+    (('methods = ["fixed-ppo"]', 'methods = ["fixed-ppo", "fixed-ppo"]'), None,
+     "train.methods = ['fixed-ppo', 'fixed-ppo']: 'fixed-ppo' given twice"),
+    (("seeds = [4]", "seeds = [4, 5, 4]"), None, "train.seeds = [4, 5, 4]: 4 given twice"),
+    (("n_sv = [0]", "n_sv = [0, 0]"), None, "evaluate.n_sv = [0, 0]: 0 given twice"),
+    (('out = "sweep"', 'out = "sweep.toml/runs"'), None, "sweep.toml is a file, not a folder"),
+    (("episodes = 2", "episodes = 100000000"), None, "train.episodes = 100000000: must be <="),
 ]  # fmt: skip
 
 
@@ -640,6 +650,23 @@ def test_bad_sweep_files(
     path = tmp_path / "sweep.toml"
     path.write_text(text)
     refused(["sweep", "--config", str(path)], expected, capsys, tmp_path)
+
+
+def test_a_sweep_on_an_unreachable_ray_address(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """D10: ray.init waited minutes on an address where nothing listens."""
+    pytest.importorskip("ray")
+    (tmp_path / "ok.toml").write_text((ROOT / "scenarios" / "paper.toml").read_text().replace(
+        'dir = "../networks/cross4"', f'dir = "{ROOT / "networks" / "cross4"}"'))  # fmt: skip
+    path = tmp_path / "sweep.toml"
+    path.write_text(SWEEP.replace("SCENARIO", "ok.toml"))
+    start = time.monotonic()
+    refused(["sweep", "--config", str(path), "--ray-address", "127.0.0.1:1"],
+            "--ray-address 127.0.0.1:1: nothing answers there", capsys, tmp_path)  # fmt: skip
+    refused(["sweep", "--config", str(path), "--ray-address", "nowhere"],
+            "--ray-address 'nowhere': give HOST:PORT", capsys, tmp_path)  # fmt: skip
+    assert time.monotonic() - start < 30
 
 
 # --- the env's Python API: refused calls, and the env usable afterwards -------------------
@@ -1263,3 +1290,28 @@ def test_evaluate_snapshots_keys_its_results_by_network_and_traffic(
     refused([*argv, "--network", str(other)], "made with other settings (scenario = ", capsys,
             tmp_path)  # fmt: skip
     assert (run / "evals.toml").read_text() == made
+
+
+@pytest.mark.parametrize("trust_pickle", [False, True])
+def test_an_sb3_zip_with_nan_weights(
+    trust_pickle: bool, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """D4: an SB3 .zip with NaN weights was evaluated (every greedy action 0)."""
+    sb3 = pytest.importorskip("stable_baselines3")
+    from sumo_acl.envs.observation import observation_shape
+
+    shape = observation_shape(load_scenario().observation)
+
+    class Spaces(gym.Env[np.ndarray, np.int64]):
+        observation_space = gym.spaces.Box(-np.inf, np.inf, shape, np.float32)
+        action_space = gym.spaces.Discrete(5)
+
+    model = sb3.PPO("MlpPolicy", Spaces(), n_steps=64, batch_size=64, device="cpu")
+    with torch.no_grad():
+        next(iter(model.policy.action_net.parameters()))[0, 0] = float("nan")
+    model.save(tmp_path / "model.zip")
+    argv = ["evaluate", "--policy", str(tmp_path / "model.zip"), "--episodes", "1", "--n-sv",
+            "0", "--no-progress", "--out", str(tmp_path / "out"),
+            *(["--trust-pickle"] if trust_pickle else [])]  # fmt: skip
+    refused(argv, "model.zip: non-finite weights (NaN or inf) in action_net.weight", capsys,
+            tmp_path)  # fmt: skip

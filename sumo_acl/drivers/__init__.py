@@ -32,8 +32,14 @@ __all__ = [
 
 def gap_settings(scenario: Scenario) -> GapSettings:
     """The gap rule's settings for a scenario: its scales, vehicle size, EV limits, stop lines."""
-    from sumo_acl.envs.intersection import resolve_ego_arm
+    from sumo_acl.envs.intersection import is_family, resolve_ego_arm
     from sumo_acl.netgen import network_files
+
+    if is_family(scenario):  # the rule reads one network's stop lines
+        raise ValueError(
+            f"network.dir = {scenario.network.dir}: a junction family; the gap drivers (and "
+            "the reward audit) run on one network at a time: give a scenario on one member"
+        )
     from sumo_acl.netgen.layout import read_layout
     from sumo_acl.netgen.spec import in_edge, load_spec
 

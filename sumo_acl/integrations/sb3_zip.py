@@ -65,6 +65,10 @@ def load_sb3_policy(
             f"policy file {path}: not a readable stable-baselines3 .zip ({first_line(err)})"
         ) from None
     _check_spaces(path, policy, tuple(obs_shape))
+    for name, tensor in policy.state_dict().items():
+        # A NaN weight makes every greedy action the first one, with no error at all.
+        if tensor.is_floating_point() and not torch.isfinite(tensor).all():
+            raise ValueError(f"policy file {path}: non-finite weights (NaN or inf) in {name}")
     policy.set_training_mode(False)
     return policy
 

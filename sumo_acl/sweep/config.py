@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Literal
 
 from sumo_acl.curriculum import METHODS
+from sumo_acl.scenario.schema import MAX_EPISODES
 from sumo_acl.typedconfig import ConfigError, load_file, read_toml, setting
 
 Method = Literal[
@@ -23,12 +24,12 @@ class TrainSweep:
     methods: tuple[Method, ...] = METHODS  # type: ignore[assignment]
     seeds: tuple[int, ...] = setting((0, 1, 2), ge=0, le=2**32 - 1)
     backends: tuple[BackendName, ...] = ("sumo",)
-    episodes: int = setting(20000, ge=1)
-    checkpoint_every: int = setting(500, ge=1)
+    episodes: int = setting(20000, ge=1, le=MAX_EPISODES)
+    checkpoint_every: int = setting(500, ge=1, le=MAX_EPISODES)
     highway_methods: tuple[Method, ...] = ()
     """The methods trained on highway-env (when ``backends`` has it), a subset of ``methods``;
     empty: all of them. highway-env steps about 10x slower than SUMO."""
-    highway_episodes: int = setting(0, ge=0)
+    highway_episodes: int = setting(0, ge=0, le=MAX_EPISODES)
     """Episodes per highway-env run (the paper trains 8000 there); 0: ``episodes``."""
 
     def episodes_on(self, backend: str) -> int:
@@ -50,7 +51,7 @@ class EvalSweep:
 
     backends: tuple[BackendName, ...] = ("sumo",)
     """Backends to test on; empty: no evaluation."""
-    episodes: int = setting(200, ge=1)
+    episodes: int = setting(200, ge=1, le=MAX_EPISODES)
     """Test episodes per N_sv."""
     n_sv: tuple[int, ...] = setting((0, 1, 2, 3, 4, 5, 6), ge=0, le=6)
     seed: int = setting(0, ge=0, le=2**32 - 1)
@@ -80,6 +81,17 @@ class SweepConfig:
         ):
             if not values:
                 raise ConfigError(f"{name}: empty; name at least one")
+        for name, values in (
+            ("train.methods", self.train.methods),
+            ("train.seeds", self.train.seeds),
+            ("train.backends", self.train.backends),
+            ("train.highway_methods", self.train.highway_methods),
+            ("evaluate.backends", self.evaluate.backends),
+            ("evaluate.n_sv", self.evaluate.n_sv),
+        ):
+            twice = [v for v in dict.fromkeys(values) if values.count(v) > 1]
+            if twice:  # the same run twice would be trained twice into one folder
+                raise ConfigError(f"{name} = {list(values)}: {twice[0]!r} given twice")
         extra = [m for m in self.train.highway_methods if m not in self.train.methods]
         if extra:
             raise ConfigError(
@@ -116,6 +128,10 @@ def load_sweep(path: str | Path) -> SweepConfig:
     config = replace(
         config, out=resolve(config.out), scenarios=tuple(resolve(s) for s in config.scenarios)
     )
+    out = Path(config.out)
+    blocker = next((p for p in (out, *out.parents) if p.exists()), None)
+    if blocker is not None and not blocker.is_dir():
+        raise ConfigError(f"{path}: out = {config.out}: {blocker} is a file, not a folder")
     for scenario in config.scenarios:  # every one loads before any task is dispatched
         try:
             load_scenario(scenario)

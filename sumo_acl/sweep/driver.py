@@ -25,6 +25,7 @@ from sumo_acl.sweep.plan import (
     train_complete,
 )
 from sumo_acl.sweep.tasks import eval_task, train_task
+from sumo_acl.typedconfig import ConfigError
 
 RAY_MISSING = (
     "sweeps run on Ray, which is not installed; install it with: pip install 'sumo-acl[ray]'"
@@ -84,6 +85,30 @@ class _Progress:
 
     def done(self, n: int = 1) -> None:
         self.bar.update(n)
+
+
+#: How long a Ray cluster's address gets to answer before the sweep gives up, s (ray.init
+#: itself waits minutes on an address where nothing listens).
+RAY_CONNECT_TIMEOUT_S = 10.0
+
+
+def check_reachable(address: str) -> None:
+    """Refuse, in one line, a ``--ray-address`` HOST:PORT at which nothing answers."""
+    import socket
+
+    if address == "auto" or address.startswith("local"):
+        return  # Ray finds (or refuses) these itself, at once
+    host, _, port = address.removeprefix("ray://").rpartition(":")
+    if not host or not port.isdigit():
+        raise ConfigError(f"--ray-address {address!r}: give HOST:PORT (or ray://HOST:PORT, auto)")
+    try:
+        socket.create_connection((host, int(port)), timeout=RAY_CONNECT_TIMEOUT_S).close()
+    except OSError as err:
+        reason = "no answer" if isinstance(err, TimeoutError) else (err.strerror or str(err))
+        raise ConfigError(
+            f"--ray-address {address}: nothing answers there ({reason} within "
+            f"{RAY_CONNECT_TIMEOUT_S:g} s); is the Ray cluster up?"
+        ) from None
 
 
 def run_sweep(
