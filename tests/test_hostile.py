@@ -830,6 +830,8 @@ def two_runs(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path, Path
         ("another seed's", "another run's (its settings are not those of"),
         ("an older one of another method", "does not fit this run (no 'weights')"),
         ("a bare version", "not a run's checkpoint (no ppo, curriculum, episodes"),
+        ("a list", "not a run's checkpoint (a list)"),  # D3: an AttributeError traceback
+        ("episodes 'x'", "not a run's checkpoint (episodes = 'x')"),  # D3: named no file
     ],
 )
 def test_a_checkpoint_of_another_run_is_refused(
@@ -853,6 +855,11 @@ def test_a_checkpoint_of_another_run_is_refused(
         capsys.readouterr()
     elif change == "a bare version":
         torch.save({"version": 2}, run / "checkpoint.pt")
+    elif change == "a list":
+        torch.save([1, 2], run / "checkpoint.pt")
+    elif change == "episodes 'x'":
+        state = torch.load(run / "checkpoint.pt", weights_only=True)
+        torch.save({**state, "episodes": "x"}, run / "checkpoint.pt")
     else:
         state = torch.load(fixed / "checkpoint.pt", weights_only=True)
         if change.startswith("an older"):

@@ -302,6 +302,10 @@ class Trainer:
             raise ValueError(
                 f"checkpoint {path}: unreadable, torn or not a checkpoint ({first_line(err)})"
             ) from None
+        if not isinstance(state, dict):
+            raise ValueError(
+                f"checkpoint {path}: not a run's checkpoint (a {type(state).__name__})"
+            )
         version = state.get("version")
         if isinstance(version, int) and version < CHECKPOINT_VERSION:
             raise ValueError(
@@ -314,6 +318,15 @@ class Trainer:
         missing = [k for k in CHECKPOINT_KEYS if k not in state]
         if missing:
             raise ValueError(f"checkpoint {path}: not a run's checkpoint (no {', '.join(missing)})")
+        counts = ("episodes", "steps", "faults")
+        wrong = [k for k in counts if type(state[k]) is not int or state[k] < 0]
+        wrong += [] if type(state["last_snapshot"]) is int else ["last_snapshot"]
+        wrong += [] if isinstance(state["complete"], bool) else ["complete"]
+        wrong += [] if isinstance(state["wall_s"], (int, float)) else ["wall_s"]
+        if wrong:
+            raise ValueError(
+                f"checkpoint {path}: not a run's checkpoint ({wrong[0]} = {state[wrong[0]]!r})"
+            )
         return state
 
     def run(self) -> TrainSummary:
