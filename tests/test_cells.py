@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+from collections import Counter
 from pathlib import Path
 
 import pytest
@@ -31,7 +32,9 @@ def put_eval(folder: Path, outcomes: list[tuple[int, str]], **settings: object) 
     rows = [f"{n},left,{2**31 + i},{o},12.0,1.0,," for i, (n, o) in enumerate(outcomes)]
     header = "n_sv,task,seed,outcome,time,return,min_ttc,min_pet"
     (folder / "episodes.csv").write_text("\n".join([header, *rows]) + "\n")
-    values = {"policy": "p.pt", "backend": "sumo", "episodes": 1,
+    # As evaluate writes it: episodes per N_sv at least what any N_sv holds.
+    most = max(Counter(n for n, _ in outcomes).values(), default=1)
+    values = {"policy": "p.pt", "backend": "sumo", "episodes": most,
               "n_sv": sorted({n for n, _ in outcomes}), "seed": 0, "ssm": False,
               "scenario": "s.toml", **settings}  # fmt: skip
     (folder / "eval.toml").write_text(

@@ -1105,10 +1105,13 @@ EPISODE_EDITS = [
     ("exploded", lambda rows: [rows[0], re.sub(r",(success|collision|timeout|offroad),",
      ",exploded,", rows[1]), *rows[2:]], "line 2: outcome = 'exploded'"),
     ("duplicated", lambda rows: [*rows, rows[-1]], "3 episodes at N_sv = 1 (1 seeds twice)"),
+    ("copied in", lambda rows: [*rows, rows[-1].replace(",", "9,", 3).replace("9,", ",", 2)],
+     "3 episodes at N_sv = 1; its eval.toml says 2 at N_sv [0, 1]"),
     ("time nan", lambda rows: [rows[0], re.sub(r"^((?:[^,]*,){4})[^,]*", r"\1nan", rows[1]),
      *rows[2:]], "line 2: time = nan, return = "),
     ("cut", lambda rows: [*rows[:-1], rows[-1][:9]], "line 5 is cut short"),
-    ("a row gone", lambda rows: rows[:-1], "1 episodes at N_sv = 1; its eval.toml says 2"),
+    ("N_sv 2", lambda rows: [rows[0], "2" + rows[1][1:], *rows[2:]],
+     "1 episodes at N_sv = 2; its eval.toml says 2 at N_sv [0, 1]"),
 ]  # fmt: skip
 
 

@@ -152,16 +152,20 @@ def _checked_record(path: Path, line: int, r: dict[str, Any]) -> EpisodeRecord:
 def _check_episodes_of(
     path: Path, records: Sequence[EpisodeRecord], settings: EvalSettings
 ) -> None:
-    """The records must be the episodes ``settings`` ran: per N_sv as many, each seed once."""
-    for n in sorted({r.n_sv for r in records} | set(settings.n_sv)):
+    """The records must fit what ``settings`` ran: its N_sv, at most its episodes, seeds once.
+
+    At most, not exactly: an N_sv cell with fewer episodes is still an evaluation (the report's
+    pooled rates weigh it so), while more, or a seed twice, is rows copied in.
+    """
+    for n in sorted({r.n_sv for r in records}):
         seeds = [r.seed for r in records if r.n_sv == n]
-        expected = settings.episodes if n in settings.n_sv else 0
-        if len(seeds) != expected or len(set(seeds)) != len(seeds):
-            twice = len(seeds) - len(set(seeds))
+        twice = len(seeds) - len(set(seeds))
+        if n not in settings.n_sv or len(seeds) > settings.episodes or twice:
+            said = f"{settings.episodes} at N_sv {list(settings.n_sv)}"
             raise ValueError(
                 f"{path}: {len(seeds)} episodes at N_sv = {n}"
                 + (f" ({twice} seeds twice)" if twice else "")
-                + f"; its {SETTINGS_FILE} says {expected}: not the evaluation it ran"
+                + f"; its {SETTINGS_FILE} says {said}: not the evaluation it ran"
             )
 
 
