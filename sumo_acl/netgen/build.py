@@ -197,8 +197,10 @@ def _check_against_spec(
     for arm in spec.arms:
         end = net.find(f"junction[@id='{arm.name}']")
         try:
-            length = math.hypot(float(end.get("x", "")), float(end.get("y", "")))  # type: ignore[union-attr]
-        except (AttributeError, ValueError):
+            if end is None:
+                raise ValueError
+            length = math.hypot(float(end.get("x", "")), float(end.get("y", "")))
+        except ValueError:
             differences.append(f"no end junction {arm.name!r}")
             continue
         if abs(length - spec.arm_length) > SPEC_TOLERANCE:
