@@ -67,6 +67,7 @@ def main() -> None:
             family = FamilySpec(
                 name=f"real-{part}",
                 source=f"{len(members)} junctions of the SUMO game maps bs3d and A10KW",
+                members=tuple(sorted(m for m, _, _ in members)),
             )
             header = (
                 f"# Real junctions (sumo-acl), the {part} part of the suite: imported with\n"
@@ -75,7 +76,7 @@ def main() -> None:
             )
             text = header + "\n".join(
                 line for line in dumps(family).splitlines()
-                if line.startswith(("name", "source"))
+                if line.startswith(("name", "source", "members"))
             ) + "\n"  # fmt: skip
             (swap.tmp / FAMILY_FILE).write_text(text, encoding="utf-8")
             swap.commit()

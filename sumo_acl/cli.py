@@ -331,12 +331,20 @@ def _evaluate_snapshots(args: argparse.Namespace) -> int:
         raise UsageError("--out: --snapshots writes RUN_DIR/evals.csv; give no --out")
     if args.split != "test":
         raise UsageError("--split: --snapshots tests on the test scenes only")
+    # Flags that do nothing here are refused, not ignored: the snapshots are our policy files,
+    # and their curves count outcomes only.
+    if args.trust_pickle:
+        raise UsageError("--trust-pickle: --snapshots tests the run's own policy files, not .zip")
+    if args.no_ssm:
+        raise UsageError("--no-ssm: --snapshots measures no surrogate safety measures anyway")
     from sumo_acl.evaluation.output import run_scenario
 
     n_sv = parse_n_sv(args.n_sv)
-    # The run's own scenario (its run.toml), unless --scenario names another.
+    # The run's own scenario (its run.toml), unless --scenario names another; then --network,
+    # --traffic and --ego-arm as for a policy (evals.toml keys the results by all of them).
     own = None if args.scenario is not None else run_scenario(args.snapshots)
     scenario = own if own is not None else load_scenario(args.scenario)
+    scenario = overridden(scenario, args.network, args.traffic, args.ego_arm)
     print(f"evaluating the snapshots of {args.snapshots} on {args.backend}: N_sv "
           f"{','.join(map(str, n_sv))}, {args.episodes} episodes each, seed {args.seed}, "
           f"{args.jobs} process(es)")  # fmt: skip
@@ -544,8 +552,6 @@ def _compare(args: argparse.Namespace) -> int:
         trace_policy=args.trace_policy, trace=not args.no_trace, scenario=args.scenario,
         timings=args.timings, command=command, track=args.track,
     )  # fmt: skip
-    if args.timings is not None and not args.timings.is_file():
-        raise FileNotFoundError(f"--timings {args.timings}: not found")
     # The report folder may hold other files (design notes beside the report): each file of
     # the report is written atomically, report.md last.
     check_out(args.out, "a report", ours=lambda _: True)
@@ -556,12 +562,14 @@ def _compare(args: argparse.Namespace) -> int:
 
 def _sweep(args: argparse.Namespace) -> int:
     from sumo_acl.sweep.config import load_sweep
-    from sumo_acl.sweep.driver import import_ray, run_sweep, summary_lines
+    from sumo_acl.sweep.driver import check_reachable, import_ray, run_sweep, summary_lines
 
     import_ray()  # first: without Ray, say how to install it before reading anything
     config = load_sweep(args.config)
     if args.ray_cpus is not None and args.ray_address:
         raise ConfigError("--ray-cpus: for local Ray only; a cluster has the CPUs it has")
+    if args.ray_address:
+        check_reachable(args.ray_address)  # ray.init would wait minutes where nothing listens
     where = args.ray_address or "local Ray on this machine"
     if args.ray_cpus is not None:
         where += f", {args.ray_cpus} CPU(s)"

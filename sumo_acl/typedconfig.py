@@ -155,6 +155,17 @@ def load(cls: type[T], data: Mapping[str, Any]) -> T:
     return _build(cls, data, "")
 
 
+def check(obj: T, what: str) -> T:
+    """``obj`` (a dataclass tree built in code) held to the checks of a loaded file.
+
+    Errors start with ``what`` (e.g. "scenario"), then name the field as a file's would.
+    """
+    try:
+        return load(type(obj), dataclasses.asdict(obj))  # type: ignore[call-overload]
+    except ConfigError as err:
+        raise ConfigError(f"{what}: {err}") from None
+
+
 def missing_keys(cls: type, data: Mapping[str, Any], prefix: str = "") -> list[str]:
     """The settings of ``cls`` that ``data`` leaves out: a whole table by its name."""
     out: list[str] = []

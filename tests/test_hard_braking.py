@@ -216,8 +216,11 @@ def test_the_report_table_has_the_mean_over_seeds() -> None:
 
 @pytest.mark.parametrize("backend", sorted(BACKENDS))
 def test_hard_braking_is_counted_only_when_asked(backend: str) -> None:
-    """Training envs skip the count (it costs time); info then has no such key."""
-    env = gym.make(BACKENDS[backend], scenario=scene(36.7, 15.0, 7.6))
+    """Training envs whose reward does not price it skip the count (it costs time); info then
+    has no such key."""
+    base = scene(36.7, 15.0, 7.6)
+    unpriced = dataclasses.replace(base, reward=dataclasses.replace(base.reward, hard_braking=0.0))
+    env = gym.make(BACKENDS[backend], scenario=unpriced)
     try:
         env.reset(seed=0, options={"n_sv": 1, "task": "straight"})
         info = env.step(4)[4]

@@ -156,7 +156,16 @@ FLAGS: list[tuple[list[str], str]] = [
     (["evaluate", "--driver", "keep", "--out", "/proc/self"], "a symbolic link"),
     (["evaluate", "--driver", "keep", "--out", "/proc/1"], "holds other files than"),
     (["train", "--out", "/proc/self/fd"], "--out /proc/self/fd"),
-]
+    # D9: the reward audit on a junction family named no family
+    (["reward-audit", "--scenario", str(ROOT / "scenarios" / "family.toml"), "--episodes", "1",
+      "--backend", "highway"], "a junction family; the gap drivers (and the reward audit)"),
+    # C17: more arms than a junction here has, and arms the junction eats up
+    (["network", "generate", "--arms", ",".join(f"A{i}:{30 * i}" for i in range(12)), "--out",
+      "n"], "arms: 12 given; a junction here has at most 8"),
+    (["network", "generate", "--arms", ",".join(f"A{i}:{45 * i}" for i in range(8)),
+      "--arm-length", "30", "--out", "n"], "m of it (at least 10 m needed)"),
+    (["network", "generate", "--name", "n" * 300, "--out", "n"], "300 characters; at most 64"),
+]  # fmt: skip
 
 
 @pytest.mark.parametrize(("argv", "expected"), FLAGS, ids=[" ".join(a) or "-" for a, _ in FLAGS])
@@ -282,6 +291,9 @@ def test_bad_scenario_files(
         ("network.dir", "nowhere", "nowhere: no such folder"),
         ("ego.start_speed_index", 9, "start_speed_index"),
         ("traffic.spawn_speed", [4.0, 15.0], "above the network's speed limit"),
+        # C6: a start range wholly beyond the 89 m approaches was clamped without a word
+        ("traffic.spawn_distance", [90.0, 95.0], "every start lies beyond arm E's approach"),
+        ("ego.start_distance", [89.5, 95.0], "ego.start_distance = [89.5, 95.0]: every start"),
     ],
 )
 def test_scenario_values_that_only_the_network_or_other_fields_refuse(
@@ -319,8 +331,15 @@ def _spec_cases() -> list[tuple[str, Any]]:
         [{"name": "E", "angle": "x"}, {"name": "W", "angle": 180.0}],
         [{"name": "E", "angle": 0.0, "priority": 0}, {"name": "W", "angle": 180.0}],
         [{"name": "E", "angle": 0.0, "speed": 3}, {"name": "W", "angle": 180.0}],
+        # D5: a name with a final newline passed the check ("$" matches before it)
+        [
+            {"name": "E\n", "angle": 0.0},
+            {"name": "W", "angle": 180.0},
+            {"name": "S", "angle": 270.0},
+        ],
+        [{"name": f"A{i}", "angle": 30.0 * i} for i in range(12)],  # C17: over MAX_ARMS
     ]
-    return cases + [("arms", a) for a in arms]
+    return cases + [("name", "n" * 300)] + [("arms", a) for a in arms]  # D6: a 300-char name
 
 
 SPEC_CASES = _spec_cases()
@@ -363,7 +382,16 @@ NETWORK_CASES = [
     ("spec.toml", "lanes = 'two'\n", "spec.toml"),
     ("spec.toml", None, "missing spec.toml"),
     ("junction.net.xml", None, "missing junction.net.xml"),
-]
+    # A6: the sumocfg loads another network than the one checked
+    ("junction.sumocfg", "s/junction.net.xml/..\\/other\\/junction.net.xml/",
+     "<net-file> is '../other/junction.net.xml', expected 'junction.net.xml'"),
+    ("junction.sumocfg", "s/ *<route-files[^>]*>//", "<route-files> is None"),
+    # C10: spec.toml out of step with the net SUMO drives on
+    ("spec.toml", "s/arm_length = 100.0/arm_length = 120.0/", "arm E 100.00 m long, spec 120 m"),
+    ("spec.toml", "s/speed_limit = 13.89/speed_limit = 11.0/", "speed 13.89, spec speed_limit 11"),
+    ("spec.toml", 's/junction_type = "priority"/junction_type = "allway_stop"/',
+     "junction type 'priority', spec 'allway_stop'"),
+]  # fmt: skip
 
 
 @pytest.mark.parametrize(("file", "content", "expected"), NETWORK_CASES)
@@ -375,6 +403,12 @@ def test_bad_network_files(file: str, content: str | None, expected: str, tmp_pa
     elif content == "no connections":  # parses; SUMO 1.28 died of SIGSEGV on it
         text = (network / file).read_text()
         (network / file).write_text(re.sub(r"\s*<connection [^>]*/>", "", text))
+    elif content.startswith("s/"):  # an edit, as sed's s/pattern/replacement/
+        pattern, replacement = re.split(r"(?<!\\)/", content[2:])[:2]
+        text = (network / file).read_text()
+        edited = re.sub(pattern, replacement.replace("\\/", "/"), text)
+        assert edited != text, content
+        (network / file).write_text(edited)
     else:
         (network / file).write_text(content)
     before = files_under(tmp_path)
@@ -588,6 +622,13 @@ SWEEP_CASES = [
     (("SCENARIO", "bad.toml"), "[ppo]\ngamma = 7.0\n", "ppo.gamma = 7.0"),
     (("checkpoint_every = 1", 'checkpoint_every = 1\nhighway_methods = ["rd-acppo-lp"]'), None,
      "train.highway_methods"),
+    # D10: the same run twice, an out that is a file, an unbounded episode count
+    (('methods = ["fixed-ppo"]', 'methods = ["fixed-ppo", "fixed-ppo"]'), None,
+     "train.methods = ['fixed-ppo', 'fixed-ppo']: 'fixed-ppo' given twice"),
+    (("seeds = [4]", "seeds = [4, 5, 4]"), None, "train.seeds = [4, 5, 4]: 4 given twice"),
+    (("n_sv = [0]", "n_sv = [0, 0]"), None, "evaluate.n_sv = [0, 0]: 0 given twice"),
+    (('out = "sweep"', 'out = "sweep.toml/runs"'), None, "sweep.toml is a file, not a folder"),
+    (("episodes = 2", "episodes = 100000000"), None, "train.episodes = 100000000: must be <="),
 ]  # fmt: skip
 
 
@@ -609,6 +650,23 @@ def test_bad_sweep_files(
     path = tmp_path / "sweep.toml"
     path.write_text(text)
     refused(["sweep", "--config", str(path)], expected, capsys, tmp_path)
+
+
+def test_a_sweep_on_an_unreachable_ray_address(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """D10: ray.init waited minutes on an address where nothing listens."""
+    pytest.importorskip("ray")
+    (tmp_path / "ok.toml").write_text((ROOT / "scenarios" / "paper.toml").read_text().replace(
+        'dir = "../networks/cross4"', f'dir = "{ROOT / "networks" / "cross4"}"'))  # fmt: skip
+    path = tmp_path / "sweep.toml"
+    path.write_text(SWEEP.replace("SCENARIO", "ok.toml"))
+    start = time.monotonic()
+    refused(["sweep", "--config", str(path), "--ray-address", "127.0.0.1:1"],
+            "--ray-address 127.0.0.1:1: nothing answers there", capsys, tmp_path)  # fmt: skip
+    refused(["sweep", "--config", str(path), "--ray-address", "nowhere"],
+            "--ray-address 'nowhere': give HOST:PORT", capsys, tmp_path)  # fmt: skip
+    assert time.monotonic() - start < 30
 
 
 # --- the env's Python API: refused calls, and the env usable afterwards -------------------
@@ -772,6 +830,8 @@ def two_runs(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path, Path
         ("another seed's", "another run's (its settings are not those of"),
         ("an older one of another method", "does not fit this run (no 'weights')"),
         ("a bare version", "not a run's checkpoint (no ppo, curriculum, episodes"),
+        ("a list", "not a run's checkpoint (a list)"),  # D3: an AttributeError traceback
+        ("episodes 'x'", "not a run's checkpoint (episodes = 'x')"),  # D3: named no file
     ],
 )
 def test_a_checkpoint_of_another_run_is_refused(
@@ -795,6 +855,11 @@ def test_a_checkpoint_of_another_run_is_refused(
         capsys.readouterr()
     elif change == "a bare version":
         torch.save({"version": 2}, run / "checkpoint.pt")
+    elif change == "a list":
+        torch.save([1, 2], run / "checkpoint.pt")
+    elif change == "episodes 'x'":
+        state = torch.load(run / "checkpoint.pt", weights_only=True)
+        torch.save({**state, "episodes": "x"}, run / "checkpoint.pt")
     else:
         state = torch.load(fixed / "checkpoint.pt", weights_only=True)
         if change.startswith("an older"):
@@ -857,3 +922,406 @@ def test_a_hand_edited_run_toml_is_one_line(
     argv = ["evaluate", "--policy", str(run / "policy.pt"), "--episodes", "1", "--n-sv", "0",
             "--no-progress", "--out", str(tmp_path / "e")]  # fmt: skip
     refused(argv, expected, capsys, tmp_path / "nothing")
+
+
+# --- round two (reports/2026-12-24-hostile-sweep.md) ---------------------------------------
+
+HUGE_VALUES = [
+    ("curriculum.lp_window", 99999999999999999999, "must be <= 10000000"),  # A7
+    ("curriculum.n_mab", 2**70, "must be <= 10000000"),
+    ("reward.alpha1", 1e308, "reward.alpha1 = 1e+308: must be <= 1000.0"),  # C3
+    ("reward.alpha3", -1e300, "reward.alpha3 = -1e+300: must be >= -1000.0"),
+    ("reward.hard_braking", -1e300, "must be >= -1000.0"),
+    ("ppo.entropy_coef", 1e300, "ppo.entropy_coef = 1e+300: must be <= 1.0"),  # C4
+    ("ppo.max_grad_norm", 1e300, "ppo.max_grad_norm = 1e+300: must be <= 100.0"),
+    ("observation.position_scale", 1e-300, "must be >= 1.0"),  # C5
+    ("observation.velocity_scale", 1e-300, "must be >= 0.1"),
+]
+
+
+@pytest.mark.parametrize(("name", "value", "expected"), HUGE_VALUES)
+def test_numbers_a_run_cannot_use_are_refused_at_load(
+    name: str, value: Any, expected: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Values that overflowed a window, a return, the weights or the observation (A7, C3-C5)."""
+    path = tmp_path / "scenario.toml"
+    path.write_text(_toml(_with(name, value)))
+    argv = ["evaluate", "--driver", "keep", "--scenario", str(path), "--episodes", "1",
+            "--n-sv", "0", "--no-progress", "--out", str(tmp_path / "out")]  # fmt: skip
+    refused(argv, f"{name} = ", capsys, tmp_path)
+    refused(["describe", "--scenario", str(path)], expected, capsys, tmp_path)
+
+
+BUILT_SCENARIOS = [
+    ("ppo", "gamma", 7.0, "scenario: ppo.gamma = 7.0: must be <= 1.0"),
+    ("reward", "alpha1", 1e308, "scenario: reward.alpha1 = 1e+308: must be <= 1000.0"),
+    ("traffic", "length", "x", "scenario: traffic.length = 'x': expected a number"),
+    ("observation", "position_scale", 1e-9, "scenario: observation.position_scale = 1e-09"),
+]
+
+
+@pytest.mark.parametrize("backend", sorted(ENV_IDS))
+@pytest.mark.parametrize(("table", "field", "value", "expected"), BUILT_SCENARIOS)
+def test_a_scenario_built_in_code_is_checked_as_a_file(
+    backend: str, table: str, field: str, value: Any, expected: str
+) -> None:
+    """C16: a Scenario given to gym.make gets the loader's checks (its bounds were unchecked)."""
+    scenario = load_scenario()
+    part = dataclasses.replace(getattr(scenario, table), **{field: value})
+    with pytest.raises(ValueError) as err:
+        gym.make(ENV_IDS[backend], scenario=dataclasses.replace(scenario, **{table: part}))
+    assert str(err.value).startswith(expected) and "\n" not in str(err.value)
+    gym.make(ENV_IDS[backend], scenario=scenario).close()  # the checked one still makes an env
+
+
+@pytest.mark.parametrize("backend", sorted(ENV_IDS))
+@pytest.mark.parametrize("episode", ["never reset", "finished"])
+def test_a_closed_env_says_it_is_closed(backend: str, episode: str) -> None:
+    """D12: every call after close() says the env is closed (step said "call reset() first")."""
+    env = gym.make(ENV_IDS[backend]).unwrapped
+    if episode == "finished":
+        env.reset(seed=0, options={"n_sv": 0})
+        done = False
+        while not done:
+            *_, terminated, truncated, _ = env.step(4)
+            done = terminated or truncated
+    env.close()
+    for call in (lambda: env.step(1), lambda: env.reset(seed=0), lambda: env.reset(options=[1])):
+        with pytest.raises(RuntimeError, match=r"^the env is closed; make a new one$"):
+            call()
+
+
+def test_a_sumo_env_dropped_without_close_frees_the_simulation() -> None:
+    """D13: libsumo runs one simulation per process; a dropped env no longer holds it."""
+    from sumo_acl.envs import SUMO_ENV_ID
+
+    def dropped() -> None:
+        env = gym.make(SUMO_ENV_ID)
+        env.reset(seed=0, options={"n_sv": 1})
+        env.step(1)
+
+    dropped()
+    cycle = gym.make(SUMO_ENV_ID)
+    cycle.reset(seed=0)
+    cycle.unwrapped.me = cycle  # freed only by the garbage collector
+    del cycle
+    env = gym.make(SUMO_ENV_ID)
+    try:
+        _usable(env)
+        with pytest.raises(RuntimeError, match="already has one open; close that env first"):
+            gym.make(SUMO_ENV_ID)  # an open env still holds it
+        _usable(env)
+    finally:
+        env.close()
+    gym.make(SUMO_ENV_ID).close()
+
+
+FAMILY_SPEC_CASES = [
+    ("speed_limit = [10.0, 13.89]", "speed_limit = [0.001, 0.004]",
+     "speed_limit[0] = 0.001: must be >= 1.0"),  # C8: the draw rounded to 0.0 m/s
+    ('name = "heldout"', f'name = "{"f" * 300}"', "300 characters; at most 59"),  # D6
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("old", "new", "expected"), FAMILY_SPEC_CASES)
+def test_bad_family_specs(
+    old: str, new: str, expected: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    text = (ROOT / "networks" / "families" / "heldout.toml").read_text()
+    assert old in text
+    (tmp_path / "family.toml").write_text(text.replace(old, new))
+    argv = ["network", "family", "--spec", str(tmp_path / "family.toml"), "--count", "2",
+            "--out", str(tmp_path / "f")]  # fmt: skip
+    refused(argv, expected, capsys, tmp_path)
+
+
+@pytest.mark.parametrize("change", ["deleted", "foreign", "duplicated", "edited", "no header"])
+def test_a_family_folder_that_is_not_what_it_draws(
+    change: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """C9: a family with a member deleted, added, copied over another or edited trained on
+    what was there; family.toml (its count and seed) says which members it has."""
+    family = tmp_path / "fam"
+    shutil.copytree(ROOT / "networks" / "families" / "heldout", family)
+    expected = {
+        "deleted": "members heldout-002 missing (family.toml draws 6)",
+        "foreign": "cross4 not its members",
+        "duplicated": "heldout-001/spec.toml: not the member family.toml draws",
+        "edited": "heldout-001/spec.toml: not the member family.toml draws",
+        "no header": "family.toml: no first line saying its members' count and seed",
+    }[change]
+    if change == "deleted":
+        shutil.rmtree(family / "heldout-002")
+    elif change == "foreign":
+        shutil.copytree(ROOT / "networks" / "cross4", family / "cross4")
+    elif change == "duplicated":
+        shutil.rmtree(family / "heldout-001")
+        shutil.copytree(family / "heldout-000", family / "heldout-001")
+    elif change == "edited":
+        spec = family / "heldout-001" / "spec.toml"
+        spec.write_text(re.sub(r"(?m)^lanes = \d", "lanes = 4", spec.read_text()))
+    else:
+        record = family / "family.toml"
+        record.write_text(record.read_text().split("\n", 1)[1])
+    argv = ["train", "--network", str(family), "--episodes", "1", "--eval-episodes", "0",
+            "--no-progress", "--out", str(tmp_path / "run")]  # fmt: skip
+    refused(argv, expected, capsys, tmp_path)
+
+
+def test_a_killed_network_generate_is_cleared_and_folders_are_readable(tmp_path: Path) -> None:
+    """B11: the hidden build a killed generate leaves is removed by the next one; the folders
+    it makes have a new folder's mode (mkdtemp's 0700 hid them from other users)."""
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    left = tmp_path / f".n.tmp-{dead.pid}-abc"
+    left.mkdir()
+    (left / "junction.nod.xml").write_text("<nodes/>")
+    alive = tmp_path / f".n.tmp-{os.getpid()}-xyz"  # a build under way: left alone
+    alive.mkdir()
+    umask = os.umask(0o022)
+    try:
+        assert main(["network", "generate", "--out", str(tmp_path / "n")]) == 0
+        assert main(["network", "family", "--count", "1", "--out", str(tmp_path / "f")]) == 0
+    finally:
+        os.umask(umask)
+    assert sorted(p.name for p in tmp_path.iterdir()) == [alive.name, "f", "n"]
+    for folder in (tmp_path / "n", tmp_path / "f", tmp_path / "f" / "family-000"):
+        assert folder.stat().st_mode & 0o777 == 0o755, folder
+
+
+@pytest.fixture(scope="module")
+def an_evaluation(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A small evaluation folder (the keep driver, highway-env, N_sv 0 and 1, 2 episodes)."""
+    out = tmp_path_factory.mktemp("evals") / "keep"
+    argv = ["evaluate", "--driver", "keep", "--backend", "highway", "--episodes", "2", "--n-sv",
+            "0,1", "--no-progress", "--out", str(out)]  # fmt: skip
+    assert main(argv) == 0
+    return out
+
+
+EPISODE_EDITS = [
+    ("n_sv 99", lambda rows: [rows[0], "99" + rows[1][1:], *rows[2:]],
+     "line 2: n_sv = 99: must be in 0..6"),
+    ("exploded", lambda rows: [rows[0], re.sub(r",(success|collision|timeout|offroad),",
+     ",exploded,", rows[1]), *rows[2:]], "line 2: outcome = 'exploded'"),
+    ("duplicated", lambda rows: [*rows, rows[-1]], "3 episodes at N_sv = 1 (1 seeds twice)"),
+    ("copied in", lambda rows: [*rows, rows[-1].replace(",", "9,", 3).replace("9,", ",", 2)],
+     "3 episodes at N_sv = 1; its eval.toml says 2 at N_sv [0, 1]"),
+    ("time nan", lambda rows: [rows[0], re.sub(r"^((?:[^,]*,){4})[^,]*", r"\1nan", rows[1]),
+     *rows[2:]], "line 2: time = nan, return = "),
+    ("cut", lambda rows: [*rows[:-1], rows[-1][:9]], "line 5 is cut short"),
+    ("N_sv 2", lambda rows: [rows[0], "2" + rows[1][1:], *rows[2:]],
+     "1 episodes at N_sv = 2; its eval.toml says 2 at N_sv [0, 1]"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("kind", "edit", "expected"), EPISODE_EDITS, ids=[k for k, *_ in EPISODE_EDITS]
+)
+def test_compare_refuses_a_hand_edited_episodes_csv(
+    kind: str,
+    edit: Callable[[list[str]], list[str]],
+    expected: str,
+    an_evaluation: Path,
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """C11: compare reported nonsense rows (n_sv 99, outcome 'exploded', duplicates, nan)."""
+    folder = tmp_path / "e"
+    shutil.copytree(an_evaluation, folder)
+    rows = (folder / "episodes.csv").read_text().splitlines()
+    (folder / "episodes.csv").write_text("\n".join(edit(rows)) + "\n")
+    refused(["compare", str(folder), "--no-trace", "--out", str(tmp_path / "r")],
+            f"episodes.csv: {expected}", capsys, tmp_path)  # fmt: skip
+
+
+METRICS_EDITS = [
+    ("cut mid-line", lambda t: t[: t.rstrip("\n").rfind(",") ], "line 4 is cut short"),  # A4
+    ("nan return", lambda t: re.sub(r"(?m)^(0,0,\d,\w+,\w+,)[^,]*", r"\1nan", t),
+     "line 2: return = 'nan': must be a finite number"),  # C13
+    ("1e309 return", lambda t: re.sub(r"(?m)^(0,0,\d,\w+,\w+,)[^,]*", r"\g<1>1e309", t),
+     "line 2: return = '1e309': must be a finite number"),
+    ("not gzip", None, "metrics.csv.gz: cannot read it as a metrics file (not gzip"),  # D7
+    ("another header", lambda t: "a,b,c\n" + t.split("\n", 1)[1], "not a metrics file"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("kind", "edit", "expected"), METRICS_EDITS, ids=[k for k, *_ in METRICS_EDITS]
+)
+def test_compare_refuses_a_broken_metrics_csv(
+    kind: str,
+    edit: Callable[[str], str] | None,
+    expected: str,
+    two_runs: tuple[Path, Path, Path],
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """A4, C13, D7: a torn row was a TypeError, nan and 1e309 went into the curves, a
+    metrics.csv.gz that is not gzip named no file."""
+    run = tmp_path / "run"
+    shutil.copytree(two_runs[1], run)
+    metrics = run / "metrics.csv"
+    if edit is None:
+        metrics.unlink()
+        (run / "metrics.csv.gz").write_bytes(b"not gzip at all")
+    else:
+        metrics.write_text(edit(metrics.read_text()))
+    refused(["compare", str(run), "--no-trace", "--out", str(tmp_path / "r")], expected, capsys,
+            tmp_path)  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("flag", "value", "expected"),
+    [
+        ("--timings", "a folder", "--timings {}: a folder, not a file"),  # D8
+        ("--timings", "train 12 s\n", "line 1 'train 12 s' is not 'what was timed: N s'"),  # C14
+        ("--timings", "train: 12 s\nreport: soon\n", "line 2 'report: soon'"),
+        ("--trace-policy", "not a policy", "--trace-policy: policy file"),  # B10
+    ],
+)
+def test_compare_checks_its_options_before_it_writes(
+    flag: str,
+    value: str,
+    expected: str,
+    an_evaluation: Path,
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """B10: compare wrote tables.csv before a bad --trace-policy or --timings failed it."""
+    given = tmp_path / "given"
+    if value == "a folder":
+        given.mkdir()
+    else:
+        given.write_text(value)
+    argv = ["compare", str(an_evaluation), flag, str(given), "--out", str(tmp_path / "r")]
+    refused([*argv, *(["--no-trace"] if flag == "--timings" else [])],
+            expected.format(given), capsys, tmp_path)  # fmt: skip
+
+
+@pytest.mark.parametrize("change", ["seed", "scenario"])
+def test_compare_refuses_to_pool_evaluations_of_other_settings(
+    change: str, an_evaluation: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """C12: evaluations of one driver with another evaluation seed or scenario were pooled."""
+    for name in ("a", "b"):
+        shutil.copytree(an_evaluation, tmp_path / "evals" / name)
+    settings = tmp_path / "evals" / "b" / "eval.toml"
+    text = settings.read_text()
+    if change == "seed":
+        text = re.sub(r"(?m)^seed = 0$", "seed = 5", text)
+    else:
+        text = re.sub(r'(?m)^scenario = ".*"$', 'scenario = "/elsewhere/other.toml"', text)
+    settings.write_text(text)
+    refused(["compare", str(tmp_path / "evals"), "--no-trace", "--out", str(tmp_path / "r")],
+            f"with another {'evaluation seed' if change == 'seed' else 'scenario'} would share "
+            "one cell", capsys, tmp_path)  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("change", "expected"),
+    [
+        ("deleted", "metrics.csv: no such file"),
+        ("another header", "metrics.csv: not a metrics file"),
+    ],
+)
+def test_a_resume_whose_metrics_csv_is_broken(
+    change: str,
+    expected: str,
+    two_runs: tuple[Path, Path, Path],
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """D2: a resume over a deleted or foreign metrics.csv said a raw errno or a wrong count."""
+    scenario_file, exp, _ = two_runs
+    run = tmp_path / "run"
+    shutil.copytree(exp, run)
+    (run / "run.lock").unlink(missing_ok=True)
+    if change == "deleted":
+        (run / "metrics.csv").unlink()
+    else:
+        (run / "metrics.csv").write_text("a,b,c\n1,2,3\n")
+    argv = ["train", "--scenario", str(scenario_file), "--episodes", "3", "--eval-episodes",
+            "0", "--no-progress", "--out", str(run), "--resume"]  # fmt: skip
+    refused(argv, expected, capsys, tmp_path / "nothing")
+
+
+@pytest.mark.parametrize(
+    ("change", "expected"),
+    [
+        ("a broken snapshot", "policy file"),  # B7: evals.toml was left behind
+        ("garbage index", "snapshots.csv: line 2 'garbage' is not 'episode,step,wall_s,file'"),
+        ("another header", "snapshots.csv: not a snapshots index"),  # D1
+        ("--no-ssm", "--no-ssm: --snapshots measures no surrogate safety measures"),  # C2
+        ("--trust-pickle", "--trust-pickle: --snapshots tests the run's own policy files"),
+    ],
+)
+def test_evaluate_snapshots_refusals_leave_the_run_as_it_was(
+    change: str,
+    expected: str,
+    two_runs: tuple[Path, Path, Path],
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    run = tmp_path / "run"
+    shutil.copytree(two_runs[1], run)
+    index = run / "snapshots.csv"
+    flags: list[str] = []
+    if change == "a broken snapshot":
+        first = index.read_text().splitlines()[1].split(",")[-1]
+        (run / first).write_text("not a policy")
+    elif change == "garbage index":
+        index.write_text("episode,step,wall_s,file\ngarbage\n")
+    elif change == "another header":
+        index.write_text("a,b\n1,2\n")
+    else:
+        flags = [change]
+    argv = ["evaluate", "--snapshots", str(run), "--backend", "highway", "--episodes", "1",
+            "--n-sv", "0", "--no-progress", *flags]  # fmt: skip
+    refused(argv, expected, capsys, tmp_path)
+
+
+def test_evaluate_snapshots_keys_its_results_by_network_and_traffic(
+    two_runs: tuple[Path, Path, Path], tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """C2: --network, --traffic and --ego-arm were ignored with --snapshots."""
+    run = tmp_path / "run"
+    shutil.copytree(two_runs[1], run)
+    other = tmp_path / "nets" / "other"
+    shutil.copytree(ROOT / "networks" / "cross4", other)
+    argv = ["evaluate", "--snapshots", str(run), "--backend", "highway", "--episodes", "1",
+            "--n-sv", "0", "--no-progress"]  # fmt: skip
+    assert main([*argv, "--network", str(other), "--traffic", "fixed"]) == 0
+    made = (run / "evals.toml").read_text()
+    assert 'network = "other"' in made
+    capsys.readouterr()
+    refused([*argv, "--traffic", "fixed"], "network = 'other' there, 'cross4' here", capsys,
+            tmp_path)  # fmt: skip
+    refused([*argv, "--network", str(other)], "made with other settings (scenario = ", capsys,
+            tmp_path)  # fmt: skip
+    assert (run / "evals.toml").read_text() == made
+
+
+@pytest.mark.parametrize("trust_pickle", [False, True])
+def test_an_sb3_zip_with_nan_weights(
+    trust_pickle: bool, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """D4: an SB3 .zip with NaN weights was evaluated (every greedy action 0)."""
+    sb3 = pytest.importorskip("stable_baselines3")
+    from sumo_acl.envs.observation import observation_shape
+
+    shape = observation_shape(load_scenario().observation)
+
+    class Spaces(gym.Env[np.ndarray, np.int64]):
+        observation_space = gym.spaces.Box(-np.inf, np.inf, shape, np.float32)
+        action_space = gym.spaces.Discrete(5)
+
+    model = sb3.PPO("MlpPolicy", Spaces(), n_steps=64, batch_size=64, device="cpu")
+    with torch.no_grad():
+        next(iter(model.policy.action_net.parameters()))[0, 0] = float("nan")
+    model.save(tmp_path / "model.zip")
+    argv = ["evaluate", "--policy", str(tmp_path / "model.zip"), "--episodes", "1", "--n-sv",
+            "0", "--no-progress", "--out", str(tmp_path / "out"),
+            *(["--trust-pickle"] if trust_pickle else [])]  # fmt: skip
+    refused(argv, "model.zip: non-finite weights (NaN or inf) in action_net.weight", capsys,
+            tmp_path)  # fmt: skip

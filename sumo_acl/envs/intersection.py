@@ -6,8 +6,9 @@ A backend owns the simulator; this class holds the MDP that is the same on every
 from __future__ import annotations
 
 import dataclasses
+import math
 from pathlib import Path
-from typing import Any, Protocol, SupportsFloat
+from typing import Any, Protocol, SupportsFloat, cast
 
 import gymnasium as gym
 import numpy as np
@@ -24,10 +25,10 @@ from sumo_acl.envs.reward import reward_terms
 from sumo_acl.netgen import JunctionSpec, check_network_files, load_spec, network_files
 from sumo_acl.netgen.family import FAMILY_FILE, members
 from sumo_acl.netgen.layout import read_layout
-from sumo_acl.netgen.spec import KINDS, ArmSpec, Movement, arm_lanes, arm_tasks
+from sumo_acl.netgen.spec import KINDS, ArmSpec, Movement, arm_lanes, arm_tasks, in_edge
 from sumo_acl.scenario import MAX_SV, Scenario, load_scenario
 from sumo_acl.sim.events import SimulatorFault, StepEvents
-from sumo_acl.typedconfig import ConfigError
+from sumo_acl.typedconfig import ConfigError, check
 
 TASKS: tuple[str, ...] = KINDS
 ACTIONS = ("lane_left", "keep", "lane_right", "slower", "faster")
@@ -64,6 +65,33 @@ def _check_start_speeds(scenario: Scenario, junction: JunctionSpec) -> None:
                 f"{what} = {speed} m/s: above the network's speed limit "
                 f"{junction.speed_limit} m/s ({junction.name}); lower it or use a faster network"
             )
+
+
+def _check_start_distances(
+    scenario: Scenario, junction: JunctionSpec, approach: dict[str, float]
+) -> None:
+    """Refuse a start range that lies wholly beyond an approach (``approach``: edge -> m).
+
+    A start farther than the approach is long starts the vehicle at its far end; a range
+    of which no part lies on the arm would start every vehicle there, unlike what it says.
+    """
+    ego_arm = scenario.network.ego_arm
+    ranges = {
+        "ego.start_distance": (scenario.ego.start_distance, [ego_arm]),
+        "traffic.spawn_distance": (
+            scenario.traffic.spawn_distance,
+            [a.name for a in junction.arms if a.name != ego_arm],
+        ),
+    }
+    for what, (distance, arms) in ranges.items():
+        for arm in arms:
+            length = approach.get(in_edge(arm), math.inf)
+            if distance[0] > length:
+                raise ValueError(
+                    f"{what} = {list(distance)}: every start lies beyond arm {arm}'s approach, "
+                    f"{length:.1f} m before the stop line on {junction.name}; lower its first "
+                    "value (starts past an approach begin at its far end)"
+                )
 
 
 def network_tasks(scenario: Scenario) -> tuple[str, ...]:
@@ -185,10 +213,11 @@ def _network(scenario: Scenario) -> _Network:
     check_network_files(files, junction)
     _check_start_speeds(scenario, junction)
     arm = ego_arm(junction, scenario, files.folder)
+    layout = read_layout(files.net)
+    _check_start_distances(scenario, junction, layout.edge_length)
     tasks = arm_tasks(junction, arm.name)
     yields_to, major, stop_radius = {}, frozenset(), {}
     if scenario.observation.right_of_way or scenario.observation.arrival:
-        layout = read_layout(files.net)
         yields_to, major = layout.yields_to(), layout.major_movements()
         if junction.source is None:  # straight arms: the arm's length less the edge's
             stop_radius = {e: junction.arm_length - n for e, n in layout.edge_length.items()}
@@ -272,9 +301,16 @@ def observation_space(scenario: Scenario, junction: JunctionSpec) -> gym.spaces.
 
 
 def resolve_scenario(scenario: Scenario | str | Path | None) -> Scenario:
-    """A Scenario from an object, a TOML path, or None for ``scenarios/paper.toml``."""
+    """A Scenario from an object, a TOML path, or None for ``scenarios/paper.toml``.
+
+    An object built in code gets the checks of a loaded file (its bounds are not checked when
+    it is made).
+    """
     if isinstance(scenario, Scenario):
-        return scenario
+        if isinstance(scenario.network.dir, Path):  # a Path where a file has a string: welcome
+            network = dataclasses.replace(scenario.network, dir=str(scenario.network.dir))
+            scenario = dataclasses.replace(scenario, network=network)
+        return check(scenario, "scenario")
     return load_scenario(scenario)
 
 
@@ -395,9 +431,13 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
     @property
     def backend(self) -> Backend:
         """The simulator backend (raises once the env is closed)."""
+        self._check_open()
+        return cast(Backend, self._backend)
+
+    def _check_open(self) -> None:
+        """Raise RuntimeError once the env is closed."""
         if self._backend is None:
-            raise RuntimeError("the env is closed")
-        return self._backend
+            raise RuntimeError("the env is closed; make a new one")
 
     def _parse_options(self, options: dict[str, Any] | None) -> tuple[int, str]:
         options = dict(options or {})
@@ -465,6 +505,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
 
         ``network`` is a junction family's member name: the env then draws no member itself.
         """
+        self._check_open()  # first: a closed env builds no member's backend
         if options is not None and not isinstance(options, dict):
             raise ValueError(
                 f"reset options {options!r}: must be a dict (keys: {', '.join(OPTION_KEYS)})"
@@ -501,6 +542,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.int64]):
 
     def step(self, action: Any) -> tuple[np.ndarray, SupportsFloat, bool, bool, dict[str, Any]]:
         """Apply one action for the action period."""
+        self._check_open()  # a closed env says so, not "call reset()"
         if self._done:
             raise RuntimeError("step() called on a finished episode; call reset() first")
         # A plain int in range is the common case, and cheap to tell; the rest is checked fully.

@@ -292,7 +292,7 @@ def _build(
     write_xml(routes_xml(moves), files.routes)
     write_xml(sumocfg_xml(files), files.sumocfg)
     run_netconvert(files, ("--connection-files", CONNECTIONS_FILE))
-    check_movements(files, moves)
+    check_movements(files, spec, moves)
     _check_lengths(files, junction, arms, names)
     return spec, notes
 

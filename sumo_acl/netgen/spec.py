@@ -24,11 +24,16 @@ MovementKind = Literal["left", "straight", "right"]
 STRAIGHT_TOLERANCE_DEG = 45.0
 #: Arms closer than this (degrees) would overlap at the junction.
 MIN_ARM_SEPARATION_DEG = 30.0
+#: The most arms a junction has: each arm widens the junction, which eats its arms from the
+#: centre (12 arms of 30 m left approaches of 0.13 m, on which SUMO cannot depart a car).
+MAX_ARMS = 8
 
 _NAME = re.compile(r"[A-Za-z][A-Za-z0-9]*")
 #: The most lanes an arm has in one direction.
 MAX_LANES = 4
-_NETWORK_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]*$")
+_NETWORK_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_-]*")
+#: The longest network or arm name: a folder and file name, and a part of SUMO ids.
+MAX_NAME = 64
 
 
 @dataclass(frozen=True)
@@ -47,9 +52,11 @@ class ArmSpec:
     """Lanes of the arm's exit (None: the junction's ``lanes``; 0: a one-way approach arm)."""
 
     def __post_init__(self) -> None:
-        if not _NAME.fullmatch(self.name):
+        # fullmatch: "$" would let a final newline through
+        if not _NAME.fullmatch(self.name) or len(self.name) > MAX_NAME:
             raise ConfigError(
-                f"arm name {self.name!r}: must be letters and digits, starting with a letter"
+                f"arm name {self.name!r}: must be letters and digits, starting with a letter "
+                f"(at most {MAX_NAME})"
             )
         if self.lanes_in == 0 and self.lanes_out == 0:
             raise ConfigError(f"arm {self.name}: lanes_in and lanes_out are both 0 (no road)")
@@ -71,6 +78,8 @@ def check_network_name(name: str) -> None:
         raise ConfigError(
             f"name = {name!r}: must be letters, digits, '-' or '_', starting with a letter or digit"
         )
+    if len(name) > MAX_NAME:  # a folder's name; the system's limit is 255 bytes
+        raise ConfigError(f"name = {name[:20]!r}...: {len(name)} characters; at most {MAX_NAME}")
 
 
 @dataclass(frozen=True)
@@ -103,6 +112,10 @@ class JunctionSpec:
         check_network_name(self.name)
         if len(self.arms) < 3:
             raise ConfigError(f"arms: {len(self.arms)} given; a junction needs at least 3 arms")
+        if len(self.arms) > MAX_ARMS:
+            raise ConfigError(
+                f"arms: {len(self.arms)} given; a junction here has at most {MAX_ARMS}"
+            )
         names = [a.name for a in self.arms]
         if len(set(names)) != len(names) or "C" in names:
             raise ConfigError(f"arms: names {names} must be unique and not 'C' (the centre)")

@@ -67,6 +67,7 @@ POLICY_FILE = "policy.pt"
 #: Policy snapshots during training, ``snapshots/policy_EPISODE.pt``, indexed in snapshots.csv.
 SNAPSHOT_DIR = "snapshots"
 SNAPSHOT_INDEX = "snapshots.csv"
+SNAPSHOT_HEADER = "episode,step,wall_s,file"
 CONFIG_FILE = "run.toml"
 #: Everything a run writes into its folder (besides hidden temporaries and its lock).
 RUN_FILES = frozenset(
@@ -182,7 +183,7 @@ class Trainer:
             if resume and not checkpoint.exists():
                 self._restart = self._files_of_unstarted_run(config_text)
                 kept = self.folder / METRICS_FILE
-                rows = len(read_metrics(kept)) if kept.exists() else 0
+                rows = len(read_metrics(kept, rows=0)) if kept.exists() else 0
                 self.notice = (
                     f"--resume: no checkpoint in {self.folder}; starting the run from the "
                     f"beginning" + (f" (dropping {rows} episode rows)" if rows else "")
@@ -301,6 +302,10 @@ class Trainer:
             raise ValueError(
                 f"checkpoint {path}: unreadable, torn or not a checkpoint ({first_line(err)})"
             ) from None
+        if not isinstance(state, dict):
+            raise ValueError(
+                f"checkpoint {path}: not a run's checkpoint (a {type(state).__name__})"
+            )
         version = state.get("version")
         if isinstance(version, int) and version < CHECKPOINT_VERSION:
             raise ValueError(
@@ -313,6 +318,15 @@ class Trainer:
         missing = [k for k in CHECKPOINT_KEYS if k not in state]
         if missing:
             raise ValueError(f"checkpoint {path}: not a run's checkpoint (no {', '.join(missing)})")
+        counts = ("episodes", "steps", "faults")
+        wrong = [k for k in counts if type(state[k]) is not int or state[k] < 0]
+        wrong += [] if type(state["last_snapshot"]) is int else ["last_snapshot"]
+        wrong += [] if isinstance(state["complete"], bool) else ["complete"]
+        wrong += [] if isinstance(state["wall_s"], (int, float)) else ["wall_s"]
+        if wrong:
+            raise ValueError(
+                f"checkpoint {path}: not a run's checkpoint ({wrong[0]} = {state[wrong[0]]!r})"
+            )
         return state
 
     def run(self) -> TrainSummary:
@@ -419,7 +433,7 @@ class Trainer:
                 ) from None
         outcomes: deque[bool] = deque(maxlen=TAIL_EPISODES)
         if state is not None:
-            rows = read_metrics(self.folder / METRICS_FILE)[:done]
+            rows = read_metrics(self.folder / METRICS_FILE, rows=done)[:done]
             outcomes.extend(r["outcome"] == "success" for r in rows)
             if state["complete"]:
                 return TrainSummary(done, steps, wall_before, _rate(outcomes), faults, self.folder)
@@ -677,17 +691,32 @@ def write_snapshot_index(path: Path, rows: list[tuple[int, int, float, str]]) ->
     """Write a ``snapshots.csv`` whole (atomically) from :func:`read_snapshot_index`'s rows."""
     atomic_write_text(
         path,
-        "episode,step,wall_s,file\n"
+        SNAPSHOT_HEADER
+        + "\n"
         + "".join(f"{e},{st},{w:.3f},{SNAPSHOT_DIR}/{n}\n" for e, st, w, n in rows),
     )
 
 
 def read_snapshot_index(path: Path) -> list[tuple[int, int, float, str]]:
     """Rows of a ``snapshots.csv``: (episodes trained, env steps, wall s, policy file name)."""
+    try:
+        lines = path.read_text(encoding="utf-8").splitlines()
+    except UnicodeDecodeError:
+        raise ValueError(f"{path}: not a snapshots index (not UTF-8 text)") from None
+    if not lines or lines[0] != SNAPSHOT_HEADER:
+        raise ValueError(f"{path}: not a snapshots index (its first line is not {SNAPSHOT_HEADER})")
     rows = []
-    for line in path.read_text().splitlines()[1:]:
-        episode, step, wall, file = line.split(",")
-        rows.append((int(episode), int(step), float(wall), Path(file).name))
+    for number, line in enumerate(lines[1:], start=2):
+        try:
+            episode, step, wall, file = line.split(",")
+            row = (int(episode), int(step), float(wall), Path(file).name)
+        except ValueError:
+            raise ValueError(
+                f"{path}: line {number} {line[:40]!r} is not 'episode,step,wall_s,file'"
+            ) from None
+        if min(row[0], row[1]) < 0 or not math.isfinite(row[2]) or not row[3].endswith(".pt"):
+            raise ValueError(f"{path}: line {number} {line[:40]!r}: out of range")
+        rows.append(row)
     return rows
 
 
