@@ -347,7 +347,9 @@ def test_the_generalization_report_is_what_its_evaluations_make(tmp_path: Path) 
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("report", ["reports/report.md", "reports/fixed/report.md"])
+@pytest.mark.parametrize(
+    "report", ["reports/report.md", "reports/fixed/report.md", "reports/steady-next/report.md"]
+)
 def test_each_track_s_report_is_what_its_committed_files_make(report: str, tmp_path: Path) -> None:
     """The report's own "Built by" command, run again on the committed files (into a scratch
     folder, without the trajectory figure), makes the same tables.csv: a committed evaluation
