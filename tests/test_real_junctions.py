@@ -6,6 +6,7 @@ The maps are the OpenStreetMap-derived city networks the eclipse-sumo wheel ship
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 import sys
@@ -435,3 +436,38 @@ def test_the_sumo_env_trains_on_the_real_suite_as_a_family() -> None:
         assert len(names) >= 2  # members drawn
     finally:
         env.close()
+
+
+def test_placements_on_a_short_road_stay_on_it_spaced_and_below_its_limit() -> None:
+    """The cut range, the draw among free stretches after many misses, and the speed cap."""
+    from sumo_acl.netgen.spec import Movement
+    from sumo_acl.sim.placement import PlacementDrawer
+
+    scenario = load_scenario()
+    move = Movement("E", "W", "straight")
+    lanes_to = {move.edges: (0,)}
+    drawer = PlacementDrawer(scenario, lanes_to, {"E_in": 40.0}, {}, {"E_in": 8.33},
+                             cut_to_road=True)  # fmt: skip
+    rng = np.random.default_rng(0)
+    taken: list = []  # type: ignore[type-arg]
+    # 40 m of road: front bumpers between 5 m and 35 m along it; two always fit 12 m apart.
+    for k in range(2):
+        taken.append(drawer.draw(rng, f"sv{k}", [move], (5.0, 60.0), (4.0, 10.0), 5.0, taken))
+    spacing = scenario.traffic.min_spacing
+    positions = sorted(p.pos for p in taken)
+    assert all(5.0 <= x <= 35.0 for x in positions) and positions[1] - positions[0] >= spacing
+    assert all(p.speed <= 8.33 for p in taken)
+    # One place left, 3 cm wide (22.99-23.02): found, by the draws or among the free stretches.
+    two = [
+        dataclasses.replace(taken[0], vehicle=f"x{k}", pos=x) for k, x in enumerate((10.99, 35.02))
+    ]
+    for seed in range(5):
+        p = drawer.draw(np.random.default_rng(seed), "late", [move], (5.0, 60.0), 6.0, 5.0, two)
+        assert 22.99 - 1e-9 <= p.pos <= 23.02 + 1e-9
+    full = [dataclasses.replace(taken[0], vehicle=f"x{k}", pos=5.0 + 11.9 * k) for k in range(4)]
+    with pytest.raises(RuntimeError, match="could not place"):
+        drawer.draw(rng, "late", [move], (5.0, 60.0), (4.0, 10.0), 5.0, full)
+    # Uncut (a generated network's), a start beyond the road begins at its far end.
+    clamped = PlacementDrawer(scenario, lanes_to, {"E_in": 40.0}, {})
+    p = clamped.draw(np.random.default_rng(1), "sv", [move], (50.0, 60.0), 6.0, 5.0, [])
+    assert p.pos == 5.0 and p.speed == 6.0

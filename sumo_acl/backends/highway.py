@@ -664,6 +664,7 @@ class HighwayBackend:
             self.layout.edge_length,
             links_of(self.layout),
             self.layout.edge_speed,
+            cut_to_road=junction.source is not None,
         )
         self.dt = scenario.episode.step_length
         self.frequency = round(1.0 / self.dt)

@@ -356,6 +356,7 @@ class SumoBackend:
             self._edge_length,
             links_of(read_layout(files.net)),
             {e: libsumo.lane.getMaxSpeed(f"{e}_0") for e in self._approaches()},
+            cut_to_road=junction.source is not None,
         )
         self._next_lane = self._lane_successors()
         self._lane_limit = {lane: libsumo.lane.getMaxSpeed(lane)

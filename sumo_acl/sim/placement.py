@@ -81,6 +81,7 @@ class PlacementDrawer:
         edge_length: dict[str, float],
         links: Links,
         edge_speed: dict[str, float] | None = None,
+        cut_to_road: bool = False,
     ) -> None:
         self.scenario = scenario
         self.lanes_to = lanes_to
@@ -89,6 +90,10 @@ class PlacementDrawer:
         self.edge_speed = edge_speed or {}
         """Speed limit of each approach edge where it may be below a start speed (an imported
         junction's 30 km/h road): no vehicle starts faster than its lane allows."""
+        self.cut_to_road = cut_to_road
+        """Draw start distances within the approach's road (an imported junction's short
+        approaches); else a start beyond it begins at its far end, as the committed results
+        on generated networks were made."""
 
     def draw(
         self,
@@ -111,10 +116,11 @@ class PlacementDrawer:
             lanes = self.lanes_to[move.edges]
             lane = lanes[int(rng.integers(len(lanes)))]
             edge_length = self.edge_length[move.edges[0]]
-            # On an approach shorter than the range (an imported junction's), the range is cut
-            # to the road there is; a generated arm is longer than any range.
-            far = min(distance[1], edge_length - length)
-            d = float(rng.uniform(min(distance[0], far), far))
+            if self.cut_to_road:  # the range cut to the road there is
+                far = min(distance[1], edge_length - length)
+                d = float(rng.uniform(min(distance[0], far), far))
+            else:
+                d = float(rng.uniform(*distance))
             pos = min(max(edge_length - d, length), edge_length)
             v = float(rng.uniform(*speed)) if isinstance(speed, tuple) else speed
             v = min(v, self.edge_speed.get(move.edges[0], math.inf))
