@@ -7,8 +7,9 @@ Per run (``SWEEP/BACKEND/METHOD/seedS``, a folder with ``run.toml`` and ``policy
 ``policy.pt``, ``snapshots.csv``, ``run.toml`` with the network folder written relative to the
 kept folder (so the kept run finds ``networks/`` from any clone) and ``metrics.csv`` gzipped
 (``sumo_acl.train.records.read_metrics`` reads either). The snapshots themselves, checkpoints,
-locks and TensorBoard logs stay behind. Every evaluation folder (``SWEEP/eval/...``, with its
-``eval.toml``) is copied as it is. The results folder is replaced whole.
+locks and TensorBoard logs stay behind; a run not trained to its end (a stopped sweep's) is
+left out. Every evaluation folder (``SWEEP/eval/...``, with its ``eval.toml``) is copied as it
+is. The results folder is replaced whole.
 """
 
 from __future__ import annotations
@@ -35,6 +36,9 @@ def keep(sweep: Path, out: Path) -> tuple[int, int]:
         for config in sorted(sweep.rglob("run.toml")):
             src = config.parent
             if not (src / "policy.pt").is_file():
+                continue
+            if not _finished(src):  # a stopped sweep's run in progress: its policy is not final
+                print(f"keep_sweep: {src.relative_to(sweep)}: not trained to its end; left out")
                 continue
             dest = swap.tmp / src.relative_to(sweep)
             dest.mkdir(parents=True)
@@ -75,6 +79,16 @@ def keep(sweep: Path, out: Path) -> tuple[int, int]:
         print(f"{corrected} eval.toml of the sweep's evaluations lacked the run's traffic or "
               "training network (sweeps before 2026-12-24): set to the run's own")  # fmt: skip
     return runs, evals
+
+
+def _finished(run: Path) -> bool:
+    """Whether the run trained to its end (its checkpoint says so; a kept run has none)."""
+    import torch
+
+    checkpoint = run / "checkpoint.pt"
+    if not checkpoint.is_file():
+        return True  # a run kept before, without its checkpoint
+    return bool(torch.load(checkpoint, weights_only=True).get("complete", False))
 
 
 def _traffic_of_its_run(sweep: Path, settings: Path) -> int:
