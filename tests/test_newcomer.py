@@ -96,6 +96,7 @@ def test_the_bandit_in_one_s_own_loop() -> None:
     bandit = BanditCurriculum(seed=0, init="exp", n_mab=2, alpha=0.05)
     seen = [bandit.probabilities()]
     env = gym.make("sumo_acl/SumoIntersection-v0")
+    env.action_space.seed(0)  # the random actions too: the same returns on every run
     for episode in range(4):
         n_sv = bandit.sample()
         env.reset(seed=episode, options={"n_sv": n_sv})
